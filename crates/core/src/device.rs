@@ -1,0 +1,395 @@
+//! The logical device: queue, allocator, debug names, object counter, one-shot submissions.
+
+use crate::error::{CoreError, Result, VkContext};
+use crate::instance::{create_instance, load_entry, InstanceParts};
+use crate::physical::{choose, inspect, DeviceSelector, REQUIRED_EXTENSIONS};
+use crate::validation::ValidationLog;
+use ash::vk;
+use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
+use std::ffi::CString;
+use std::mem::ManuallyDrop;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Mutex, MutexGuard};
+
+/// Environment variable that turns validation on (`1`) or off (`0`).
+pub const ENV_VALIDATION: &str = "SUMI_VALIDATION";
+/// Environment variable that forces a device: an index or a name fragment (`llvmpipe`).
+pub const ENV_DEVICE: &str = "SUMI_DEVICE";
+
+/// How to create a [`Device`].
+#[derive(Debug, Clone, Default)]
+pub struct DeviceOptions {
+    /// Validation layer + synchronization validation. `None`: the `SUMI_VALIDATION` env var,
+    /// else on in debug builds and off in release builds.
+    pub validation: Option<bool>,
+    /// Which device. `None`: the `SUMI_DEVICE` env var, else [`DeviceSelector::Auto`].
+    pub selector: Option<DeviceSelector>,
+}
+
+impl DeviceOptions {
+    /// Options with validation forced on (what tests use).
+    pub fn validated() -> Self {
+        DeviceOptions {
+            validation: Some(true),
+            selector: None,
+        }
+    }
+
+    fn resolved_validation(&self) -> bool {
+        self.validation
+            .unwrap_or_else(|| match std::env::var(ENV_VALIDATION) {
+                Ok(v) => !matches!(v.trim(), "0" | "false" | "off" | "no"),
+                Err(_) => cfg!(debug_assertions),
+            })
+    }
+
+    fn resolved_selector(&self) -> DeviceSelector {
+        self.selector.clone().unwrap_or_else(|| {
+            std::env::var(ENV_DEVICE)
+                .map(|v| DeviceSelector::parse(&v))
+                .unwrap_or_default()
+        })
+    }
+}
+
+/// A Vulkan device that a host program created and hands to sumi.
+///
+/// The device must be Vulkan 1.3 with `dynamicRendering` and `synchronization2` enabled and
+/// the `VK_KHR_push_descriptor` extension enabled. sumi never destroys these handles.
+pub struct ExternalDevice {
+    /// The loader entry the host used.
+    pub entry: ash::Entry,
+    /// The host's instance.
+    pub instance: ash::Instance,
+    /// The physical device behind `device`.
+    pub physical: vk::PhysicalDevice,
+    /// The host's logical device.
+    pub device: ash::Device,
+    /// A queue family with graphics and compute.
+    pub queue_family: u32,
+    /// A queue of that family that sumi may submit to (externally synchronised by the host).
+    pub queue: vk::Queue,
+}
+
+/// Everything behind a [`Device`]; resources keep an `Arc` of it so they can destroy themselves.
+pub struct DeviceShared {
+    instance_parts: InstanceParts,
+    owns_device: bool,
+    /// The physical device.
+    pub physical: vk::PhysicalDevice,
+    /// Its properties.
+    pub properties: vk::PhysicalDeviceProperties,
+    /// The device name.
+    pub name: String,
+    /// The logical device.
+    pub raw: ash::Device,
+    /// The queue family sumi submits to.
+    pub queue_family: u32,
+    /// The queue sumi submits to.
+    pub queue: vk::Queue,
+    /// `VK_KHR_push_descriptor` functions.
+    pub push_descriptor: ash::khr::push_descriptor::Device,
+    debug_utils: Option<ash::ext::debug_utils::Device>,
+    allocator: ManuallyDrop<Mutex<Allocator>>,
+    log: Arc<ValidationLog>,
+    created: AtomicU64,
+    one_shot_pool: Mutex<vk::CommandPool>,
+}
+
+/// A handle to the device. Cheap to clone.
+#[derive(Clone)]
+pub struct Device {
+    shared: Arc<DeviceShared>,
+}
+
+impl std::ops::Deref for Device {
+    type Target = DeviceShared;
+    fn deref(&self) -> &DeviceShared {
+        &self.shared
+    }
+}
+
+impl Device {
+    /// Creates an instance and a device as `options` say.
+    pub fn new(options: &DeviceOptions) -> Result<Device> {
+        let validation = options.resolved_validation();
+        let log = Arc::new(ValidationLog::default());
+        let entry = load_entry()?;
+        let mut parts = create_instance(entry, c"sumi", validation, &log)?;
+        match Self::create_logical(&parts, &options.resolved_selector()) {
+            Ok((physical, family, raw)) => {
+                Self::assemble(parts, true, physical, raw, (family, None), log)
+            }
+            Err(e) => {
+                // SAFETY: the instance has no children yet.
+                unsafe { parts.destroy() };
+                Err(e)
+            }
+        }
+    }
+
+    /// Wraps a device that the host created. Validation is whatever the host enabled.
+    pub fn from_external(external: ExternalDevice) -> Result<Device> {
+        let debug_utils = ash::ext::debug_utils::Instance::new(&external.entry, &external.instance);
+        let parts = InstanceParts {
+            entry: external.entry,
+            instance: external.instance,
+            debug_utils: Some(crate::instance::DebugUtils {
+                loader: debug_utils,
+                messenger: vk::DebugUtilsMessengerEXT::null(),
+            }),
+            validation: false,
+        };
+        let log = Arc::new(ValidationLog::default());
+        Self::assemble(
+            parts,
+            false,
+            external.physical,
+            external.device,
+            (external.queue_family, Some(external.queue)),
+            log,
+        )
+    }
+
+    fn create_logical(
+        parts: &InstanceParts,
+        selector: &DeviceSelector,
+    ) -> Result<(vk::PhysicalDevice, u32, ash::Device)> {
+        let instance = &parts.instance;
+        // SAFETY: plain enumeration call.
+        let physicals =
+            unsafe { instance.enumerate_physical_devices() }.vk("vkEnumeratePhysicalDevices")?;
+        let candidates = physicals
+            .iter()
+            .map(|&p| inspect(instance, p))
+            .collect::<Result<Vec<_>>>()?;
+        let index = choose(&candidates, selector)?;
+        let physical = physicals[index];
+        let family = candidates[index]
+            .suitability
+            .clone()
+            .map_err(CoreError::NoDevice)?;
+        let mut supported13 = vk::PhysicalDeviceVulkan13Features::default();
+        let mut supported = vk::PhysicalDeviceFeatures2::default().push_next(&mut supported13);
+        // SAFETY: `physical` comes from this instance.
+        unsafe { instance.get_physical_device_features2(physical, &mut supported) };
+        let base = vk::PhysicalDeviceFeatures::default()
+            .sampler_anisotropy(supported.features.sampler_anisotropy == vk::TRUE)
+            .independent_blend(supported.features.independent_blend == vk::TRUE);
+        let mut f12 = vk::PhysicalDeviceVulkan12Features::default().host_query_reset(true);
+        let mut f13 = vk::PhysicalDeviceVulkan13Features::default()
+            .dynamic_rendering(true)
+            .synchronization2(true)
+            .maintenance4(supported13.maintenance4 == vk::TRUE);
+        let priorities = [1.0];
+        let queues = [vk::DeviceQueueCreateInfo::default()
+            .queue_family_index(family)
+            .queue_priorities(&priorities)];
+        let extensions: Vec<_> = REQUIRED_EXTENSIONS.iter().map(|e| e.as_ptr()).collect();
+        let info = vk::DeviceCreateInfo::default()
+            .queue_create_infos(&queues)
+            .enabled_extension_names(&extensions)
+            .enabled_features(&base)
+            .push_next(&mut f12)
+            .push_next(&mut f13);
+        // SAFETY: all pointers refer to locals alive during the call.
+        let raw = unsafe { instance.create_device(physical, &info, None) }.vk("vkCreateDevice")?;
+        tracing::info!("Vulkan device: {}", candidates[index].name);
+        Ok((physical, family, raw))
+    }
+
+    fn assemble(
+        instance_parts: InstanceParts,
+        owns_device: bool,
+        physical: vk::PhysicalDevice,
+        raw: ash::Device,
+        (queue_family, queue): (u32, Option<vk::Queue>),
+        log: Arc<ValidationLog>,
+    ) -> Result<Device> {
+        let instance = &instance_parts.instance;
+        // SAFETY: `physical` comes from this instance.
+        let properties = unsafe { instance.get_physical_device_properties(physical) };
+        let name = properties
+            .device_name_as_c_str()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        // SAFETY: the family was requested at device creation.
+        let queue = queue.unwrap_or_else(|| unsafe { raw.get_device_queue(queue_family, 0) });
+        let push_descriptor = ash::khr::push_descriptor::Device::new(instance, &raw);
+        let debug_utils = instance_parts
+            .debug_utils
+            .as_ref()
+            .map(|_| ash::ext::debug_utils::Device::new(instance, &raw));
+        let allocator = Allocator::new(&AllocatorCreateDesc {
+            instance: instance.clone(),
+            device: raw.clone(),
+            physical_device: physical,
+            debug_settings: Default::default(),
+            buffer_device_address: false,
+            allocation_sizes: Default::default(),
+        })
+        .map_err(|e| CoreError::Allocation {
+            name: "allocator".into(),
+            reason: e.to_string(),
+        })?;
+        let pool_info = vk::CommandPoolCreateInfo::default()
+            .queue_family_index(queue_family)
+            .flags(vk::CommandPoolCreateFlags::TRANSIENT);
+        // SAFETY: valid device and family.
+        let pool =
+            unsafe { raw.create_command_pool(&pool_info, None) }.vk("vkCreateCommandPool")?;
+        let device = Device {
+            shared: Arc::new(DeviceShared {
+                instance_parts,
+                owns_device,
+                physical,
+                properties,
+                name,
+                raw,
+                queue_family,
+                queue,
+                push_descriptor,
+                debug_utils,
+                allocator: ManuallyDrop::new(Mutex::new(allocator)),
+                log,
+                created: AtomicU64::new(0),
+                one_shot_pool: Mutex::new(pool),
+            }),
+        };
+        device.set_name(pool, "sumi one-shot command pool");
+        Ok(device)
+    }
+
+    /// The shared state, for resources that must outlive borrows of the device.
+    pub fn shared(&self) -> &Arc<DeviceShared> {
+        &self.shared
+    }
+
+    /// Records commands with `record` into a fresh command buffer, submits them and waits.
+    /// For uploads and tests; frames go through the render graph.
+    pub fn one_shot(&self, record: impl FnOnce(vk::CommandBuffer)) -> Result<()> {
+        let pool = *self.one_shot_pool.lock().unwrap_or_else(|p| p.into_inner());
+        let info = vk::CommandBufferAllocateInfo::default()
+            .command_pool(pool)
+            .level(vk::CommandBufferLevel::PRIMARY)
+            .command_buffer_count(1);
+        // SAFETY: valid pool; the pool mutex serialises use of the pool.
+        let cmd =
+            unsafe { self.raw.allocate_command_buffers(&info) }.vk("vkAllocateCommandBuffers")?[0];
+        let result = self.submit_and_wait(cmd, record);
+        // SAFETY: the submission finished (or never started).
+        unsafe { self.raw.free_command_buffers(pool, &[cmd]) };
+        result
+    }
+
+    fn submit_and_wait(
+        &self,
+        cmd: vk::CommandBuffer,
+        record: impl FnOnce(vk::CommandBuffer),
+    ) -> Result<()> {
+        let begin = vk::CommandBufferBeginInfo::default()
+            .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
+        // SAFETY: fresh command buffer.
+        unsafe { self.raw.begin_command_buffer(cmd, &begin) }.vk("vkBeginCommandBuffer")?;
+        record(cmd);
+        // SAFETY: recording.
+        unsafe { self.raw.end_command_buffer(cmd) }.vk("vkEndCommandBuffer")?;
+        let fence = crate::sync::Fence::new(self, "one-shot fence")?;
+        self.submit(cmd, fence.raw)?;
+        fence.wait()
+    }
+
+    /// Submits one command buffer to sumi's queue, signalling `fence`.
+    pub fn submit(&self, cmd: vk::CommandBuffer, fence: vk::Fence) -> Result<()> {
+        let cmds = [vk::CommandBufferSubmitInfo::default().command_buffer(cmd)];
+        let submit = [vk::SubmitInfo2::default().command_buffer_infos(&cmds)];
+        // SAFETY: the command buffer is executable; the queue is only used from here.
+        unsafe { self.raw.queue_submit2(self.queue, &submit, fence) }.vk("vkQueueSubmit2")
+    }
+}
+
+impl DeviceShared {
+    /// The Vulkan loader entry (kept loaded for the device's lifetime).
+    pub fn entry(&self) -> &ash::Entry {
+        &self.instance_parts.entry
+    }
+
+    /// The Vulkan instance.
+    pub fn instance(&self) -> &ash::Instance {
+        &self.instance_parts.instance
+    }
+
+    /// Whether the validation layer is on for this device.
+    pub fn validation_enabled(&self) -> bool {
+        self.instance_parts.validation
+    }
+
+    /// The validation messages of this device (empty when validation is off).
+    pub fn validation_log(&self) -> &Arc<ValidationLog> {
+        &self.log
+    }
+
+    /// Number of Vulkan objects sumi has created on this device so far.
+    pub fn objects_created(&self) -> u64 {
+        self.created.load(Ordering::Relaxed)
+    }
+
+    /// Counts one created Vulkan object (every `vkCreate*` in sumi calls this).
+    pub(crate) fn count_created(&self) {
+        self.created.fetch_add(1, Ordering::Relaxed);
+    }
+
+    /// Gives a Vulkan object a debug name (shown in validation messages and tools).
+    pub fn set_name<H: vk::Handle>(&self, handle: H, name: &str) {
+        let Some(du) = &self.debug_utils else { return };
+        let Ok(name) = CString::new(name) else { return };
+        let info = vk::DebugUtilsObjectNameInfoEXT::default()
+            .object_handle(handle)
+            .object_name(&name);
+        // SAFETY: the handle belongs to this device. A failure to name is harmless.
+        let _ = unsafe { du.set_debug_utils_object_name(&info) };
+    }
+
+    /// Opens a debug label region in `cmd`.
+    pub fn begin_label(&self, cmd: vk::CommandBuffer, name: &str) {
+        let Some(du) = &self.debug_utils else { return };
+        let Ok(name) = CString::new(name) else { return };
+        let label = vk::DebugUtilsLabelEXT::default().label_name(&name);
+        // SAFETY: `cmd` is recording.
+        unsafe { du.cmd_begin_debug_utils_label(cmd, &label) };
+    }
+
+    /// Closes the label region opened by [`DeviceShared::begin_label`].
+    pub fn end_label(&self, cmd: vk::CommandBuffer) {
+        if let Some(du) = &self.debug_utils {
+            // SAFETY: `cmd` is recording with an open label.
+            unsafe { du.cmd_end_debug_utils_label(cmd) };
+        }
+    }
+
+    /// The memory allocator.
+    pub(crate) fn allocator(&self) -> MutexGuard<'_, Allocator> {
+        self.allocator.lock().unwrap_or_else(|p| p.into_inner())
+    }
+}
+
+impl Drop for DeviceShared {
+    fn drop(&mut self) {
+        // SAFETY: this is the last reference; every resource holding an Arc is gone, so
+        // nothing else uses the device. Children go before the device, the device before
+        // the instance.
+        unsafe {
+            let _ = self.raw.device_wait_idle();
+            let pool = *self
+                .one_shot_pool
+                .get_mut()
+                .unwrap_or_else(|p| p.into_inner());
+            self.raw.destroy_command_pool(pool, None);
+            ManuallyDrop::drop(&mut self.allocator);
+            if self.owns_device {
+                self.raw.destroy_device(None);
+                self.instance_parts.destroy();
+            }
+        }
+    }
+}

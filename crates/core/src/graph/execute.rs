@@ -1,0 +1,715 @@
+//! Executing a compiled graph: physical resources, barriers, rendering, timings, readbacks.
+
+use super::builder::{BoundDescriptor, DescriptorSource, PassKind, RenderGraph, ResourceKind};
+use super::compile::{compile, Barrier, CompiledGraph};
+use super::handle::{BufferHandle, ImageHandle, ReadbackId};
+use super::pool::{Slot, TransientPool};
+use super::GraphError;
+use crate::buffer::BufferDesc;
+use crate::device::Device;
+use crate::error::{CoreError, Result, VkContext};
+use crate::format;
+use crate::image::{copy_region, full_range, ImageDesc};
+use crate::pipeline::Pipeline;
+use crate::sync::Fence;
+use ash::vk;
+
+/// The GPU time of one pass.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PassTiming {
+    /// The pass's name.
+    pub name: String,
+    /// GPU time between its start and end timestamps, in milliseconds.
+    pub gpu_ms: f64,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct PhysicalImage {
+    raw: vk::Image,
+    view: vk::ImageView,
+    desc: ImageDesc,
+}
+
+#[derive(Debug, Clone, Copy)]
+enum Physical {
+    Image(PhysicalImage),
+    Buffer { raw: vk::Buffer, size: u64 },
+    Unused,
+}
+
+/// Runs graphs frame after frame, keeping its command buffer, fence, timestamp queries,
+/// transient images and readback buffers, so steady-state frames create no Vulkan object.
+pub struct GraphExecutor {
+    device: Device,
+    command_pool: vk::CommandPool,
+    cmd: vk::CommandBuffer,
+    fence: Fence,
+    queries: vk::QueryPool,
+    query_capacity: u32,
+    pool: TransientPool,
+    physical: Vec<Physical>,
+    readbacks: Vec<Slot<BufferDesc>>,
+    timings: Vec<PassTiming>,
+    skip_barriers: bool,
+}
+
+/// What a frame produced: pass timings and readback bytes (valid until the next frame).
+pub struct FrameOutput<'e> {
+    executor: &'e GraphExecutor,
+}
+
+impl FrameOutput<'_> {
+    /// GPU time of every executed pass, in execution order.
+    pub fn timings(&self) -> &[PassTiming] {
+        &self.executor.timings
+    }
+
+    /// Sum of the pass times, in milliseconds.
+    pub fn total_gpu_ms(&self) -> f64 {
+        self.executor.timings.iter().map(|t| t.gpu_ms).sum()
+    }
+
+    /// The bytes of a readback (tightly packed rows of mip 0).
+    pub fn readback(&self, id: ReadbackId) -> &[u8] {
+        let slot = self.executor.readbacks[id.0];
+        self.executor.pool.buffer(slot).mapped().unwrap_or(&[])
+    }
+}
+
+impl GraphExecutor {
+    /// Creates an executor on `device`.
+    pub fn new(device: &Device) -> Result<GraphExecutor> {
+        let pool_info = vk::CommandPoolCreateInfo::default()
+            .queue_family_index(device.queue_family)
+            .flags(vk::CommandPoolCreateFlags::TRANSIENT);
+        // SAFETY: valid device and family.
+        let command_pool = unsafe { device.raw.create_command_pool(&pool_info, None) }
+            .vk("vkCreateCommandPool")?;
+        device.count_created();
+        device.set_name(command_pool, "graph command pool");
+        let alloc = vk::CommandBufferAllocateInfo::default()
+            .command_pool(command_pool)
+            .level(vk::CommandBufferLevel::PRIMARY)
+            .command_buffer_count(1);
+        // SAFETY: valid pool.
+        let cmd = match unsafe { device.raw.allocate_command_buffers(&alloc) } {
+            Ok(c) => c[0],
+            Err(result) => {
+                // SAFETY: unused pool.
+                unsafe { device.raw.destroy_command_pool(command_pool, None) };
+                return Err(CoreError::Vulkan {
+                    call: "vkAllocateCommandBuffers",
+                    result,
+                });
+            }
+        };
+        device.set_name(cmd, "graph command buffer");
+        let mut executor = GraphExecutor {
+            device: device.clone(),
+            command_pool,
+            cmd,
+            fence: Fence::new(device, "graph frame fence")?,
+            queries: vk::QueryPool::null(),
+            query_capacity: 0,
+            pool: TransientPool::default(),
+            physical: Vec::new(),
+            readbacks: Vec::new(),
+            timings: Vec::new(),
+            skip_barriers: false,
+        };
+        executor.ensure_queries(64)?;
+        Ok(executor)
+    }
+
+    /// The device this executor records for.
+    pub fn device(&self) -> &Device {
+        &self.device
+    }
+
+    /// Number of transient images currently pooled.
+    pub fn pooled_images(&self) -> usize {
+        self.pool.image_count()
+    }
+
+    /// Test hook: record no barriers at all, so synchronization validation must report
+    /// hazards. Never use outside tests that prove the validation is live.
+    #[doc(hidden)]
+    pub fn debug_skip_barriers(&mut self, skip: bool) {
+        self.skip_barriers = skip;
+    }
+
+    fn ensure_queries(&mut self, passes: u32) -> Result<()> {
+        if passes <= self.query_capacity {
+            return Ok(());
+        }
+        let capacity = passes.next_power_of_two().max(64);
+        let info = vk::QueryPoolCreateInfo::default()
+            .query_type(vk::QueryType::TIMESTAMP)
+            .query_count(capacity * 2);
+        // SAFETY: valid create info.
+        let pool =
+            unsafe { self.device.raw.create_query_pool(&info, None) }.vk("vkCreateQueryPool")?;
+        self.device.count_created();
+        self.device.set_name(pool, "graph timestamps");
+        if self.queries != vk::QueryPool::null() {
+            // SAFETY: no frame is in flight between runs.
+            unsafe { self.device.raw.destroy_query_pool(self.queries, None) };
+        }
+        self.queries = pool;
+        self.query_capacity = capacity;
+        Ok(())
+    }
+
+    /// Compiles and runs `graph`, waits for it, and returns its timings and readbacks.
+    pub fn run(&mut self, mut graph: RenderGraph<'_>) -> Result<FrameOutput<'_>> {
+        let compiled = compile(&graph)?;
+        self.ensure_queries(compiled.passes.len() as u32)?;
+        self.pool.begin_frame();
+        self.acquire_resources(&graph, &compiled)?;
+        self.record(&mut graph, &compiled)?;
+        self.fence.reset()?;
+        self.device.submit(self.cmd, self.fence.raw)?;
+        self.fence.wait()?;
+        self.read_timings(&graph, &compiled)?;
+        Ok(FrameOutput { executor: self })
+    }
+
+    fn acquire_resources(
+        &mut self,
+        graph: &RenderGraph<'_>,
+        compiled: &CompiledGraph,
+    ) -> Result<()> {
+        self.physical.clear();
+        for (r, node) in graph.resources.iter().enumerate() {
+            let physical = match &node.kind {
+                _ if !compiled.used[r] => Physical::Unused,
+                ResourceKind::TransientImage(t) => {
+                    let desc = ImageDesc::new(t.format, t.width, t.height, compiled.image_usage[r]);
+                    let slot = self.pool.acquire_image(&self.device, &node.name, desc)?;
+                    let image = self.pool.image(slot);
+                    Physical::Image(PhysicalImage {
+                        raw: image.raw,
+                        view: image.view,
+                        desc,
+                    })
+                }
+                ResourceKind::ImportedImage(i) => Physical::Image(PhysicalImage {
+                    raw: i.raw,
+                    view: i.view,
+                    desc: i.desc,
+                }),
+                ResourceKind::TransientBuffer { size } => {
+                    let desc = BufferDesc {
+                        size: *size,
+                        usage: compiled.buffer_usage[r],
+                        location: crate::buffer::MemoryLocation::GpuOnly,
+                    };
+                    let slot = self.pool.acquire_buffer(&self.device, &node.name, desc)?;
+                    Physical::Buffer {
+                        raw: self.pool.buffer(slot).raw,
+                        size: *size,
+                    }
+                }
+                ResourceKind::ImportedBuffer { raw, size } => Physical::Buffer {
+                    raw: *raw,
+                    size: *size,
+                },
+            };
+            self.physical.push(physical);
+        }
+        self.readbacks.clear();
+        for &resource in &graph.readbacks {
+            let size = match self.physical[resource.0 as usize] {
+                Physical::Image(img) => img.desc.byte_size()?,
+                _ => 0,
+            };
+            let slot = self.pool.acquire_readback(&self.device, size.max(1))?;
+            self.readbacks.push(slot);
+        }
+        Ok(())
+    }
+
+    fn record(&mut self, graph: &mut RenderGraph<'_>, compiled: &CompiledGraph) -> Result<()> {
+        let device = self.device.clone();
+        let cmd = self.cmd;
+        // SAFETY: the previous frame finished (its fence was waited on).
+        unsafe {
+            device
+                .raw
+                .reset_command_pool(self.command_pool, vk::CommandPoolResetFlags::empty())
+                .vk("vkResetCommandPool")?;
+            let begin = vk::CommandBufferBeginInfo::default()
+                .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
+            device
+                .raw
+                .begin_command_buffer(cmd, &begin)
+                .vk("vkBeginCommandBuffer")?;
+            device
+                .raw
+                .cmd_reset_query_pool(cmd, self.queries, 0, self.query_capacity * 2);
+        }
+        for (slot, pass) in compiled.passes.iter().enumerate() {
+            self.emit_barriers(&pass.barriers);
+            let node = &mut graph.passes[pass.index];
+            device.begin_label(cmd, &node.name);
+            // SAFETY: recording; query index within capacity.
+            unsafe {
+                device.raw.cmd_write_timestamp2(
+                    cmd,
+                    vk::PipelineStageFlags2::ALL_COMMANDS,
+                    self.queries,
+                    slot as u32 * 2,
+                )
+            };
+            let extent = self.begin_rendering(node)?;
+            if let Some(id) = node.readback {
+                self.record_readback(id, node.uses[0].resource.0 as usize);
+            }
+            if let Some(record) = node.record.take() {
+                let mut ctx = PassContext {
+                    device: &device,
+                    cmd,
+                    physical: &self.physical,
+                    descriptors: &node.descriptors,
+                    pass: &node.name,
+                    extent,
+                };
+                record(&mut ctx)?;
+            }
+            if node.kind == PassKind::Raster {
+                // SAFETY: rendering was begun above.
+                unsafe { device.raw.cmd_end_rendering(cmd) };
+            }
+            // SAFETY: recording; query index within capacity.
+            unsafe {
+                device.raw.cmd_write_timestamp2(
+                    cmd,
+                    vk::PipelineStageFlags2::ALL_COMMANDS,
+                    self.queries,
+                    slot as u32 * 2 + 1,
+                )
+            };
+            device.end_label(cmd);
+        }
+        self.emit_barriers(&compiled.final_barriers);
+        if !graph.readbacks.is_empty() {
+            let to_host = vk::MemoryBarrier2::default()
+                .src_stage_mask(vk::PipelineStageFlags2::COPY)
+                .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
+                .dst_stage_mask(vk::PipelineStageFlags2::HOST)
+                .dst_access_mask(vk::AccessFlags2::HOST_READ);
+            let dep = vk::DependencyInfo::default().memory_barriers(std::slice::from_ref(&to_host));
+            // SAFETY: recording.
+            unsafe { device.raw.cmd_pipeline_barrier2(cmd, &dep) };
+        }
+        // SAFETY: recording.
+        unsafe { device.raw.end_command_buffer(cmd) }.vk("vkEndCommandBuffer")
+    }
+
+    fn emit_barriers(&self, barriers: &[Barrier]) {
+        if self.skip_barriers || barriers.is_empty() {
+            return;
+        }
+        let mut images = Vec::new();
+        let mut buffers = Vec::new();
+        for b in barriers {
+            match self.physical[b.resource.0 as usize] {
+                Physical::Image(img) => images.push(
+                    vk::ImageMemoryBarrier2::default()
+                        .src_stage_mask(b.src_stage)
+                        .src_access_mask(b.src_access)
+                        .dst_stage_mask(b.dst_stage)
+                        .dst_access_mask(b.dst_access)
+                        .old_layout(b.old_layout)
+                        .new_layout(b.new_layout)
+                        .image(img.raw)
+                        .subresource_range(full_range(&img.desc)),
+                ),
+                Physical::Buffer { raw, .. } => buffers.push(
+                    vk::BufferMemoryBarrier2::default()
+                        .src_stage_mask(b.src_stage)
+                        .src_access_mask(b.src_access)
+                        .dst_stage_mask(b.dst_stage)
+                        .dst_access_mask(b.dst_access)
+                        .buffer(raw)
+                        .size(vk::WHOLE_SIZE),
+                ),
+                Physical::Unused => {}
+            }
+        }
+        let dep = vk::DependencyInfo::default()
+            .image_memory_barriers(&images)
+            .buffer_memory_barriers(&buffers);
+        // SAFETY: recording; all handles are alive for the frame.
+        unsafe { self.device.raw.cmd_pipeline_barrier2(self.cmd, &dep) };
+    }
+
+    fn image_of(&self, resource: super::handle::ResourceId) -> Result<PhysicalImage> {
+        match self.physical[resource.0 as usize] {
+            Physical::Image(img) => Ok(img),
+            _ => Err(GraphError::NotAnImage {
+                resource: resource.0,
+            }
+            .into()),
+        }
+    }
+
+    fn begin_rendering(&self, node: &super::builder::PassNode<'_>) -> Result<Option<vk::Extent2D>> {
+        if node.kind != PassKind::Raster {
+            return Ok(None);
+        }
+        let attachment = |a: &super::builder::Attachment,
+                          layout: vk::ImageLayout|
+         -> Result<(
+            vk::RenderingAttachmentInfo<'static>,
+            vk::Extent2D,
+            vk::Format,
+        )> {
+            let img = self.image_of(a.resource)?;
+            let (load_op, clear) = match a.load {
+                super::builder::LoadOp::Clear(c) => (vk::AttachmentLoadOp::CLEAR, c.vk()),
+                super::builder::LoadOp::Load => {
+                    (vk::AttachmentLoadOp::LOAD, vk::ClearValue::default())
+                }
+                super::builder::LoadOp::DontCare => {
+                    (vk::AttachmentLoadOp::DONT_CARE, vk::ClearValue::default())
+                }
+            };
+            let info = vk::RenderingAttachmentInfo::default()
+                .image_view(img.view)
+                .image_layout(layout)
+                .load_op(load_op)
+                .store_op(vk::AttachmentStoreOp::STORE)
+                .clear_value(clear);
+            Ok((info, img.desc.extent(), img.desc.format))
+        };
+        let mut extent = None;
+        let mut colors = Vec::with_capacity(node.colors.len());
+        for a in &node.colors {
+            let (info, e, _) = attachment(a, vk::ImageLayout::ATTACHMENT_OPTIMAL)?;
+            extent.get_or_insert(e);
+            colors.push(info);
+        }
+        let mut depth_info = None;
+        let mut stencil_info = None;
+        if let Some(a) = &node.depth {
+            let read_only = a.load == super::builder::LoadOp::Load
+                && node.uses.iter().any(|u| {
+                    u.resource == a.resource
+                        && u.access == super::access::Access::DepthAttachmentReadOnly
+                });
+            let layout = if read_only {
+                vk::ImageLayout::READ_ONLY_OPTIMAL
+            } else {
+                vk::ImageLayout::ATTACHMENT_OPTIMAL
+            };
+            let (mut info, e, fmt) = attachment(a, layout)?;
+            if read_only {
+                info = info.store_op(vk::AttachmentStoreOp::NONE);
+            }
+            extent.get_or_insert(e);
+            if format::has_depth(fmt) {
+                depth_info = Some(info);
+            }
+            if format::has_stencil(fmt) {
+                stencil_info = Some(info);
+            }
+        }
+        let extent = extent.ok_or_else(|| GraphError::NoAttachments {
+            pass: node.name.clone(),
+        })?;
+        let area = vk::Rect2D {
+            offset: vk::Offset2D::default(),
+            extent,
+        };
+        let mut info = vk::RenderingInfo::default()
+            .render_area(area)
+            .layer_count(1)
+            .color_attachments(&colors);
+        if let Some(d) = depth_info.as_ref() {
+            info = info.depth_attachment(d);
+        }
+        if let Some(s) = stencil_info.as_ref() {
+            info = info.stencil_attachment(s);
+        }
+        let viewport = vk::Viewport {
+            x: 0.0,
+            y: 0.0,
+            width: extent.width as f32,
+            height: extent.height as f32,
+            min_depth: 0.0,
+            max_depth: 1.0,
+        };
+        // SAFETY: recording outside a render pass; attachments are in the declared layouts.
+        unsafe {
+            self.device.raw.cmd_begin_rendering(self.cmd, &info);
+            self.device.raw.cmd_set_viewport(self.cmd, 0, &[viewport]);
+            self.device.raw.cmd_set_scissor(self.cmd, 0, &[area]);
+        }
+        Ok(Some(extent))
+    }
+
+    fn record_readback(&self, id: ReadbackId, resource: usize) {
+        let Physical::Image(img) = self.physical[resource] else {
+            return;
+        };
+        let buffer = self.pool.buffer(self.readbacks[id.0]);
+        let region = copy_region(&img.desc, format::primary_aspect(img.desc.format));
+        // SAFETY: the image is in TRANSFER_SRC_OPTIMAL (derived barrier); the buffer fits mip 0.
+        unsafe {
+            self.device.raw.cmd_copy_image_to_buffer(
+                self.cmd,
+                img.raw,
+                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                buffer.raw,
+                &[region],
+            )
+        };
+    }
+
+    fn read_timings(&mut self, graph: &RenderGraph<'_>, compiled: &CompiledGraph) -> Result<()> {
+        self.timings.clear();
+        let count = compiled.passes.len() * 2;
+        if count == 0 {
+            return Ok(());
+        }
+        let mut stamps = vec![0u64; count];
+        // SAFETY: the frame finished; the queries were written in it.
+        unsafe {
+            self.device.raw.get_query_pool_results(
+                self.queries,
+                0,
+                &mut stamps,
+                vk::QueryResultFlags::TYPE_64 | vk::QueryResultFlags::WAIT,
+            )
+        }
+        .vk("vkGetQueryPoolResults")?;
+        let period = f64::from(self.device.properties.limits.timestamp_period);
+        for (i, pass) in compiled.passes.iter().enumerate() {
+            let ticks = stamps[i * 2 + 1].saturating_sub(stamps[i * 2]);
+            self.timings.push(PassTiming {
+                name: graph.passes[pass.index].name.clone(),
+                gpu_ms: ticks as f64 * period / 1.0e6,
+            });
+        }
+        Ok(())
+    }
+}
+
+impl Drop for GraphExecutor {
+    fn drop(&mut self) {
+        // SAFETY: wait for any submitted frame, then destroy what this executor created.
+        unsafe {
+            let _ = self.device.raw.device_wait_idle();
+            self.device.raw.destroy_query_pool(self.queries, None);
+            self.device
+                .raw
+                .destroy_command_pool(self.command_pool, None);
+        }
+    }
+}
+
+/// What a pass's record closure gets: the command buffer and its resolved resources.
+pub struct PassContext<'c> {
+    /// The device.
+    pub device: &'c Device,
+    /// The command buffer being recorded.
+    pub cmd: vk::CommandBuffer,
+    physical: &'c [Physical],
+    descriptors: &'c [BoundDescriptor],
+    pass: &'c str,
+    extent: Option<vk::Extent2D>,
+}
+
+impl PassContext<'_> {
+    /// The render area of a raster pass.
+    pub fn extent(&self) -> Option<vk::Extent2D> {
+        self.extent
+    }
+
+    /// The raw image and view behind a graph image.
+    pub fn image(&self, image: &ImageHandle) -> Option<(vk::Image, vk::ImageView)> {
+        match self.physical.get(image.id.0 as usize) {
+            Some(Physical::Image(img)) => Some((img.raw, img.view)),
+            _ => None,
+        }
+    }
+
+    /// The raw buffer behind a graph buffer.
+    pub fn buffer(&self, buffer: &BufferHandle) -> Option<vk::Buffer> {
+        match self.physical.get(buffer.id.0 as usize) {
+            Some(Physical::Buffer { raw, .. }) => Some(*raw),
+            _ => None,
+        }
+    }
+
+    /// Binds `pipeline` and pushes this pass's descriptors into its set 0. Every binding of
+    /// the pipeline must have been declared on the pass with the same kind, and the pass
+    /// must declare nothing the pipeline does not use.
+    pub fn bind_pipeline(&mut self, pipeline: &Pipeline) -> Result<()> {
+        let mismatch = |problem: String| CoreError::BindingMismatch {
+            pipeline: pipeline.name.clone(),
+            problem: format!("in pass {:?}: {problem}", self.pass),
+        };
+        for b in &pipeline.layout.bindings {
+            match self.descriptors.iter().find(|d| d.binding == b.binding) {
+                None => {
+                    return Err(mismatch(format!(
+                        "binding {} ({:?}) is not bound",
+                        b.binding, b.kind
+                    )))
+                }
+                Some(d) if d.kind != b.kind => {
+                    return Err(mismatch(format!(
+                        "binding {} bound as {:?}, shader has {:?}",
+                        b.binding, d.kind, b.kind
+                    )))
+                }
+                Some(_) => {}
+            }
+        }
+        if let Some(d) = self
+            .descriptors
+            .iter()
+            .find(|d| pipeline.layout.binding(d.binding).is_none())
+        {
+            return Err(mismatch(format!(
+                "binding {} is bound but the pipeline does not use it",
+                d.binding
+            )));
+        }
+        let mut image_infos = Vec::with_capacity(self.descriptors.len());
+        let mut buffer_infos = Vec::with_capacity(self.descriptors.len());
+        for d in self.descriptors {
+            match d.source {
+                DescriptorSource::GraphImage {
+                    resource,
+                    layout,
+                    sampler,
+                } => {
+                    let view = match self.physical[resource.0 as usize] {
+                        Physical::Image(img) => img.view,
+                        _ => vk::ImageView::null(),
+                    };
+                    image_infos.push(vk::DescriptorImageInfo {
+                        sampler,
+                        image_view: view,
+                        image_layout: layout,
+                    });
+                }
+                DescriptorSource::ExternalImage {
+                    view,
+                    layout,
+                    sampler,
+                } => image_infos.push(vk::DescriptorImageInfo {
+                    sampler,
+                    image_view: view,
+                    image_layout: layout,
+                }),
+                DescriptorSource::Sampler(sampler) => image_infos.push(vk::DescriptorImageInfo {
+                    sampler,
+                    ..Default::default()
+                }),
+                DescriptorSource::GraphBuffer { resource } => {
+                    let (buffer, range) = match self.physical[resource.0 as usize] {
+                        Physical::Buffer { raw, size } => (raw, size),
+                        _ => (vk::Buffer::null(), vk::WHOLE_SIZE),
+                    };
+                    buffer_infos.push(vk::DescriptorBufferInfo {
+                        buffer,
+                        offset: 0,
+                        range,
+                    });
+                }
+                DescriptorSource::ExternalBuffer { raw, offset, range } => {
+                    buffer_infos.push(vk::DescriptorBufferInfo {
+                        buffer: raw,
+                        offset,
+                        range,
+                    })
+                }
+            }
+        }
+        let (mut next_image, mut next_buffer) = (0, 0);
+        let writes: Vec<_> = self
+            .descriptors
+            .iter()
+            .map(|d| {
+                let write = vk::WriteDescriptorSet::default()
+                    .dst_binding(d.binding)
+                    .descriptor_type(d.kind.vk());
+                match d.source {
+                    DescriptorSource::GraphBuffer { .. }
+                    | DescriptorSource::ExternalBuffer { .. } => {
+                        next_buffer += 1;
+                        write.buffer_info(std::slice::from_ref(&buffer_infos[next_buffer - 1]))
+                    }
+                    _ => {
+                        next_image += 1;
+                        write.image_info(std::slice::from_ref(&image_infos[next_image - 1]))
+                    }
+                }
+            })
+            .collect();
+        // SAFETY: recording; the descriptors refer to live resources in the declared layouts.
+        unsafe {
+            self.device
+                .raw
+                .cmd_bind_pipeline(self.cmd, pipeline.bind_point, pipeline.raw);
+            if !writes.is_empty() {
+                self.device.push_descriptor.cmd_push_descriptor_set(
+                    self.cmd,
+                    pipeline.bind_point,
+                    pipeline.layout.raw,
+                    0,
+                    &writes,
+                );
+            }
+        }
+        Ok(())
+    }
+
+    /// Pushes `data` as the pipeline's push constants.
+    pub fn push_constants(&self, pipeline: &Pipeline, data: &[u8]) -> Result<()> {
+        if data.len() as u32 != pipeline.layout.push_constant_size {
+            return Err(CoreError::BindingMismatch {
+                pipeline: pipeline.name.clone(),
+                problem: format!(
+                    "{} bytes of push constants for a {}-byte block",
+                    data.len(),
+                    pipeline.layout.push_constant_size
+                ),
+            });
+        }
+        // SAFETY: recording; size checked against the layout.
+        unsafe {
+            self.device.raw.cmd_push_constants(
+                self.cmd,
+                pipeline.layout.raw,
+                pipeline.layout.push_constant_stages,
+                0,
+                data,
+            )
+        };
+        Ok(())
+    }
+
+    /// Draws `vertices` vertices of one instance.
+    pub fn draw(&self, vertices: u32) {
+        // SAFETY: recording inside the pass's rendering with a bound graphics pipeline.
+        unsafe { self.device.raw.cmd_draw(self.cmd, vertices, 1, 0, 0) };
+    }
+
+    /// Dispatches enough `local`-sized workgroups to cover `width` x `height`.
+    pub fn dispatch_2d(&self, width: u32, height: u32, local: [u32; 2]) {
+        // SAFETY: recording with a bound compute pipeline.
+        unsafe {
+            self.device.raw.cmd_dispatch(
+                self.cmd,
+                width.div_ceil(local[0]),
+                height.div_ceil(local[1]),
+                1,
+            )
+        };
+    }
+}

@@ -1,0 +1,121 @@
+//! Transient images and readback buffers kept across frames, keyed by their description.
+
+use crate::buffer::{Buffer, BufferDesc, MemoryLocation};
+use crate::device::Device;
+use crate::error::Result;
+use crate::image::{Image, ImageDesc};
+use ash::vk;
+use std::collections::HashMap;
+
+/// Frames an unused pooled resource survives before it is destroyed.
+const KEEP_UNUSED_FRAMES: u64 = 16;
+
+struct Pooled<T> {
+    item: T,
+    last_frame: u64,
+}
+
+/// A pool of transient images, reused frame after frame when descriptions match.
+#[derive(Default)]
+pub struct TransientPool {
+    images: HashMap<ImageDesc, Vec<Pooled<Image>>>,
+    buffers: HashMap<BufferDesc, Vec<Pooled<Buffer>>>,
+    frame: u64,
+}
+
+/// Where an acquired pool entry lives (stable for the frame).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Slot<K> {
+    key: K,
+    index: usize,
+}
+
+impl TransientPool {
+    /// Starts a new frame: every entry becomes free; long-unused entries are destroyed.
+    /// Call only when the GPU has finished the previous frame.
+    pub(crate) fn begin_frame(&mut self) {
+        self.frame += 1;
+        let frame = self.frame;
+        for list in self.images.values_mut() {
+            list.retain(|p| frame - p.last_frame <= KEEP_UNUSED_FRAMES);
+        }
+        for list in self.buffers.values_mut() {
+            list.retain(|p| frame - p.last_frame <= KEEP_UNUSED_FRAMES);
+        }
+    }
+
+    /// A free image of exactly `desc`, created if none is free.
+    pub(crate) fn acquire_image(
+        &mut self,
+        device: &Device,
+        name: &str,
+        desc: ImageDesc,
+    ) -> Result<Slot<ImageDesc>> {
+        let frame = self.frame;
+        let list = self.images.entry(desc).or_default();
+        if let Some(index) = list.iter().position(|p| p.last_frame != frame) {
+            list[index].last_frame = frame;
+            return Ok(Slot { key: desc, index });
+        }
+        let item = Image::new(device, &format!("transient {name}"), desc)?;
+        list.push(Pooled {
+            item,
+            last_frame: frame,
+        });
+        Ok(Slot {
+            key: desc,
+            index: list.len() - 1,
+        })
+    }
+
+    /// A free host-readable buffer of `size` bytes for readbacks.
+    pub(crate) fn acquire_readback(
+        &mut self,
+        device: &Device,
+        size: u64,
+    ) -> Result<Slot<BufferDesc>> {
+        let desc = BufferDesc {
+            size,
+            usage: vk::BufferUsageFlags::TRANSFER_DST,
+            location: MemoryLocation::GpuToCpu,
+        };
+        self.acquire_buffer(device, "readback", desc)
+    }
+
+    /// A free buffer of exactly `desc`, created if none is free.
+    pub(crate) fn acquire_buffer(
+        &mut self,
+        device: &Device,
+        name: &str,
+        desc: BufferDesc,
+    ) -> Result<Slot<BufferDesc>> {
+        let frame = self.frame;
+        let list = self.buffers.entry(desc).or_default();
+        if let Some(index) = list.iter().position(|p| p.last_frame != frame) {
+            list[index].last_frame = frame;
+            return Ok(Slot { key: desc, index });
+        }
+        let item = Buffer::new(device, &format!("transient {name}"), desc)?;
+        list.push(Pooled {
+            item,
+            last_frame: frame,
+        });
+        Ok(Slot {
+            key: desc,
+            index: list.len() - 1,
+        })
+    }
+
+    pub(crate) fn image(&self, slot: Slot<ImageDesc>) -> &Image {
+        &self.images[&slot.key][slot.index].item
+    }
+
+    pub(crate) fn buffer(&self, slot: Slot<BufferDesc>) -> &Buffer {
+        &self.buffers[&slot.key][slot.index].item
+    }
+
+    /// Number of images the pool holds.
+    pub fn image_count(&self) -> usize {
+        self.images.values().map(Vec::len).sum()
+    }
+}

@@ -1,0 +1,326 @@
+//! 2D images with a default view, backed by gpu-allocator memory, destroyed on drop.
+
+use crate::buffer::{Buffer, BufferDesc, MemoryLocation};
+use crate::device::{Device, DeviceShared};
+use crate::error::{CoreError, Result, VkContext};
+use crate::format;
+use ash::vk;
+use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
+use std::sync::Arc;
+
+/// The shape of a 2D image.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct ImageDesc {
+    /// Texel format.
+    pub format: vk::Format,
+    /// Width in texels.
+    pub width: u32,
+    /// Height in texels.
+    pub height: u32,
+    /// Number of mip levels (at least 1).
+    pub mip_levels: u32,
+    /// Usage flags.
+    pub usage: vk::ImageUsageFlags,
+}
+
+impl ImageDesc {
+    /// A single-mip image.
+    pub fn new(format: vk::Format, width: u32, height: u32, usage: vk::ImageUsageFlags) -> Self {
+        ImageDesc {
+            format,
+            width,
+            height,
+            mip_levels: 1,
+            usage,
+        }
+    }
+
+    /// The extent as a Vulkan 2D extent.
+    pub fn extent(&self) -> vk::Extent2D {
+        vk::Extent2D {
+            width: self.width,
+            height: self.height,
+        }
+    }
+
+    /// Bytes of mip 0 when tightly packed.
+    pub fn byte_size(&self) -> Result<u64> {
+        let texel = format::texel_size(self.format)
+            .ok_or_else(|| CoreError::Invalid(format!("unsupported format {:?}", self.format)))?;
+        Ok(u64::from(self.width) * u64::from(self.height) * u64::from(texel))
+    }
+}
+
+/// An image, its memory and a view of all its mips.
+pub struct Image {
+    device: Arc<DeviceShared>,
+    /// The raw image.
+    pub raw: vk::Image,
+    /// A view of the whole image (all aspects the shader may sample: depth for depth formats).
+    pub view: vk::ImageView,
+    allocation: Option<Allocation>,
+    /// How it was created.
+    pub desc: ImageDesc,
+}
+
+impl Image {
+    /// Creates a named image and its default view.
+    pub fn new(device: &Device, name: &str, desc: ImageDesc) -> Result<Image> {
+        let limit = device.properties.limits.max_image_dimension2_d;
+        if desc.width == 0 || desc.height == 0 || desc.width > limit || desc.height > limit {
+            return Err(CoreError::Invalid(format!(
+                "image {name:?} size {}x{} outside 1..={limit}",
+                desc.width, desc.height
+            )));
+        }
+        let info = vk::ImageCreateInfo::default()
+            .image_type(vk::ImageType::TYPE_2D)
+            .format(desc.format)
+            .extent(vk::Extent3D {
+                width: desc.width,
+                height: desc.height,
+                depth: 1,
+            })
+            .mip_levels(desc.mip_levels.max(1))
+            .array_layers(1)
+            .samples(vk::SampleCountFlags::TYPE_1)
+            .tiling(vk::ImageTiling::OPTIMAL)
+            .usage(desc.usage)
+            .sharing_mode(vk::SharingMode::EXCLUSIVE)
+            .initial_layout(vk::ImageLayout::UNDEFINED);
+        // SAFETY: valid create info.
+        let raw = unsafe { device.raw.create_image(&info, None) }.vk("vkCreateImage")?;
+        device.count_created();
+        device.set_name(raw, name);
+        let mut image = Image {
+            device: device.shared().clone(),
+            raw,
+            view: vk::ImageView::null(),
+            allocation: None,
+            desc,
+        };
+        // SAFETY: `raw` was just created on this device.
+        let requirements = unsafe { device.raw.get_image_memory_requirements(raw) };
+        let allocation = device
+            .allocator()
+            .allocate(&AllocationCreateDesc {
+                name,
+                requirements,
+                location: MemoryLocation::GpuOnly,
+                linear: false,
+                allocation_scheme: AllocationScheme::GpuAllocatorManaged,
+            })
+            .map_err(|e| CoreError::Allocation {
+                name: name.into(),
+                reason: e.to_string(),
+            })?;
+        // SAFETY: memory made for these requirements.
+        unsafe {
+            device
+                .raw
+                .bind_image_memory(raw, allocation.memory(), allocation.offset())
+        }
+        .vk("vkBindImageMemory")?;
+        image.allocation = Some(allocation);
+        let view_info = vk::ImageViewCreateInfo::default()
+            .image(raw)
+            .view_type(vk::ImageViewType::TYPE_2D)
+            .format(desc.format)
+            .subresource_range(vk::ImageSubresourceRange {
+                aspect_mask: format::primary_aspect(desc.format),
+                base_mip_level: 0,
+                level_count: desc.mip_levels.max(1),
+                base_array_layer: 0,
+                layer_count: 1,
+            });
+        // SAFETY: valid image and create info.
+        image.view =
+            unsafe { device.raw.create_image_view(&view_info, None) }.vk("vkCreateImageView")?;
+        device.count_created();
+        device.set_name(image.view, &format!("{name} view"));
+        Ok(image)
+    }
+
+    /// Creates a sampled image holding `data` (tightly packed mip 0), left in
+    /// `SHADER_READ_ONLY_OPTIMAL` for fragment and compute shaders.
+    pub fn with_data(
+        device: &Device,
+        name: &str,
+        mut desc: ImageDesc,
+        data: &[u8],
+    ) -> Result<Image> {
+        let expected = desc.byte_size()?;
+        if data.len() as u64 != expected {
+            return Err(CoreError::Invalid(format!(
+                "image {name:?}: {} bytes of data for {expected} expected",
+                data.len()
+            )));
+        }
+        desc.mip_levels = 1;
+        desc.usage |= vk::ImageUsageFlags::TRANSFER_DST | vk::ImageUsageFlags::SAMPLED;
+        let image = Image::new(device, name, desc)?;
+        let staging = Buffer::staging(device, &format!("{name} (staging)"), data)?;
+        let aspect = format::primary_aspect(desc.format);
+        device.one_shot(|cmd| {
+            image.barrier(
+                cmd,
+                (
+                    vk::PipelineStageFlags2::NONE,
+                    vk::AccessFlags2::NONE,
+                    vk::ImageLayout::UNDEFINED,
+                ),
+                (
+                    vk::PipelineStageFlags2::COPY,
+                    vk::AccessFlags2::TRANSFER_WRITE,
+                    vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                ),
+            );
+            let region = copy_region(&desc, aspect);
+            // SAFETY: the staging buffer holds the whole mip 0.
+            unsafe {
+                device.raw.cmd_copy_buffer_to_image(
+                    cmd,
+                    staging.raw,
+                    image.raw,
+                    vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                    &[region],
+                )
+            };
+            image.barrier(
+                cmd,
+                (
+                    vk::PipelineStageFlags2::COPY,
+                    vk::AccessFlags2::TRANSFER_WRITE,
+                    vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                ),
+                (
+                    vk::PipelineStageFlags2::FRAGMENT_SHADER
+                        | vk::PipelineStageFlags2::COMPUTE_SHADER,
+                    vk::AccessFlags2::SHADER_SAMPLED_READ,
+                    vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+                ),
+            );
+        })?;
+        Ok(image)
+    }
+
+    /// Reads mip 0 back to the host (one-shot submit), the image being in `layout` and last
+    /// written at `stage`/`access`; it is returned to `layout` afterwards.
+    pub fn read_back(
+        &self,
+        device: &Device,
+        state: (vk::PipelineStageFlags2, vk::AccessFlags2, vk::ImageLayout),
+    ) -> Result<Vec<u8>> {
+        let size = self.desc.byte_size()?;
+        let buffer = Buffer::new(
+            device,
+            "image readback",
+            BufferDesc {
+                size,
+                usage: vk::BufferUsageFlags::TRANSFER_DST,
+                location: MemoryLocation::GpuToCpu,
+            },
+        )?;
+        let aspect = format::primary_aspect(self.desc.format);
+        let copy_state = (
+            vk::PipelineStageFlags2::COPY,
+            vk::AccessFlags2::TRANSFER_READ,
+            vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+        );
+        device.one_shot(|cmd| {
+            self.barrier(cmd, state, copy_state);
+            // SAFETY: buffer is large enough for mip 0.
+            unsafe {
+                device.raw.cmd_copy_image_to_buffer(
+                    cmd,
+                    self.raw,
+                    vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                    buffer.raw,
+                    &[copy_region(&self.desc, aspect)],
+                )
+            };
+            self.barrier(cmd, copy_state, (state.0, state.1, state.2));
+            let to_host = vk::MemoryBarrier2::default()
+                .src_stage_mask(vk::PipelineStageFlags2::COPY)
+                .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
+                .dst_stage_mask(vk::PipelineStageFlags2::HOST)
+                .dst_access_mask(vk::AccessFlags2::HOST_READ);
+            let dep = vk::DependencyInfo::default().memory_barriers(std::slice::from_ref(&to_host));
+            // SAFETY: recording.
+            unsafe { device.raw.cmd_pipeline_barrier2(cmd, &dep) };
+        })?;
+        buffer
+            .mapped()
+            .map(|m| m.to_vec())
+            .ok_or_else(|| CoreError::Invalid("readback memory is not host-visible".into()))
+    }
+
+    /// Records a whole-image layout transition / memory barrier from `src` to `dst`
+    /// (stage, access, layout).
+    pub fn barrier(
+        &self,
+        cmd: vk::CommandBuffer,
+        src: (vk::PipelineStageFlags2, vk::AccessFlags2, vk::ImageLayout),
+        dst: (vk::PipelineStageFlags2, vk::AccessFlags2, vk::ImageLayout),
+    ) {
+        let b = vk::ImageMemoryBarrier2::default()
+            .src_stage_mask(src.0)
+            .src_access_mask(src.1)
+            .old_layout(src.2)
+            .dst_stage_mask(dst.0)
+            .dst_access_mask(dst.1)
+            .new_layout(dst.2)
+            .image(self.raw)
+            .subresource_range(self.full_range());
+        let dep = vk::DependencyInfo::default().image_memory_barriers(std::slice::from_ref(&b));
+        // SAFETY: `cmd` is recording and the image belongs to this device.
+        unsafe { self.device.raw.cmd_pipeline_barrier2(cmd, &dep) };
+    }
+
+    /// The subresource range of every aspect and mip.
+    pub fn full_range(&self) -> vk::ImageSubresourceRange {
+        full_range(&self.desc)
+    }
+}
+
+/// The subresource range of every aspect and mip of an image of this shape.
+pub fn full_range(desc: &ImageDesc) -> vk::ImageSubresourceRange {
+    vk::ImageSubresourceRange {
+        aspect_mask: format::aspect(desc.format),
+        base_mip_level: 0,
+        level_count: desc.mip_levels.max(1),
+        base_array_layer: 0,
+        layer_count: 1,
+    }
+}
+
+/// A buffer/image copy of all of mip 0, tightly packed.
+pub fn copy_region(desc: &ImageDesc, aspect: vk::ImageAspectFlags) -> vk::BufferImageCopy {
+    vk::BufferImageCopy::default()
+        .image_subresource(vk::ImageSubresourceLayers {
+            aspect_mask: aspect,
+            mip_level: 0,
+            base_array_layer: 0,
+            layer_count: 1,
+        })
+        .image_extent(vk::Extent3D {
+            width: desc.width,
+            height: desc.height,
+            depth: 1,
+        })
+}
+
+impl Drop for Image {
+    fn drop(&mut self) {
+        // SAFETY: the owner guarantees the GPU no longer uses the image.
+        unsafe {
+            if self.view != vk::ImageView::null() {
+                self.device.raw.destroy_image_view(self.view, None);
+            }
+            self.device.raw.destroy_image(self.raw, None);
+        }
+        if let Some(a) = self.allocation.take() {
+            let _ = self.device.allocator().free(a);
+        }
+    }
+}

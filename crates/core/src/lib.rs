@@ -1,0 +1,33 @@
+//! `sumi-core`: the Vulkan device, memory, resources, shaders, pipelines and the render graph
+//! that the rest of sumi builds on.
+#![warn(missing_docs)]
+
+pub mod buffer;
+pub mod demo;
+pub mod device;
+pub mod error;
+pub mod format;
+pub mod graph;
+pub mod image;
+mod instance;
+pub mod physical;
+pub mod pipeline;
+pub mod sampler;
+pub mod shader;
+pub mod sync;
+pub mod validation;
+
+/// The shaders of this crate, compiled from `glsl/core` at build time.
+pub mod shaders {
+    include!(concat!(env!("OUT_DIR"), "/shaders.rs"));
+}
+
+pub use ash;
+pub use ash::vk;
+pub use buffer::{Buffer, BufferDesc, MemoryLocation};
+pub use device::{Device, DeviceOptions, ExternalDevice};
+pub use error::{CoreError, Result};
+pub use image::{Image, ImageDesc};
+pub use pipeline::{BindingDecl, GraphicsPipelineDesc, Pipeline};
+pub use sampler::{Sampler, SamplerDesc};
+pub use shader::{DescriptorKind, ShaderSource, ShaderStage};

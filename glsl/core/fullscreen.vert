@@ -1,0 +1,6 @@
+#version 460
+#include "fullscreen.glsl"
+
+void main() {
+    gl_Position = fullscreen_position(gl_VertexIndex);
+}
