@@ -264,27 +264,26 @@ impl<'a> RenderGraph<'a> {
         self.readbacks.push(image.id);
         let name = format!("readback {}", self.resource_name(image.id));
         let mut pass = self.add_pass(&name, PassKind::Transfer);
-        pass.read(image, Access::TransferSrc);
-        pass.node.side_effect = true;
-        pass.node.readback = Some(id);
-        pass.finish();
+        pass.read(image, Access::TransferSrc).side_effect();
+        pass.node().readback = Some(id);
         id
     }
 
     /// Starts declaring a pass.
     pub fn add_pass<'g>(&'g mut self, name: &str, kind: PassKind) -> PassBuilder<'g, 'a> {
+        self.passes.push(PassNode {
+            name: name.to_string(),
+            kind,
+            uses: Vec::new(),
+            colors: Vec::new(),
+            depth: None,
+            descriptors: Vec::new(),
+            side_effect: false,
+            readback: None,
+            record: None,
+        });
         PassBuilder {
-            node: PassNode {
-                name: name.to_string(),
-                kind,
-                uses: Vec::new(),
-                colors: Vec::new(),
-                depth: None,
-                descriptors: Vec::new(),
-                side_effect: false,
-                readback: None,
-                record: None,
-            },
+            index: self.passes.len() - 1,
             graph: self,
         }
     }
@@ -319,14 +318,25 @@ impl<'a> RenderGraph<'a> {
 
 /// Declares one pass: each call both declares a use and (for `bind_*`) the descriptor that
 /// carries it, so declaration and binding cannot drift apart.
+///
+/// The pass is part of the graph from [`RenderGraph::add_pass`] on; the builder only adds
+/// to it.
 pub struct PassBuilder<'g, 'a> {
     graph: &'g mut RenderGraph<'a>,
-    node: PassNode<'a>,
+    index: usize,
 }
 
 impl<'a> PassBuilder<'_, 'a> {
+    fn node(&mut self) -> &mut PassNode<'a> {
+        &mut self.graph.passes[self.index]
+    }
+
+    fn kind(&self) -> PassKind {
+        self.graph.passes[self.index].kind
+    }
+
     fn stage_sampled(&self) -> Access {
-        match self.node.kind {
+        match self.kind() {
             PassKind::Compute => Access::SampledCompute,
             _ => Access::SampledFragment,
         }
@@ -334,7 +344,7 @@ impl<'a> PassBuilder<'_, 'a> {
 
     fn use_read(&mut self, graph_id: u32, id: ResourceId, version: u32, access: Access) {
         if self.graph.check_graph(graph_id, id) {
-            self.node.uses.push(Use {
+            self.node().uses.push(Use {
                 resource: id,
                 access,
                 read_version: Some(version),
@@ -349,7 +359,7 @@ impl<'a> PassBuilder<'_, 'a> {
         }
         let read_version = access.info().reads.then_some(*version);
         *version += 1;
-        self.node.uses.push(Use {
+        self.node().uses.push(Use {
             resource: id,
             access,
             read_version,
@@ -389,7 +399,7 @@ impl<'a> PassBuilder<'_, 'a> {
             Access::ColorAttachment
         };
         self.write(image, access);
-        self.node.colors.push(Attachment {
+        self.node().colors.push(Attachment {
             resource: image.id,
             load,
         });
@@ -404,7 +414,7 @@ impl<'a> PassBuilder<'_, 'a> {
             Access::DepthAttachment
         };
         self.write(image, access);
-        self.node.depth = Some(Attachment {
+        self.node().depth = Some(Attachment {
             resource: image.id,
             load,
         });
@@ -414,7 +424,7 @@ impl<'a> PassBuilder<'_, 'a> {
     /// Uses `image` as a read-only depth(/stencil) attachment.
     pub fn depth_read_only(&mut self, image: &ImageHandle) -> &mut Self {
         self.read(image, Access::DepthAttachmentReadOnly);
-        self.node.depth = Some(Attachment {
+        self.node().depth = Some(Attachment {
             resource: image.id,
             load: LoadOp::Load,
         });
@@ -427,7 +437,7 @@ impl<'a> PassBuilder<'_, 'a> {
         kind: DescriptorKind,
         source: DescriptorSource,
     ) -> &mut Self {
-        self.node.descriptors.push(BoundDescriptor {
+        self.node().descriptors.push(BoundDescriptor {
             binding,
             kind,
             source,
@@ -466,7 +476,7 @@ impl<'a> PassBuilder<'_, 'a> {
 
     /// Binds `image` as a read-only storage image at `binding`.
     pub fn bind_storage_read(&mut self, binding: u32, image: &ImageHandle) -> &mut Self {
-        let access = match self.node.kind {
+        let access = match self.kind() {
             PassKind::Compute => Access::StorageReadCompute,
             _ => Access::StorageReadFragment,
         };
@@ -497,7 +507,7 @@ impl<'a> PassBuilder<'_, 'a> {
 
     /// Binds a graph buffer as a uniform buffer at `binding`.
     pub fn bind_uniform(&mut self, binding: u32, buffer: &BufferHandle) -> &mut Self {
-        let access = match self.node.kind {
+        let access = match self.kind() {
             PassKind::Compute => Access::UniformCompute,
             _ => Access::UniformGraphics,
         };
@@ -523,7 +533,7 @@ impl<'a> PassBuilder<'_, 'a> {
 
     /// Binds a graph buffer as a read-only storage buffer at `binding`.
     pub fn bind_storage_buffer_read(&mut self, binding: u32, buffer: &BufferHandle) -> &mut Self {
-        let access = match self.node.kind {
+        let access = match self.kind() {
             PassKind::Compute => Access::StorageReadCompute,
             _ => Access::StorageBufferGraphics,
         };
@@ -582,19 +592,14 @@ impl<'a> PassBuilder<'_, 'a> {
 
     /// Keeps the pass even if no root needs its outputs.
     pub fn side_effect(&mut self) -> &mut Self {
-        self.node.side_effect = true;
+        self.node().side_effect = true;
         self
     }
 
-    /// Finishes the pass with the closure that records its commands.
-    pub fn execute(mut self, record: impl FnOnce(&mut PassContext<'_>) -> Result<()> + 'a) {
-        self.node.record = Some(Box::new(record));
-        self.finish();
-    }
-
-    /// Finishes a pass that records nothing itself (the graph still begins and ends its
-    /// rendering, which clears its attachments).
-    pub fn finish(self) {
-        self.graph.passes.push(self.node);
+    /// Sets the closure that records the pass's commands. A pass without one records
+    /// nothing itself (the graph still begins and ends its rendering, which clears its
+    /// attachments).
+    pub fn execute(&mut self, record: impl FnOnce(&mut PassContext<'_>) -> Result<()> + 'a) {
+        self.node().record = Some(Box::new(record));
     }
 }

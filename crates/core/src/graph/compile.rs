@@ -193,17 +193,11 @@ fn needed_passes(
         if node.export.is_none() {
             continue;
         }
-        let last = graph
-            .passes
-            .iter()
-            .enumerate()
-            .filter(|(_, p)| {
-                p.uses
-                    .iter()
-                    .any(|u| u.resource.0 as usize == r && u.write_version.is_some())
-            })
-            .map(|(i, _)| i)
-            .last();
+        let last = graph.passes.iter().rposition(|p| {
+            p.uses
+                .iter()
+                .any(|u| u.resource.0 as usize == r && u.write_version.is_some())
+        });
         stack.extend(last);
     }
     while let Some(i) = stack.pop() {

@@ -55,3 +55,6 @@ pub enum GraphError {
         resource: u32,
     },
 }
+
+#[cfg(test)]
+mod tests;
