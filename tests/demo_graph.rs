@@ -8,8 +8,8 @@ use sumi_core::graph::{GraphExecutor, RenderGraph};
 
 fn render(executor: &mut GraphExecutor, demo: &DemoGraph, width: u32, height: u32) -> Vec<u8> {
     let mut graph = RenderGraph::new();
-    let output = demo.add_to(&mut graph, width, height).expect("demo graph");
-    let id = graph.readback(&output);
+    let outputs = demo.add_to(&mut graph, width, height).expect("demo graph");
+    let id = graph.readback(&outputs.output);
     let frame = executor.run(graph).expect("frame runs");
     assert_eq!(
         frame.timings().len(),

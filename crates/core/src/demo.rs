@@ -28,6 +28,14 @@ const RECTS: [[f32; 4]; 2] = [[-0.75, -0.5, 0.25, 0.75], [-0.25, -0.75, 0.75, 0.
 const DEPTHS: [f32; 2] = [0.5, 0.25];
 const COLORS: [[f32; 4]; 2] = [[0.8, 0.2, 0.4, 1.0], [0.1, 0.6, 0.9, 1.0]];
 
+/// The images the demo graph leaves for the caller.
+pub struct DemoOutputs {
+    /// The final RGBA8 image of the full-screen pass.
+    pub output: ImageHandle,
+    /// The RGBA16F result of the compute pass (scene-linear values).
+    pub combined: ImageHandle,
+}
+
 /// The pipelines of the demo graph, created once and reused every frame.
 pub struct DemoGraph {
     gbuffer: Pipeline,
@@ -79,14 +87,14 @@ impl DemoGraph {
         })
     }
 
-    /// Adds the demo's three passes to `graph` and returns the final RGBA8 image.
+    /// Adds the demo's three passes to `graph` and returns its output images.
     /// `width` and `height` must be multiples of 8 (so quad edges fall on pixel edges).
     pub fn add_to<'a>(
         &'a self,
         graph: &mut RenderGraph<'a>,
         width: u32,
         height: u32,
-    ) -> Result<ImageHandle> {
+    ) -> Result<DemoOutputs> {
         if width % 8 != 0
             || height % 8 != 0
             || width == 0
@@ -150,7 +158,7 @@ impl DemoGraph {
             ctx.draw(3);
             Ok(())
         });
-        Ok(output)
+        Ok(DemoOutputs { output, combined })
     }
 
     /// The RGBA8 value of every output pixel, row by row, computed on the CPU.

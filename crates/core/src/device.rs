@@ -260,6 +260,14 @@ impl Device {
         Ok(device)
     }
 
+    /// Every physical device of this instance, as device selection saw it.
+    pub fn candidates(&self) -> Result<Vec<crate::physical::Candidate>> {
+        let instance = self.instance();
+        // SAFETY: plain enumeration call.
+        let physicals = unsafe { instance.enumerate_physical_devices() }.vk("vkEnumeratePhysicalDevices")?;
+        physicals.iter().map(|&p| inspect(instance, p)).collect()
+    }
+
     /// The shared state, for resources that must outlive borrows of the device.
     pub fn shared(&self) -> &Arc<DeviceShared> {
         &self.shared

@@ -37,6 +37,17 @@ enum Physical {
     Unused,
 }
 
+/// CPU time spent on the phases of one frame.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct FrameCpuTimes {
+    /// Compiling the graph (validation, culling, barriers).
+    pub compile: std::time::Duration,
+    /// Acquiring resources and recording the command buffer.
+    pub record: std::time::Duration,
+    /// Submitting and waiting for the GPU.
+    pub submit_wait: std::time::Duration,
+}
+
 /// Runs graphs frame after frame, keeping its command buffer, fence, timestamp queries,
 /// transient images and readback buffers, so steady-state frames create no Vulkan object.
 pub struct GraphExecutor {
@@ -50,6 +61,7 @@ pub struct GraphExecutor {
     physical: Vec<Physical>,
     readbacks: Vec<Slot<BufferDesc>>,
     timings: Vec<PassTiming>,
+    cpu_times: FrameCpuTimes,
     skip_barriers: bool,
 }
 
@@ -62,6 +74,11 @@ impl FrameOutput<'_> {
     /// GPU time of every executed pass, in execution order.
     pub fn timings(&self) -> &[PassTiming] {
         &self.executor.timings
+    }
+
+    /// CPU time of the frame's compile, record and submit phases.
+    pub fn cpu_times(&self) -> FrameCpuTimes {
+        self.executor.cpu_times
     }
 
     /// Sum of the pass times, in milliseconds.
@@ -115,6 +132,7 @@ impl GraphExecutor {
             physical: Vec::new(),
             readbacks: Vec::new(),
             timings: Vec::new(),
+            cpu_times: FrameCpuTimes::default(),
             skip_barriers: false,
         };
         executor.ensure_queries(64)?;
@@ -162,14 +180,22 @@ impl GraphExecutor {
 
     /// Compiles and runs `graph`, waits for it, and returns its timings and readbacks.
     pub fn run(&mut self, mut graph: RenderGraph<'_>) -> Result<FrameOutput<'_>> {
+        let start = std::time::Instant::now();
         let compiled = compile(&graph)?;
+        let compiled_at = std::time::Instant::now();
         self.ensure_queries(compiled.passes.len() as u32)?;
         self.pool.begin_frame();
         self.acquire_resources(&graph, &compiled)?;
         self.record(&mut graph, &compiled)?;
+        let recorded_at = std::time::Instant::now();
         self.fence.reset()?;
         self.device.submit(self.cmd, self.fence.raw)?;
         self.fence.wait()?;
+        self.cpu_times = FrameCpuTimes {
+            compile: compiled_at - start,
+            record: recorded_at - compiled_at,
+            submit_wait: recorded_at.elapsed(),
+        };
         self.read_timings(&graph, &compiled)?;
         Ok(FrameOutput { executor: self })
     }

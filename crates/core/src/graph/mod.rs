@@ -13,7 +13,7 @@ pub use builder::{
     ClearValue, ImportedImage, LoadOp, PassBuilder, PassKind, RecordFn, RenderGraph, TransientImage,
 };
 pub use compile::{compile, Barrier, CompiledGraph, CompiledPass};
-pub use execute::{FrameOutput, GraphExecutor, PassContext, PassTiming};
+pub use execute::{FrameCpuTimes, FrameOutput, GraphExecutor, PassContext, PassTiming};
 pub use handle::{BufferHandle, ImageHandle, ReadbackId, ResourceId};
 pub use pool::TransientPool;
 

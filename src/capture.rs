@@ -1,0 +1,89 @@
+//! Writing frames to disk: scene-linear OpenEXR and 8-bit PNG previews, atomically.
+//!
+//! Every file is written to a temporary sibling first and renamed into place, so a failed
+//! or interrupted write never leaves a half-written file under the requested name.
+
+use anyhow::{bail, Context, Result};
+use std::path::{Path, PathBuf};
+
+/// A scene-linear RGBA image in host memory, rows top to bottom.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RgbaImage {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// `width * height` RGBA pixels.
+    pub pixels: Vec<[f32; 4]>,
+}
+
+impl RgbaImage {
+    /// Decodes tightly packed `R16G16B16A16_SFLOAT` bytes.
+    pub fn from_rgba16f(width: u32, height: u32, bytes: &[u8]) -> Result<RgbaImage> {
+        let expected = width as usize * height as usize * 8;
+        if bytes.len() != expected {
+            bail!("{} bytes of RGBA16F for a {width}x{height} image ({expected} expected)", bytes.len());
+        }
+        let pixels = bytes
+            .chunks_exact(8)
+            .map(|p| {
+                let c = |i: usize| half::f16::from_le_bytes([p[i * 2], p[i * 2 + 1]]).to_f32();
+                [c(0), c(1), c(2), c(3)]
+            })
+            .collect();
+        Ok(RgbaImage { width, height, pixels })
+    }
+}
+
+/// A sibling temporary path in the same folder (so the rename is atomic).
+fn temp_path(path: &Path) -> Result<PathBuf> {
+    let name = path
+        .file_name()
+        .with_context(|| format!("{}: not a file path", path.display()))?;
+    let mut tmp = name.to_os_string();
+    tmp.push(format!(".tmp-{}", std::process::id()));
+    Ok(path.with_file_name(tmp))
+}
+
+/// Runs `write` on a temporary sibling of `path`, then renames it into place; on failure
+/// the temporary file is removed and `path` is untouched.
+pub fn write_atomically(path: &Path, write: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
+    let tmp = temp_path(path)?;
+    let result = write(&tmp).and_then(|()| {
+        std::fs::rename(&tmp, path).with_context(|| format!("{}: cannot move the finished file into place", path.display()))
+    });
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
+
+/// Writes `image` as a half-float RGBA OpenEXR file (scene-linear, ZIP compressed).
+pub fn write_exr(path: &Path, image: &RgbaImage) -> Result<()> {
+    use exr::prelude::*;
+    let width = image.width as usize;
+    let channels = SpecificChannels::rgba(|pos: Vec2<usize>| {
+        let p = image.pixels[pos.y() * width + pos.x()];
+        (f16::from_f32(p[0]), f16::from_f32(p[1]), f16::from_f32(p[2]), f16::from_f32(p[3]))
+    });
+    let layer = Layer::new(
+        (image.width as usize, image.height as usize),
+        LayerAttributes::named("beauty"),
+        Encoding::SMALL_LOSSLESS,
+        channels,
+    );
+    write_atomically(path, |tmp| {
+        exr::prelude::Image::from_layer(layer)
+            .write()
+            .to_file(tmp)
+            .with_context(|| format!("{}: cannot write OpenEXR", path.display()))
+    })
+}
+
+/// Writes 8-bit RGBA pixels as a PNG file.
+pub fn write_png(path: &Path, width: u32, height: u32, rgba8: &[u8]) -> Result<()> {
+    write_atomically(path, |tmp| {
+        image::save_buffer_with_format(tmp, rgba8, width, height, image::ExtendedColorType::Rgba8, image::ImageFormat::Png)
+            .with_context(|| format!("{}: cannot write PNG", path.display()))
+    })
+}

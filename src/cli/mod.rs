@@ -1,0 +1,66 @@
+//! Argument parsing and dispatch of the `sumi` subcommands.
+
+mod bench;
+mod demo;
+mod devices;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// sumi: a headless deferred toon renderer on Vulkan.
+#[derive(Parser)]
+#[command(name = "sumi", version, about)]
+struct Cli {
+    /// More log output (-v info, -vv debug).
+    #[arg(short, long, global = true, action = clap::ArgAction::Count)]
+    verbose: u8,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Render the core demo graph (G-buffer, compute, full-screen pass) to EXR or PNG.
+    Demo(demo::DemoArgs),
+    /// Measure per-pass GPU time and graph compile/record cost.
+    Bench(bench::BenchArgs),
+    /// List the Vulkan devices and which one sumi would pick.
+    Devices,
+}
+
+/// Parses a `WIDTHxHEIGHT` size.
+pub(crate) fn parse_size(text: &str) -> Result<(u32, u32), String> {
+    let (w, h) = text
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("{text:?} is not WIDTHxHEIGHT"))?;
+    let parse = |s: &str| s.trim().parse::<u32>().map_err(|_| format!("{text:?} is not WIDTHxHEIGHT"));
+    let (w, h) = (parse(w)?, parse(h)?);
+    if w == 0 || h == 0 || w > 16384 || h > 16384 {
+        return Err(format!("{text:?}: each side must be 1..=16384"));
+    }
+    Ok((w, h))
+}
+
+/// Runs the CLI and maps errors to a one-line message and exit code 1.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let level = match cli.verbose {
+        0 => "warn",
+        1 => "info",
+        _ => "debug",
+    };
+    let filter = tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| tracing_subscriber::EnvFilter::new(level));
+    tracing_subscriber::fmt().with_env_filter(filter).with_writer(std::io::stderr).init();
+    let result = match cli.command {
+        Command::Demo(args) => demo::run(&args),
+        Command::Bench(args) => bench::run(&args),
+        Command::Devices => devices::run(),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("sumi: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
