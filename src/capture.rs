@@ -22,7 +22,10 @@ impl RgbaImage {
     pub fn from_rgba16f(width: u32, height: u32, bytes: &[u8]) -> Result<RgbaImage> {
         let expected = width as usize * height as usize * 8;
         if bytes.len() != expected {
-            bail!("{} bytes of RGBA16F for a {width}x{height} image ({expected} expected)", bytes.len());
+            bail!(
+                "{} bytes of RGBA16F for a {width}x{height} image ({expected} expected)",
+                bytes.len()
+            );
         }
         let pixels = bytes
             .chunks_exact(8)
@@ -31,7 +34,11 @@ impl RgbaImage {
                 [c(0), c(1), c(2), c(3)]
             })
             .collect();
-        Ok(RgbaImage { width, height, pixels })
+        Ok(RgbaImage {
+            width,
+            height,
+            pixels,
+        })
     }
 }
 
@@ -50,7 +57,12 @@ fn temp_path(path: &Path) -> Result<PathBuf> {
 pub fn write_atomically(path: &Path, write: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
     let tmp = temp_path(path)?;
     let result = write(&tmp).and_then(|()| {
-        std::fs::rename(&tmp, path).with_context(|| format!("{}: cannot move the finished file into place", path.display()))
+        std::fs::rename(&tmp, path).with_context(|| {
+            format!(
+                "{}: cannot move the finished file into place",
+                path.display()
+            )
+        })
     });
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);
@@ -64,7 +76,12 @@ pub fn write_exr(path: &Path, image: &RgbaImage) -> Result<()> {
     let width = image.width as usize;
     let channels = SpecificChannels::rgba(|pos: Vec2<usize>| {
         let p = image.pixels[pos.y() * width + pos.x()];
-        (f16::from_f32(p[0]), f16::from_f32(p[1]), f16::from_f32(p[2]), f16::from_f32(p[3]))
+        (
+            f16::from_f32(p[0]),
+            f16::from_f32(p[1]),
+            f16::from_f32(p[2]),
+            f16::from_f32(p[3]),
+        )
     });
     let layer = Layer::new(
         (image.width as usize, image.height as usize),
@@ -83,7 +100,14 @@ pub fn write_exr(path: &Path, image: &RgbaImage) -> Result<()> {
 /// Writes 8-bit RGBA pixels as a PNG file.
 pub fn write_png(path: &Path, width: u32, height: u32, rgba8: &[u8]) -> Result<()> {
     write_atomically(path, |tmp| {
-        image::save_buffer_with_format(tmp, rgba8, width, height, image::ExtendedColorType::Rgba8, image::ImageFormat::Png)
-            .with_context(|| format!("{}: cannot write PNG", path.display()))
+        image::save_buffer_with_format(
+            tmp,
+            rgba8,
+            width,
+            height,
+            image::ExtendedColorType::Rgba8,
+            image::ImageFormat::Png,
+        )
+        .with_context(|| format!("{}: cannot write PNG", path.display()))
     })
 }

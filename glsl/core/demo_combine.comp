@@ -1,7 +1,7 @@
 #version 460
 // Demo compute pass: reads every G-buffer target and depth, writes one RGBA16F image.
 
-layout(local_size_x = 8, local_size_y = 8) in;
+layout(local_size_x = 32, local_size_y = 8) in;
 
 layout(binding = 0) uniform sampler2D u_albedo;
 layout(binding = 1) uniform sampler2D u_position;

@@ -3,7 +3,9 @@
 use anyhow::{Context, Result};
 use std::time::Duration;
 use sumi_core::demo::DemoGraph;
-use sumi_core::graph::{compile, ClearValue, GraphExecutor, ImageHandle, LoadOp, PassKind, RenderGraph, TransientImage};
+use sumi_core::graph::{
+    compile, ClearValue, GraphExecutor, ImageHandle, LoadOp, PassKind, RenderGraph, TransientImage,
+};
 use sumi_core::shaders::{self, bench_step_comp as step};
 use sumi_core::{vk, BindingDecl, DescriptorKind, Device, DeviceOptions, Pipeline};
 
@@ -55,7 +57,9 @@ fn chain_graph<'a>(pipeline: &'a Pipeline) -> (RenderGraph<'a>, ImageHandle) {
         width: 64,
         height: 64,
     };
-    let mut images: Vec<_> = (0..20).map(|i| graph.create_image(&format!("chain {i}"), image)).collect();
+    let mut images: Vec<_> = (0..20)
+        .map(|i| graph.create_image(&format!("chain {i}"), image))
+        .collect();
     graph
         .add_pass("chain clear", PassKind::Raster)
         .color(&mut images[0], LoadOp::Clear(ClearValue::Color([0.0; 4])));
@@ -71,7 +75,10 @@ fn chain_graph<'a>(pipeline: &'a Pipeline) -> (RenderGraph<'a>, ImageHandle) {
                 Ok(())
             });
     }
-    let last = images.pop().context("chain has images").unwrap_or_else(|_| unreachable!());
+    let last = images
+        .pop()
+        .context("chain has images")
+        .unwrap_or_else(|_| unreachable!());
     (graph, last)
 }
 
@@ -109,8 +116,17 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     }
     let steady_objects = device.objects_created() - objects_before;
 
-    let chain_bindings = [BindingDecl::new(step::U_SRC, DescriptorKind::StorageImage), BindingDecl::new(step::U_DST, DescriptorKind::StorageImage)];
-    let chain = Pipeline::compute(&device, "bench chain step", &shaders::BENCH_STEP_COMP, &chain_bindings, &[])?;
+    let chain_bindings = [
+        BindingDecl::new(step::U_SRC, DescriptorKind::StorageImage),
+        BindingDecl::new(step::U_DST, DescriptorKind::StorageImage),
+    ];
+    let chain = Pipeline::compute(
+        &device,
+        "bench chain step",
+        &shaders::BENCH_STEP_COMP,
+        &chain_bindings,
+        &[],
+    )?;
     let (mut compile_ms, mut record_ms) = (Vec::new(), Vec::new());
     for frame in 0..args.warmup + args.frames {
         let (mut graph, last) = chain_graph(&chain);
@@ -132,14 +148,31 @@ pub fn run(args: &BenchArgs) -> Result<()> {
             median_ms: median(v),
         })
         .collect();
-    rows.push(Row { name: "gpu: demo frame total".into(), median_ms: median(gpu_total) });
-    rows.push(Row { name: "wall: demo frame (build+run+wait)".into(), median_ms: median(wall) });
-    rows.push(Row { name: "cpu: 21-pass graph compile".into(), median_ms: median(compile_ms) });
-    rows.push(Row { name: "cpu: 21-pass graph record".into(), median_ms: median(record_ms) });
+    rows.push(Row {
+        name: "gpu: demo frame total".into(),
+        median_ms: median(gpu_total),
+    });
+    rows.push(Row {
+        name: "wall: demo frame (build+run+wait)".into(),
+        median_ms: median(wall),
+    });
+    rows.push(Row {
+        name: "cpu: 21-pass graph compile".into(),
+        median_ms: median(compile_ms),
+    });
+    rows.push(Row {
+        name: "cpu: 21-pass graph record".into(),
+        median_ms: median(record_ms),
+    });
     if args.json {
         let entries: Vec<String> = rows
             .iter()
-            .map(|r| format!("    {{\"name\": {:?}, \"median_ms\": {:.4}}}", r.name, r.median_ms))
+            .map(|r| {
+                format!(
+                    "    {{\"name\": {:?}, \"median_ms\": {:.4}}}",
+                    r.name, r.median_ms
+                )
+            })
             .collect();
         println!(
             "{{\n  \"device\": {:?},\n  \"size\": [{width}, {height}],\n  \"frames\": {},\n  \"steady_state_objects_created\": {steady_objects},\n  \"rows\": [\n{}\n  ]\n}}",
@@ -148,7 +181,10 @@ pub fn run(args: &BenchArgs) -> Result<()> {
             entries.join(",\n")
         );
     } else {
-        println!("device: {}  size: {width}x{height}  frames: {} (after {} warm-up)", device.name, args.frames, args.warmup);
+        println!(
+            "device: {}  size: {width}x{height}  frames: {} (after {} warm-up)",
+            device.name, args.frames, args.warmup
+        );
         println!("{:<40} {:>12}", "measure", "median ms");
         for r in &rows {
             println!("{:<40} {:>12.3}", r.name, r.median_ms);

@@ -24,11 +24,18 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     if width % 8 != 0 || height % 8 != 0 {
         bail!("--size {width}x{height}: the demo needs multiples of 8");
     }
-    let ext = args.output.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    let ext = args
+        .output
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
     let exr = match ext.as_deref() {
         Some("exr") => true,
         Some("png") => false,
-        _ => bail!("{}: the output must end in .exr or .png", args.output.display()),
+        _ => bail!(
+            "{}: the output must end in .exr or .png",
+            args.output.display()
+        ),
     };
     let device = Device::new(&DeviceOptions::default()).context("creating the Vulkan device")?;
     let demo = DemoGraph::new(&device)?;
@@ -44,6 +51,10 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     } else {
         write_png(&args.output, width, height, frame.readback(png_id))?;
     }
-    eprintln!("wrote {} ({width}x{height}, GPU {:.2} ms)", args.output.display(), frame.total_gpu_ms());
+    eprintln!(
+        "wrote {} ({width}x{height}, GPU {:.2} ms)",
+        args.output.display(),
+        frame.total_gpu_ms()
+    );
     Ok(())
 }

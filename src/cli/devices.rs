@@ -21,7 +21,11 @@ pub fn run() -> Result<()> {
         sumi_core::vk::api_version_minor(p.api_version),
         sumi_core::vk::api_version_patch(p.api_version),
         p.device_type,
-        if device.validation_enabled() { "on" } else { "off" }
+        if device.validation_enabled() {
+            "on"
+        } else {
+            "off"
+        }
     );
     Ok(())
 }

@@ -146,7 +146,7 @@ impl DemoGraph {
         pass.execute(move |ctx| {
             ctx.bind_pipeline(&self.combine)?;
             ctx.push_constants(&self.combine, &isize)?;
-            ctx.dispatch_2d(width, height, [8, 8]);
+            ctx.dispatch_2d(width, height, [32, 8]);
             Ok(())
         });
 

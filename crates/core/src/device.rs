@@ -264,7 +264,8 @@ impl Device {
     pub fn candidates(&self) -> Result<Vec<crate::physical::Candidate>> {
         let instance = self.instance();
         // SAFETY: plain enumeration call.
-        let physicals = unsafe { instance.enumerate_physical_devices() }.vk("vkEnumeratePhysicalDevices")?;
+        let physicals =
+            unsafe { instance.enumerate_physical_devices() }.vk("vkEnumeratePhysicalDevices")?;
         physicals.iter().map(|&p| inspect(instance, p)).collect()
     }
 
