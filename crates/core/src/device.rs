@@ -69,6 +69,9 @@ pub struct ExternalDevice {
     pub queue_family: u32,
     /// A queue of that family that sumi may submit to (externally synchronised by the host).
     pub queue: vk::Queue,
+    /// Whether the host enabled `VK_EXT_debug_utils` on the instance; sumi then names its
+    /// objects and labels its passes, otherwise it does neither.
+    pub debug_utils: bool,
 }
 
 /// Everything behind a [`Device`]; resources keep an `Arc` of it so they can destroy themselves.
@@ -128,16 +131,19 @@ impl Device {
         }
     }
 
-    /// Wraps a device that the host created. Validation is whatever the host enabled.
+    /// Wraps a device that the host created. Validation is whatever the host enabled (its
+    /// messages go to the host's messenger, not to [`DeviceShared::validation_log`]).
+    /// sumi cannot query which features the host enabled; using a device without the ones
+    /// listed on [`ExternalDevice`] is undefined behaviour reported by the host's layer.
     pub fn from_external(external: ExternalDevice) -> Result<Device> {
-        let debug_utils = ash::ext::debug_utils::Instance::new(&external.entry, &external.instance);
+        let debug_utils = external.debug_utils.then(|| crate::instance::DebugUtils {
+            loader: ash::ext::debug_utils::Instance::new(&external.entry, &external.instance),
+            messenger: vk::DebugUtilsMessengerEXT::null(),
+        });
         let parts = InstanceParts {
             entry: external.entry,
             instance: external.instance,
-            debug_utils: Some(crate::instance::DebugUtils {
-                loader: debug_utils,
-                messenger: vk::DebugUtilsMessengerEXT::null(),
-            }),
+            debug_utils,
             validation: false,
         };
         let log = Arc::new(ValidationLog::default());
