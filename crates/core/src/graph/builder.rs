@@ -1,7 +1,7 @@
 //! Declaring a frame: resources, passes and what each pass reads and writes.
 
 use super::access::{Access, ExternalState};
-use super::execute::PassContext;
+use super::context::PassContext;
 use super::handle::{BufferHandle, ImageHandle, ReadbackId, ResourceId};
 use super::GraphError;
 use crate::error::Result;

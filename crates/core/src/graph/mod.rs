@@ -4,6 +4,7 @@
 mod access;
 mod builder;
 mod compile;
+mod context;
 mod execute;
 mod handle;
 mod pool;
@@ -13,7 +14,8 @@ pub use builder::{
     ClearValue, ImportedImage, LoadOp, PassBuilder, PassKind, RecordFn, RenderGraph, TransientImage,
 };
 pub use compile::{compile, Barrier, CompiledGraph, CompiledPass};
-pub use execute::{FrameCpuTimes, FrameOutput, GraphExecutor, PassContext, PassTiming};
+pub use context::PassContext;
+pub use execute::{FrameCpuTimes, FrameOutput, GraphExecutor, PassTiming};
 pub use handle::{BufferHandle, ImageHandle, ReadbackId, ResourceId};
 pub use pool::TransientPool;
 
