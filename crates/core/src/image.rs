@@ -240,14 +240,7 @@ impl Image {
                 )
             };
             self.barrier(cmd, copy_state, (state.0, state.1, state.2));
-            let to_host = vk::MemoryBarrier2::default()
-                .src_stage_mask(vk::PipelineStageFlags2::COPY)
-                .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
-                .dst_stage_mask(vk::PipelineStageFlags2::HOST)
-                .dst_access_mask(vk::AccessFlags2::HOST_READ);
-            let dep = vk::DependencyInfo::default().memory_barriers(std::slice::from_ref(&to_host));
-            // SAFETY: recording.
-            unsafe { device.raw.cmd_pipeline_barrier2(cmd, &dep) };
+            crate::sync::transfer_to_host_barrier(&device.raw, cmd);
         })?;
         buffer
             .mapped()

@@ -50,3 +50,15 @@ impl Drop for Fence {
         unsafe { self.device.raw.destroy_fence(self.raw, None) };
     }
 }
+
+/// Records a barrier that makes transfer writes visible to host reads (before readback).
+pub fn transfer_to_host_barrier(device: &ash::Device, cmd: vk::CommandBuffer) {
+    let to_host = vk::MemoryBarrier2::default()
+        .src_stage_mask(vk::PipelineStageFlags2::COPY)
+        .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
+        .dst_stage_mask(vk::PipelineStageFlags2::HOST)
+        .dst_access_mask(vk::AccessFlags2::HOST_READ);
+    let dep = vk::DependencyInfo::default().memory_barriers(std::slice::from_ref(&to_host));
+    // SAFETY: `cmd` is recording on `device`.
+    unsafe { device.cmd_pipeline_barrier2(cmd, &dep) };
+}

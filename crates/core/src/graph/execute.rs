@@ -321,14 +321,7 @@ impl GraphExecutor {
         }
         self.emit_barriers(&compiled.final_barriers);
         if !graph.readbacks.is_empty() {
-            let to_host = vk::MemoryBarrier2::default()
-                .src_stage_mask(vk::PipelineStageFlags2::COPY)
-                .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
-                .dst_stage_mask(vk::PipelineStageFlags2::HOST)
-                .dst_access_mask(vk::AccessFlags2::HOST_READ);
-            let dep = vk::DependencyInfo::default().memory_barriers(std::slice::from_ref(&to_host));
-            // SAFETY: recording.
-            unsafe { device.raw.cmd_pipeline_barrier2(cmd, &dep) };
+            crate::sync::transfer_to_host_barrier(&device.raw, cmd);
         }
         // SAFETY: recording.
         unsafe { device.raw.end_command_buffer(cmd) }.vk("vkEndCommandBuffer")

@@ -51,20 +51,8 @@ impl TransientPool {
         name: &str,
         desc: ImageDesc,
     ) -> Result<Slot<ImageDesc>> {
-        let frame = self.frame;
-        let list = self.images.entry(desc).or_default();
-        if let Some(index) = list.iter().position(|p| p.last_frame != frame) {
-            list[index].last_frame = frame;
-            return Ok(Slot { key: desc, index });
-        }
-        let item = Image::new(device, &format!("transient {name}"), desc)?;
-        list.push(Pooled {
-            item,
-            last_frame: frame,
-        });
-        Ok(Slot {
-            key: desc,
-            index: list.len() - 1,
+        acquire(&mut self.images, self.frame, desc, || {
+            Image::new(device, &format!("transient {name}"), desc)
         })
     }
 
@@ -89,20 +77,8 @@ impl TransientPool {
         name: &str,
         desc: BufferDesc,
     ) -> Result<Slot<BufferDesc>> {
-        let frame = self.frame;
-        let list = self.buffers.entry(desc).or_default();
-        if let Some(index) = list.iter().position(|p| p.last_frame != frame) {
-            list[index].last_frame = frame;
-            return Ok(Slot { key: desc, index });
-        }
-        let item = Buffer::new(device, &format!("transient {name}"), desc)?;
-        list.push(Pooled {
-            item,
-            last_frame: frame,
-        });
-        Ok(Slot {
-            key: desc,
-            index: list.len() - 1,
+        acquire(&mut self.buffers, self.frame, desc, || {
+            Buffer::new(device, &format!("transient {name}"), desc)
         })
     }
 
@@ -118,4 +94,28 @@ impl TransientPool {
     pub fn image_count(&self) -> usize {
         self.images.values().map(Vec::len).sum()
     }
+}
+
+/// Marks a free entry of `key` used in `frame`, or creates one with `create`.
+fn acquire<K: Copy + Eq + std::hash::Hash, T>(
+    map: &mut HashMap<K, Vec<Pooled<T>>>,
+    frame: u64,
+    key: K,
+    create: impl FnOnce() -> Result<T>,
+) -> Result<Slot<K>> {
+    let list = map.entry(key).or_default();
+    let index = match list.iter().position(|p| p.last_frame != frame) {
+        Some(index) => {
+            list[index].last_frame = frame;
+            index
+        }
+        None => {
+            list.push(Pooled {
+                item: create()?,
+                last_frame: frame,
+            });
+            list.len() - 1
+        }
+    };
+    Ok(Slot { key, index })
 }
