@@ -1,0 +1,20 @@
+//! Generates `gbuffer_layout.glsl` from the layout table and compiles `glsl/gbuffer`.
+
+#[path = "src/layout.rs"]
+#[allow(dead_code)]
+mod layout;
+
+#[path = "src/glsl_gen.rs"]
+mod glsl_gen;
+
+fn main() {
+    println!("cargo:rerun-if-changed=src/layout.rs");
+    println!("cargo:rerun-if-changed=src/glsl_gen.rs");
+    let header = glsl_gen::layout_header();
+    sumi_shader_build::build_script_main_with(
+        &["gbuffer"],
+        "sumi_core",
+        &[],
+        &[("gbuffer_layout.glsl", header)],
+    );
+}

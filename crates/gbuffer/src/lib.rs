@@ -1,0 +1,19 @@
+//! `sumi-gbuffer`: the G-buffer layout and shading-model encoding, one source of truth for
+//! Rust and GLSL (the GLSL header is generated from [`layout`] at build time).
+#![warn(missing_docs)]
+
+pub mod encoding;
+pub mod layout;
+pub mod normal;
+pub mod pack;
+
+#[doc(hidden)]
+pub mod glsl_gen;
+
+/// The shaders of this crate, compiled from `glsl/gbuffer` at build time.
+pub mod shaders {
+    include!(concat!(env!("OUT_DIR"), "/shaders.rs"));
+}
+
+pub use encoding::{GBuffer, ShadingModel};
+pub use pack::{pack, target_format, unpack, FieldValues, Texels};
