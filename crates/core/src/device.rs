@@ -291,6 +291,7 @@ impl Device {
         // SAFETY: valid pool; the pool mutex serialises use of the pool.
         let cmd =
             unsafe { self.raw.allocate_command_buffers(&info) }.vk("vkAllocateCommandBuffers")?[0];
+        self.set_name(cmd, "one-shot command buffer");
         let result = self.submit_and_wait(cmd, record);
         // SAFETY: the submission finished (or never started).
         unsafe { self.raw.free_command_buffers(pool, &[cmd]) };
