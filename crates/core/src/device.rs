@@ -97,6 +97,7 @@ pub struct DeviceShared {
     log: Arc<ValidationLog>,
     created: AtomicU64,
     one_shot_pool: Mutex<vk::CommandPool>,
+    queue_lock: Mutex<()>,
 }
 
 /// A handle to the device. Cheap to clone.
@@ -260,6 +261,7 @@ impl Device {
                 log,
                 created: AtomicU64::new(0),
                 one_shot_pool: Mutex::new(pool),
+                queue_lock: Mutex::new(()),
             }),
         };
         device.set_name(pool, "sumi one-shot command pool");
@@ -295,6 +297,7 @@ impl Device {
         let result = self.submit_and_wait(cmd, record);
         // SAFETY: the submission finished (or never started).
         unsafe { self.raw.free_command_buffers(pool, &[cmd]) };
+        drop(guard);
         result
     }
 
@@ -319,7 +322,8 @@ impl Device {
     pub fn submit(&self, cmd: vk::CommandBuffer, fence: vk::Fence) -> Result<()> {
         let cmds = [vk::CommandBufferSubmitInfo::default().command_buffer(cmd)];
         let submit = [vk::SubmitInfo2::default().command_buffer_infos(&cmds)];
-        // SAFETY: the command buffer is executable; the queue is only used from here.
+        let _queue = self.queue_lock.lock().unwrap_or_else(|p| p.into_inner());
+        // SAFETY: the command buffer is executable; the lock serialises use of the queue.
         unsafe { self.raw.queue_submit2(self.queue, &submit, fence) }.vk("vkQueueSubmit2")
     }
 }
