@@ -285,7 +285,8 @@ impl Device {
     /// Records commands with `record` into a fresh command buffer, submits them and waits.
     /// For uploads and tests; frames go through the render graph.
     pub fn one_shot(&self, record: impl FnOnce(vk::CommandBuffer)) -> Result<()> {
-        let pool = *self.one_shot_pool.lock().unwrap_or_else(|p| p.into_inner());
+        let guard = self.one_shot_pool.lock().unwrap_or_else(|p| p.into_inner());
+        let pool = *guard;
         let info = vk::CommandBufferAllocateInfo::default()
             .command_pool(pool)
             .level(vk::CommandBufferLevel::PRIMARY)
