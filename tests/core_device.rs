@@ -3,6 +3,8 @@
 
 mod common;
 
+use sumi_core::demo::COMBINE_BINDINGS;
+
 use sumi_core::graph::{
     Access, ClearValue, ExternalState, GraphExecutor, ImportedImage, LoadOp, PassKind, RenderGraph,
     TransientImage,
@@ -34,13 +36,8 @@ fn forcing_a_missing_device_names_it_and_the_available_ones() {
 #[test]
 fn pipeline_with_wrong_bindings_fails_at_creation() {
     let device = common::validated_device();
-    let wrong_kind = [
-        BindingDecl::new(combine::U_ALBEDO, DescriptorKind::SampledImage),
-        BindingDecl::new(combine::U_POSITION, DescriptorKind::CombinedImageSampler),
-        BindingDecl::new(combine::U_CODE, DescriptorKind::CombinedImageSampler),
-        BindingDecl::new(combine::U_DEPTH, DescriptorKind::CombinedImageSampler),
-        BindingDecl::new(combine::U_OUT, DescriptorKind::StorageImage),
-    ];
+    let mut wrong_kind = COMBINE_BINDINGS;
+    wrong_kind[0] = BindingDecl::new(combine::U_ALBEDO, DescriptorKind::SampledImage);
     let err = Pipeline::compute(
         &device,
         "wrong",
@@ -73,13 +70,7 @@ fn pipeline_with_wrong_bindings_fails_at_creation() {
 #[test]
 fn pass_that_binds_less_than_its_pipeline_uses_is_an_error() {
     let device = common::validated_device();
-    let decls = [
-        BindingDecl::new(combine::U_ALBEDO, DescriptorKind::CombinedImageSampler),
-        BindingDecl::new(combine::U_POSITION, DescriptorKind::CombinedImageSampler),
-        BindingDecl::new(combine::U_CODE, DescriptorKind::CombinedImageSampler),
-        BindingDecl::new(combine::U_DEPTH, DescriptorKind::CombinedImageSampler),
-        BindingDecl::new(combine::U_OUT, DescriptorKind::StorageImage),
-    ];
+    let decls = COMBINE_BINDINGS;
     let pipeline =
         Pipeline::compute(&device, "combine", &shaders::DEMO_COMBINE_COMP, &decls, &[]).unwrap();
     let mut executor = GraphExecutor::new(&device).unwrap();

@@ -24,6 +24,15 @@ pub const COMBINED_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
 /// Format of the final output.
 pub const OUTPUT_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
 
+/// The bindings the demo's compute pass declares for `core/demo_combine.comp`.
+pub const COMBINE_BINDINGS: [BindingDecl; 5] = [
+    BindingDecl::new(combine::U_ALBEDO, DescriptorKind::CombinedImageSampler),
+    BindingDecl::new(combine::U_POSITION, DescriptorKind::CombinedImageSampler),
+    BindingDecl::new(combine::U_CODE, DescriptorKind::CombinedImageSampler),
+    BindingDecl::new(combine::U_DEPTH, DescriptorKind::CombinedImageSampler),
+    BindingDecl::new(combine::U_OUT, DescriptorKind::StorageImage),
+];
+
 const RECTS: [[f32; 4]; 2] = [[-0.75, -0.5, 0.25, 0.75], [-0.25, -0.75, 0.75, 0.25]];
 const DEPTHS: [f32; 2] = [0.5, 0.25];
 const COLORS: [[f32; 4]; 2] = [[0.8, 0.2, 0.4, 1.0], [0.1, 0.6, 0.9, 1.0]];
@@ -55,13 +64,6 @@ impl DemoGraph {
         gbuffer.color_formats = &[ALBEDO_FORMAT, POSITION_FORMAT, CODE_FORMAT];
         gbuffer.depth_format = Some(DEPTH_FORMAT);
         gbuffer.depth = Some(DepthState::LESS_WRITE);
-        let combine_bindings = [
-            BindingDecl::new(combine::U_ALBEDO, DescriptorKind::CombinedImageSampler),
-            BindingDecl::new(combine::U_POSITION, DescriptorKind::CombinedImageSampler),
-            BindingDecl::new(combine::U_CODE, DescriptorKind::CombinedImageSampler),
-            BindingDecl::new(combine::U_DEPTH, DescriptorKind::CombinedImageSampler),
-            BindingDecl::new(combine::U_OUT, DescriptorKind::StorageImage),
-        ];
         let mut present_desc = GraphicsPipelineDesc::new(
             "demo present",
             &shaders::FULLSCREEN_VERT,
@@ -79,7 +81,7 @@ impl DemoGraph {
                 device,
                 "demo combine",
                 &shaders::DEMO_COMBINE_COMP,
-                &combine_bindings,
+                &COMBINE_BINDINGS,
                 &[],
             )?,
             present: Pipeline::graphics(device, &present_desc)?,
