@@ -6,6 +6,7 @@ pub mod encoding;
 pub mod layout;
 pub mod normal;
 pub mod pack;
+pub mod scene;
 
 #[doc(hidden)]
 pub mod glsl_gen;

@@ -1,0 +1,85 @@
+//! The scene a frame draws: geometry, materials, textures, nodes, cameras and lights,
+//! loaded from glTF 2.0 / GLB (and VRM, which is GLB) plus an optional look file, then
+//! uploaded to the GPU once (see [`crate::upload`]).
+//!
+//! Loading is all CPU work and never trusts its input: every index, range and size is
+//! checked, URIs may not leave the model's folder, and sizes are capped by [`Limits`].
+
+mod error;
+mod geometry;
+mod material;
+mod nodes;
+mod texture;
+mod toon;
+
+pub use error::SceneError;
+pub use geometry::{Aabb, Primitive, Vertex};
+pub use material::{AlphaMode, Material, TextureRef, TextureTransform};
+pub use nodes::{Camera, Head, Instance, Light, LightKind, Node, Projection};
+pub use texture::{Filter, ImageData, SamplerInfo, Texture, Wrap};
+pub use toon::{RampRef, ToonMaterial, ToonModel};
+
+use std::path::PathBuf;
+
+/// Caps that keep a hostile file from exhausting memory.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Limits {
+    /// Largest model, buffer or image file read, in bytes.
+    pub max_file_bytes: u64,
+    /// Largest decoded image side, in texels.
+    pub max_image_side: u32,
+    /// Most vertices in all primitives together.
+    pub max_vertices: u64,
+    /// Most indices in all primitives together.
+    pub max_indices: u64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits {
+            max_file_bytes: 512 << 20,
+            max_image_side: 8192,
+            max_vertices: 16 << 20,
+            max_indices: 64 << 20,
+        }
+    }
+}
+
+/// A loaded scene, ready for upload. Indices between its vectors are checked at load.
+#[derive(Debug, Clone, Default)]
+pub struct Scene {
+    /// The file it came from.
+    pub source: PathBuf,
+    /// Geometry, one entry per glTF mesh primitive.
+    pub primitives: Vec<Primitive>,
+    /// What to draw: a primitive under a node's world transform.
+    pub instances: Vec<Instance>,
+    /// The node hierarchy with resolved world transforms.
+    pub nodes: Vec<Node>,
+    /// Materials, in glTF order, plus a default material last when a primitive has none.
+    pub materials: Vec<Material>,
+    /// Textures: an image and how to sample it.
+    pub textures: Vec<Texture>,
+    /// Decoded images (RGBA8). Whether one is sRGB depends on which slot uses it.
+    pub images: Vec<ImageData>,
+    /// Cameras placed by nodes.
+    pub cameras: Vec<Camera>,
+    /// Punctual lights placed by nodes (`KHR_lights_punctual`).
+    pub lights: Vec<Light>,
+    /// Head frames for toon faces (from the toon extension or the look file).
+    pub heads: Vec<Head>,
+    /// World-space bounds of every instance.
+    pub bounds: Aabb,
+}
+
+impl Scene {
+    /// The material named `name`, if any.
+    pub fn material_by_name(&self, name: &str) -> Option<usize> {
+        self.materials.iter().position(|m| m.name == name)
+    }
+
+    /// The node named `name`, if any.
+    pub fn node_by_name(&self, name: &str) -> Option<usize> {
+        self.nodes.iter().position(|n| n.name == name)
+    }
+}
