@@ -1,0 +1,27 @@
+//! Offline asset bakers for sumi.
+//!
+//! Two bakers, each a library API that a CLI (`sumi bake ...`) or a host tool can call:
+//!
+//! - [`face_map`]: builds the face shadow map (the "SDF threshold map" of feature 4) from a
+//!   few hand-painted binary lit masks, one per light angle, by blending the signed distance
+//!   fields of consecutive masks. The result is a 16-bit grayscale PNG whose value at each
+//!   texel is the fraction of the light sweep at which that texel becomes lit.
+//! - [`ramp`]: builds a toon ramp atlas (the ramp texture of feature 2) from a TOML file of
+//!   named rows of colour stops, with hard steps or feathered transitions blended in linear
+//!   light, plus a sidecar TOML listing the row names.
+//!
+//! [`edt`] holds the exact Euclidean distance transform the face-map baker is built on, and
+//! [`mask`] the binary mask type it reads. Every function that writes a file writes it
+//! atomically (a temporary file in the same folder, then a rename). `docs/bakers.md` describes
+//! the conventions and the file formats for artists and shader authors.
+
+#![warn(missing_docs)]
+
+mod atomic;
+pub mod edt;
+mod error;
+pub mod face_map;
+pub mod mask;
+pub mod ramp;
+
+pub use error::BakeError;
