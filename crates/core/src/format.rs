@@ -86,3 +86,26 @@ pub fn primary_aspect(format: vk::Format) -> vk::ImageAspectFlags {
         vk::ImageAspectFlags::COLOR
     }
 }
+
+/// Bytes per texel of one `aspect` of `format` as a buffer copy lays it out (depth of
+/// D32_SFLOAT_S8_UINT: 4, its stencil: 1), or `None` when the format lacks the aspect.
+pub fn aspect_texel_size(format: vk::Format, aspect: vk::ImageAspectFlags) -> Option<u32> {
+    use vk::Format as F;
+    if aspect == vk::ImageAspectFlags::STENCIL {
+        return has_stencil(format).then_some(1);
+    }
+    if aspect == vk::ImageAspectFlags::DEPTH {
+        return match format {
+            F::D16_UNORM | F::D16_UNORM_S8_UINT => Some(2),
+            F::D32_SFLOAT
+            | F::D32_SFLOAT_S8_UINT
+            | F::X8_D24_UNORM_PACK32
+            | F::D24_UNORM_S8_UINT => Some(4),
+            _ => None,
+        };
+    }
+    if aspect == vk::ImageAspectFlags::COLOR && !has_depth(format) && !has_stencil(format) {
+        return texel_size(format);
+    }
+    None
+}

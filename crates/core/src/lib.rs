@@ -10,6 +10,7 @@ pub mod format;
 pub mod graph;
 pub mod image;
 mod instance;
+pub mod mipmap;
 pub mod physical;
 pub mod pipeline;
 pub mod sampler;

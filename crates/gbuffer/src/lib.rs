@@ -2,11 +2,15 @@
 //! Rust and GLSL (the GLSL header is generated from [`layout`] at build time).
 #![warn(missing_docs)]
 
+pub mod camera;
 pub mod encoding;
+pub mod error;
+pub mod gpu_types;
 pub mod layout;
 pub mod normal;
 pub mod pack;
 pub mod scene;
+pub mod upload;
 
 #[doc(hidden)]
 pub mod glsl_gen;

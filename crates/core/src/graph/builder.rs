@@ -175,12 +175,23 @@ pub(crate) struct PassNode<'a> {
     pub record: Option<RecordFn<'a>>,
 }
 
+/// A rectangle of one aspect of mip 0, for [`RenderGraph::readback_region`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ReadbackRegion {
+    /// The aspect copied (COLOR, DEPTH or STENCIL).
+    pub aspect: vk::ImageAspectFlags,
+    /// Top-left texel.
+    pub offset: [u32; 2],
+    /// Size in texels.
+    pub extent: [u32; 2],
+}
+
 /// A frame's worth of passes and resources. Built every frame (cheap), compiled, executed.
 pub struct RenderGraph<'a> {
     pub(crate) id: u32,
     pub(crate) resources: Vec<ResourceNode>,
     pub(crate) passes: Vec<PassNode<'a>>,
-    pub(crate) readbacks: Vec<ResourceId>,
+    pub(crate) readbacks: Vec<(ResourceId, Option<ReadbackRegion>)>,
     pub(crate) errors: Vec<GraphError>,
 }
 
@@ -260,8 +271,22 @@ impl<'a> RenderGraph<'a> {
     /// Copies the current content of `image` to host memory after the frame; the bytes are
     /// in the frame output under the returned id. Marks a root of the frame.
     pub fn readback(&mut self, image: &ImageHandle) -> ReadbackId {
+        self.readback_inner(image, None)
+    }
+
+    /// Like [`RenderGraph::readback`], but copies only `region` of one aspect of mip 0
+    /// (e.g. one texel of the stencil of a depth-stencil image, for a pixel inspector).
+    pub fn readback_region(&mut self, image: &ImageHandle, region: ReadbackRegion) -> ReadbackId {
+        self.readback_inner(image, Some(region))
+    }
+
+    fn readback_inner(
+        &mut self,
+        image: &ImageHandle,
+        region: Option<ReadbackRegion>,
+    ) -> ReadbackId {
         let id = ReadbackId(self.readbacks.len());
-        self.readbacks.push(image.id);
+        self.readbacks.push((image.id, region));
         let name = format!("readback {}", self.resource_name(image.id));
         let mut pass = self.add_pass(&name, PassKind::Transfer);
         pass.read(image, Access::TransferSrc).side_effect();

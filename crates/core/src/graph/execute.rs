@@ -1,6 +1,6 @@
 //! Executing a compiled graph: physical resources, barriers, rendering, timings, readbacks.
 
-use super::builder::{PassKind, RenderGraph, ResourceKind};
+use super::builder::{PassKind, ReadbackRegion, RenderGraph, ResourceKind};
 use super::compile::{compile, Barrier, CompiledGraph};
 use super::context::PassContext;
 use super::handle::ReadbackId;
@@ -62,6 +62,7 @@ pub struct GraphExecutor {
     pool: TransientPool,
     physical: Vec<Physical>,
     readbacks: Vec<Slot<BufferDesc>>,
+    readback_regions: Vec<Option<ReadbackRegion>>,
     timings: Vec<PassTiming>,
     cpu_times: FrameCpuTimes,
     skip_barriers: bool,
@@ -133,6 +134,7 @@ impl GraphExecutor {
             pool: TransientPool::default(),
             physical: Vec::new(),
             readbacks: Vec::new(),
+            readback_regions: Vec::new(),
             timings: Vec::new(),
             cpu_times: FrameCpuTimes::default(),
             skip_barriers: false,
@@ -246,13 +248,23 @@ impl GraphExecutor {
             self.physical.push(physical);
         }
         self.readbacks.clear();
-        for &resource in &graph.readbacks {
-            let size = match self.physical[resource.0 as usize] {
-                Physical::Image(img) => img.desc.byte_size()?,
+        self.readback_regions.clear();
+        for &(resource, region) in &graph.readbacks {
+            let size = match (self.physical[resource.0 as usize], region) {
+                (Physical::Image(img), None) => img.desc.byte_size()?,
+                (Physical::Image(img), Some(r)) => {
+                    readback_region_size(&img.desc, &r).ok_or_else(|| {
+                        CoreError::Invalid(format!(
+                            "readback of {:?}: region {r:?} is outside the image or its aspect",
+                            graph.resource_name(resource)
+                        ))
+                    })?
+                }
                 _ => 0,
             };
             let slot = self.pool.acquire_readback(&self.device, size.max(1))?;
             self.readbacks.push(slot);
+            self.readback_regions.push(region);
         }
         Ok(())
     }
@@ -475,7 +487,26 @@ impl GraphExecutor {
             return;
         };
         let buffer = self.pool.buffer(self.readbacks[id.0]);
-        let region = copy_region(&img.desc, format::primary_aspect(img.desc.format));
+        let region = match self.readback_regions[id.0] {
+            None => copy_region(&img.desc, format::primary_aspect(img.desc.format)),
+            Some(r) => vk::BufferImageCopy::default()
+                .image_subresource(vk::ImageSubresourceLayers {
+                    aspect_mask: r.aspect,
+                    mip_level: 0,
+                    base_array_layer: 0,
+                    layer_count: 1,
+                })
+                .image_offset(vk::Offset3D {
+                    x: r.offset[0] as i32,
+                    y: r.offset[1] as i32,
+                    z: 0,
+                })
+                .image_extent(vk::Extent3D {
+                    width: r.extent[0],
+                    height: r.extent[1],
+                    depth: 1,
+                }),
+        };
         // SAFETY: the image is in TRANSFER_SRC_OPTIMAL (derived barrier); the buffer fits mip 0.
         unsafe {
             self.device.raw.cmd_copy_image_to_buffer(
@@ -528,4 +559,14 @@ impl Drop for GraphExecutor {
                 .destroy_command_pool(self.command_pool, None);
         }
     }
+}
+
+/// Bytes of a region readback, or `None` when the region or aspect does not fit the image.
+fn readback_region_size(desc: &ImageDesc, r: &ReadbackRegion) -> Option<u64> {
+    let inside = r.extent[0] > 0
+        && r.extent[1] > 0
+        && r.offset[0].checked_add(r.extent[0])? <= desc.width
+        && r.offset[1].checked_add(r.extent[1])? <= desc.height;
+    let texel = format::aspect_texel_size(desc.format, r.aspect)?;
+    inside.then(|| u64::from(texel) * u64::from(r.extent[0]) * u64::from(r.extent[1]))
 }

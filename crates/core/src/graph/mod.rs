@@ -11,10 +11,11 @@ mod pool;
 
 pub use access::{Access, AccessInfo, ExternalState};
 pub use builder::{
-    ClearValue, ImportedImage, LoadOp, PassBuilder, PassKind, RecordFn, RenderGraph, TransientImage,
+    ClearValue, ImportedImage, LoadOp, PassBuilder, PassKind, ReadbackRegion, RecordFn,
+    RenderGraph, TransientImage,
 };
 pub use compile::{compile, Barrier, CompiledGraph, CompiledPass};
-pub use context::PassContext;
+pub use context::{PassContext, StaticDescriptor, StaticResource};
 pub use execute::{FrameCpuTimes, FrameOutput, GraphExecutor, PassTiming};
 pub use handle::{BufferHandle, ImageHandle, ReadbackId, ResourceId};
 pub use pool::TransientPool;

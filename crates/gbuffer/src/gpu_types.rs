@@ -1,0 +1,163 @@
+//! The structs the GPU reads (frame uniforms, instance table, material table), declared
+//! once: the macro below produces the Rust `#[repr(C)]` struct and the field list from which
+//! `build.rs` writes the GLSL twin (`scene_types.glsl`). Every member is 16-byte aligned,
+//! so std140 and std430 agree with `repr(C)`.
+//!
+//! Plain data with no dependencies so that `build.rs` can include it.
+
+/// A GLSL member type of a GPU struct.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GpuType {
+    /// `vec4` = `[f32; 4]`.
+    Vec4,
+    /// `uvec4` = `[u32; 4]`.
+    UVec4,
+    /// `mat4` = `[[f32; 4]; 4]` (column-major).
+    Mat4,
+    /// `vec4 name[N]` = `[[f32; 4]; N]`.
+    Vec4Array(usize),
+}
+
+/// One member of a GPU struct: name, type, meaning.
+pub type GpuField = (&'static str, GpuType, &'static str);
+
+macro_rules! gpu_struct {
+    (@rust vec4) => { [f32; 4] };
+    (@rust uvec4) => { [u32; 4] };
+    (@rust mat4) => { [[f32; 4]; 4] };
+    (@rust [vec4; $n:literal]) => { [[f32; 4]; $n] };
+    (@ty vec4) => { GpuType::Vec4 };
+    (@ty uvec4) => { GpuType::UVec4 };
+    (@ty mat4) => { GpuType::Mat4 };
+    (@ty [vec4; $n:literal]) => { GpuType::Vec4Array($n) };
+    ($(#[doc = $sdoc:literal])* $name:ident { $($(#[doc = $doc:literal])+ $field:ident : $ty:tt),* $(,)? }) => {
+        $(#[doc = $sdoc])*
+        #[derive(Debug, Clone, Copy, PartialEq, Default)]
+        #[repr(C)]
+        pub struct $name {
+            $($(#[doc = $doc])+ pub $field: gpu_struct!(@rust $ty),)*
+        }
+        impl $name {
+            /// The members in order, for the generated GLSL struct.
+            pub const FIELDS: &'static [GpuField] = &[
+                $((stringify!($field), gpu_struct!(@ty $ty), concat!($($doc),+)),)*
+            ];
+            /// The GLSL struct name.
+            pub const GLSL_NAME: &'static str = stringify!($name);
+            /// The struct as bytes, for upload.
+            pub fn as_bytes(&self) -> &[u8] {
+                // SAFETY: repr(C), 4-byte scalars only, every member 16-byte sized: no padding.
+                unsafe {
+                    std::slice::from_raw_parts(
+                        (self as *const Self).cast::<u8>(),
+                        std::mem::size_of::<Self>(),
+                    )
+                }
+            }
+            /// A slice of these structs as bytes, for upload.
+            pub fn slice_as_bytes(items: &[Self]) -> &[u8] {
+                // SAFETY: as for `as_bytes`.
+                unsafe {
+                    std::slice::from_raw_parts(
+                        items.as_ptr().cast::<u8>(),
+                        std::mem::size_of_val(items),
+                    )
+                }
+            }
+        }
+    };
+}
+
+gpu_struct! {
+    /// Per-frame camera data (uniform buffer of the base and lighting passes).
+    FrameUniforms {
+        /// World to view.
+        view: mat4,
+        /// View to clip (Vulkan clip space, depth 0..1).
+        proj: mat4,
+        /// World to clip.
+        view_proj: mat4,
+        /// Clip to world.
+        inv_view_proj: mat4,
+        /// Camera position in world space (w = 1).
+        camera_position: vec4,
+        /// Render size: width, height, 1/width, 1/height.
+        viewport: vec4,
+        /// Near plane, far plane (0 = infinite), output height / 1080, unused.
+        params: vec4,
+    }
+}
+
+gpu_struct! {
+    /// One drawn instance (storage buffer indexed by the draw's push constant).
+    InstanceData {
+        /// Object to world.
+        world: mat4,
+        /// Normal matrix: inverse transpose of the world 3x3 (in a mat4).
+        normal: mat4,
+        /// Material index, stencil bits, object index, unused.
+        ids: uvec4,
+    }
+}
+
+/// The material texture slots in binding order; `MaterialParams::ids.y` has bit i set when
+/// slot i holds a texture of the material, and `ids.z` bit i when it reads UV1.
+pub const TEXTURE_SLOTS: [&str; 9] = [
+    "base_color",
+    "metallic_roughness",
+    "normal",
+    "occlusion",
+    "shadow_mask",
+    "toon_ao",
+    "face_sdf",
+    "highlight_mask",
+    "lines_mask",
+];
+
+gpu_struct! {
+    /// One row of the material table (storage buffer indexed by the G-buffer's material
+    /// index; read by the base pass, the lighting and the post passes).
+    MaterialParams {
+        /// Linear base colour factor.
+        base_color: vec4,
+        /// Linear emissive factor (rgb) and alpha cutoff (w).
+        emissive_cutoff: vec4,
+        /// Metallic, roughness, normal scale, occlusion strength.
+        pbr: vec4,
+        /// G-buffer model byte (model | flags << 4), texture slot bits, UV1 slot bits, alpha mode (0 opaque, 1 mask, 2 blend).
+        ids: uvec4,
+        /// Shadow-mask alpha, AO intensity, face SDF smoothing, ramp atlas v of the material's row.
+        toon: vec4,
+        /// Hair highlight intensity, shininess, band edge 0, band edge 1.
+        hair: vec4,
+        /// Rim colour (rgb) and exponent (w).
+        rim: vec4,
+        /// Rim threshold, receives shadows (0/1), outline ID / 255, hair mask value.
+        rim_params: vec4,
+        /// Outline colour (rgb) and width in pixels at 1080p (w).
+        outline: vec4,
+        /// World-space head front vector (xyz).
+        head_front: vec4,
+        /// World-space head right vector (xyz).
+        head_right: vec4,
+        /// Per slot two rows (a, b, c), (d, e, f) of the KHR_texture_transform: uv' = (a u + b v + c, d u + e v + f).
+        uv_transform: [vec4; 18],
+    }
+}
+
+/// Stencil bit of face pixels.
+pub const STENCIL_FACE: u32 = 1;
+/// Stencil bit of hair pixels.
+pub const STENCIL_HAIR: u32 = 2;
+/// Stencil bit of eyebrow pixels.
+pub const STENCIL_EYEBROW: u32 = 4;
+/// Stencil bit of every toon (character) pixel.
+pub const STENCIL_TOON: u32 = 8;
+
+/// The stencil bits by name, for the generated GLSL constants.
+pub const STENCIL_BITS: [(&str, u32); 4] = [
+    ("FACE", STENCIL_FACE),
+    ("HAIR", STENCIL_HAIR),
+    ("EYEBROW", STENCIL_EYEBROW),
+    ("TOON", STENCIL_TOON),
+];

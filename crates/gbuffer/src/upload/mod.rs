@@ -1,0 +1,284 @@
+//! The scene on the GPU, uploaded once: one vertex and one index buffer for all primitives,
+//! the instance and material tables, textures with mips, the ramp atlas, and the frame
+//! uniforms (the only thing written per frame, in place).
+
+mod ramp_atlas;
+mod tables;
+mod textures;
+
+pub use ramp_atlas::{RampAtlas, DEFAULT_RAMP, RAMP_WIDTH};
+pub use tables::{head_vectors, material_params, model_and_flags, stencil_bits};
+pub use textures::{sampler_desc, GpuTextures};
+
+use crate::camera::View;
+use crate::error::{GBufferError, Result};
+use crate::gpu_types::{FrameUniforms, InstanceData, MaterialParams};
+use crate::scene::{AlphaMode, Scene, ToonModel, Vertex};
+use sumi_core::graph::StaticDescriptor;
+use sumi_core::vk;
+use sumi_core::{Buffer, BufferDesc, DescriptorKind, Device, Image, ImageDesc, MemoryLocation};
+use sumi_core::{Sampler, SamplerDesc};
+
+/// Which base-pass pipeline variant a draw needs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct PipelineKey {
+    /// Alpha-tested (MASK, and BLEND drawn as MASK).
+    pub alpha_test: bool,
+    /// No back-face culling.
+    pub double_sided: bool,
+    /// The instance's transform mirrors (negative determinant): front faces are clockwise.
+    pub mirrored: bool,
+}
+
+/// One draw of the base pass.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Draw {
+    /// Row of the instance table.
+    pub instance: u32,
+    /// Row of the material table.
+    pub material: u32,
+    /// First index in the shared index buffer.
+    pub first_index: u32,
+    /// Number of indices.
+    pub index_count: u32,
+    /// Added to every index (the primitive's first vertex).
+    pub vertex_offset: i32,
+    /// Pipeline variant.
+    pub key: PipelineKey,
+    /// Stencil bits written.
+    pub stencil: u32,
+    /// Drawn into the eyebrow custom depth.
+    pub eyebrow: bool,
+    /// Drawn into the hair depth.
+    pub hair: bool,
+}
+
+/// A scene uploaded to the GPU.
+pub struct GpuScene {
+    /// All vertices (72-byte [`Vertex`]).
+    pub vertices: Buffer,
+    /// All indices (u32).
+    pub indices: Buffer,
+    /// The instance table ([`InstanceData`] per draw).
+    pub instances: Buffer,
+    /// The material table ([`MaterialParams`] per material).
+    pub materials: Buffer,
+    /// The frame uniforms ([`FrameUniforms`]), host-visible, rewritten by
+    /// [`GpuScene::set_view`].
+    pub frame: Buffer,
+    /// Draws, opaque first, grouped by pipeline variant.
+    pub draws: Vec<Draw>,
+    /// Per material, its nine texture slots (see `gpu_types::TEXTURE_SLOTS`).
+    pub material_textures: Vec<[(vk::ImageView, vk::Sampler); 9]>,
+    /// The material-table rows as uploaded.
+    pub material_params: Vec<MaterialParams>,
+    /// Material names, by material index.
+    pub material_names: Vec<String>,
+    /// The ramp atlas on the CPU (the Rust twin samples it).
+    pub ramp_atlas: RampAtlas,
+    /// The ramp atlas texture (RGBA8 sRGB, no mips).
+    pub ramp_image: Image,
+    /// Linear clamp sampler for the ramp atlas.
+    pub ramp_sampler: Sampler,
+    /// The uploaded textures.
+    pub textures: GpuTextures,
+    /// The view last written with [`GpuScene::set_view`].
+    pub view: View,
+}
+
+fn draw_list(scene: &Scene) -> Result<(Vec<Draw>, Vec<InstanceData>)> {
+    let mut first_index = 0u32;
+    let mut first_vertex = 0i32;
+    let mut offsets = Vec::with_capacity(scene.primitives.len());
+    for p in &scene.primitives {
+        offsets.push((first_index, first_vertex));
+        let too_many = || GBufferError::Invalid(format!("{}: too many vertices", p.name));
+        first_index = first_index
+            .checked_add(u32::try_from(p.indices.len()).map_err(|_| too_many())?)
+            .ok_or_else(too_many)?;
+        first_vertex = first_vertex
+            .checked_add(i32::try_from(p.vertices.len()).map_err(|_| too_many())?)
+            .ok_or_else(too_many)?;
+    }
+    let mut draws = Vec::new();
+    let mut instances = Vec::new();
+    for (object, inst) in scene.instances.iter().enumerate() {
+        let (Some(p), Some(&(first_index, vertex_offset))) = (
+            scene.primitives.get(inst.primitive),
+            offsets.get(inst.primitive),
+        ) else {
+            continue;
+        };
+        let Some(m) = scene.materials.get(p.material) else {
+            continue;
+        };
+        if p.indices.is_empty() {
+            continue;
+        }
+        let stencil = stencil_bits(m);
+        let row = instances.len() as u32;
+        instances.push(tables::instance_data(
+            &inst.world,
+            p.material as u32,
+            stencil,
+            object as u32,
+        ));
+        let model = m.toon.as_ref().map(|t| t.model);
+        draws.push(Draw {
+            instance: row,
+            material: p.material as u32,
+            first_index,
+            index_count: p.indices.len() as u32,
+            vertex_offset,
+            key: PipelineKey {
+                alpha_test: m.alpha_mode != AlphaMode::Opaque,
+                double_sided: m.double_sided,
+                mirrored: inst.world.determinant() < 0.0,
+            },
+            stencil,
+            eyebrow: model == Some(ToonModel::Eyebrow),
+            hair: model == Some(ToonModel::Hair),
+        });
+    }
+    draws.sort_by_key(|d| d.key);
+    Ok((draws, instances))
+}
+
+fn storage(
+    device: &Device,
+    name: &str,
+    usage: vk::BufferUsageFlags,
+    bytes: &[u8],
+) -> Result<Buffer> {
+    Ok(Buffer::with_data(device, name, usage, bytes)?)
+}
+
+impl GpuScene {
+    /// Uploads `scene` (blocking; once per scene).
+    pub fn upload(device: &Device, scene: &Scene) -> Result<GpuScene> {
+        let vertices: Vec<Vertex> = scene
+            .primitives
+            .iter()
+            .flat_map(|p| p.vertices.iter().copied())
+            .collect();
+        let indices: Vec<u32> = scene
+            .primitives
+            .iter()
+            .flat_map(|p| p.indices.iter().copied())
+            .collect();
+        let (draws, instances) = draw_list(scene)?;
+        let ramp_atlas = RampAtlas::build(scene);
+        let material_params: Vec<MaterialParams> = scene
+            .materials
+            .iter()
+            .map(|m| material_params(scene, m, &ramp_atlas))
+            .collect();
+        let uses = scene.materials.iter().flat_map(|m| {
+            tables::material_slots(m)
+                .into_iter()
+                .filter_map(|(r, srgb)| r.map(|r| (r, srgb)))
+        });
+        let textures = GpuTextures::new(device, scene, uses)?;
+        let material_textures = scene
+            .materials
+            .iter()
+            .map(|m| {
+                tables::material_slots(m).map(|(r, srgb)| textures.get(scene, r.as_ref(), srgb))
+            })
+            .collect();
+        let ramp_desc = ImageDesc::new(
+            vk::Format::R8G8B8A8_SRGB,
+            RAMP_WIDTH,
+            ramp_atlas.rows,
+            vk::ImageUsageFlags::SAMPLED,
+        );
+        let frame = Buffer::new(
+            device,
+            "frame uniforms",
+            BufferDesc {
+                size: std::mem::size_of::<FrameUniforms>() as u64,
+                usage: vk::BufferUsageFlags::UNIFORM_BUFFER,
+                location: MemoryLocation::CpuToGpu,
+            },
+        )?;
+        let usage = vk::BufferUsageFlags::STORAGE_BUFFER;
+        let mut gpu = GpuScene {
+            vertices: storage(
+                device,
+                "scene vertices",
+                vk::BufferUsageFlags::VERTEX_BUFFER,
+                Vertex::slice_bytes(&vertices),
+            )?,
+            indices: storage(
+                device,
+                "scene indices",
+                vk::BufferUsageFlags::INDEX_BUFFER,
+                &indices
+                    .iter()
+                    .flat_map(|i| i.to_le_bytes())
+                    .collect::<Vec<u8>>(),
+            )?,
+            instances: storage(
+                device,
+                "instance table",
+                usage,
+                InstanceData::slice_as_bytes(&instances),
+            )?,
+            materials: storage(
+                device,
+                "material table",
+                usage,
+                MaterialParams::slice_as_bytes(&material_params),
+            )?,
+            frame,
+            draws,
+            material_textures,
+            material_params,
+            material_names: scene.materials.iter().map(|m| m.name.clone()).collect(),
+            ramp_image: Image::with_data(device, "ramp atlas", ramp_desc, &ramp_atlas.rgba8)?,
+            ramp_atlas,
+            ramp_sampler: Sampler::new(device, "ramp sampler", SamplerDesc::LINEAR_CLAMP)?,
+            textures,
+            view: View::default(),
+        };
+        gpu.set_view(&View::default())?;
+        Ok(gpu)
+    }
+
+    /// Writes the frame uniforms for `view`. Call between frames (sumi keeps one frame in
+    /// flight, and the graph executor waits for it).
+    pub fn set_view(&mut self, view: &View) -> Result<()> {
+        self.view = *view;
+        self.frame.write(0, view.uniforms().as_bytes())?;
+        Ok(())
+    }
+
+    /// The per-draw descriptors of material `material`: texture slot i at `bindings[i]`
+    /// (use the shader's generated binding constants; a shorter list binds fewer slots).
+    pub fn material_descriptors(&self, material: u32, bindings: &[u32]) -> Vec<StaticDescriptor> {
+        self.material_textures
+            .get(material as usize)
+            .map(|t| {
+                t.iter()
+                    .zip(bindings)
+                    .map(|(&(view, sampler), &b)| StaticDescriptor::texture(b, view, sampler))
+                    .collect()
+            })
+            .unwrap_or_default()
+    }
+
+    /// The frame uniforms, instance table and material table descriptors at the given
+    /// bindings.
+    pub fn table_descriptors(
+        &self,
+        frame: u32,
+        instances: u32,
+        materials: u32,
+    ) -> [StaticDescriptor; 3] {
+        [
+            StaticDescriptor::buffer(frame, DescriptorKind::UniformBuffer, self.frame.raw),
+            StaticDescriptor::buffer(instances, DescriptorKind::StorageBuffer, self.instances.raw),
+            StaticDescriptor::buffer(materials, DescriptorKind::StorageBuffer, self.materials.raw),
+        ]
+    }
+}

@@ -1,0 +1,96 @@
+#version 460
+// Base pass fragment stage: a material's textures and constants -> the G-buffer.
+#include "gbuffer.glsl"
+#include "material_sampling.glsl"
+
+layout(constant_id = 0) const bool ALPHA_TEST = false;
+
+layout(push_constant) uniform Draw {
+    uint instance;
+    uint material;
+} draw;
+
+layout(binding = 2, std430) readonly buffer Materials {
+    MaterialParams materials[];
+};
+
+layout(binding = 3) uniform sampler2D t_base_color;
+layout(binding = 4) uniform sampler2D t_metallic_roughness;
+layout(binding = 5) uniform sampler2D t_normal;
+layout(binding = 6) uniform sampler2D t_occlusion;
+layout(binding = 7) uniform sampler2D t_shadow_mask;
+layout(binding = 8) uniform sampler2D t_toon_ao;
+layout(binding = 9) uniform sampler2D t_face_sdf;
+layout(binding = 10) uniform sampler2D t_highlight_mask;
+layout(binding = 11) uniform sampler2D t_lines_mask;
+
+layout(location = 0) in vec3 v_normal;
+layout(location = 1) in vec4 v_tangent;
+layout(location = 2) in vec2 v_uv0;
+layout(location = 3) in vec2 v_uv1;
+layout(location = 4) in vec4 v_color;
+
+layout(location = 0) out vec4 o_t0;
+layout(location = 1) out vec4 o_t1;
+layout(location = 2) out vec4 o_t2;
+layout(location = 3) out vec4 o_t3;
+layout(location = 4) out vec4 o_t4;
+
+vec4 sample_slot(MaterialParams m, uint slot, sampler2D tex, vec4 fallback) {
+    return material_has(m, slot) ? texture(tex, material_uv(m, slot, v_uv0, v_uv1)) : fallback;
+}
+
+void main() {
+    MaterialParams m = materials[draw.material];
+    vec4 base = m.base_color * v_color * sample_slot(m, SLOT_BASE_COLOR, t_base_color, vec4(1.0));
+    if (ALPHA_TEST && base.a < m.emissive_cutoff.w) {
+        discard;
+    }
+
+    vec3 n = normalize(v_normal);
+    vec3 t = v_tangent.xyz;
+    float handedness = v_tangent.w;
+    if (!gl_FrontFacing) {
+        n = -n;
+        t = -t;
+    }
+    if (material_has(m, SLOT_NORMAL)) {
+        t = normalize(t - n * dot(n, t));
+        vec3 b = cross(n, t) * (handedness < 0.0 ? -1.0 : 1.0);
+        vec3 tn = texture(t_normal, material_uv(m, SLOT_NORMAL, v_uv0, v_uv1)).xyz * 2.0 - 1.0;
+        tn.xy *= m.pbr.z;
+        n = normalize(t * tn.x + b * tn.y + n * tn.z);
+    }
+
+    uint model = m.ids.x & 15u;
+    vec4 mr = sample_slot(m, SLOT_METALLIC_ROUGHNESS, t_metallic_roughness, vec4(1.0));
+    float occlusion = sample_slot(m, SLOT_OCCLUSION, t_occlusion, vec4(1.0)).r;
+    float ao = 1.0 + m.pbr.w * (occlusion - 1.0);
+    if (model >= SHADING_MODEL_TOON_BODY) {
+        float toon_ao = sample_slot(m, SLOT_TOON_AO, t_toon_ao, vec4(occlusion)).r;
+        ao = mix(1.0, toon_ao, m.toon.y);
+    }
+
+    GBuffer g;
+    g.base_color = base.rgb;
+    g.ao = ao;
+    g.normal = n;
+    g.shading_model = model;
+    g.flags = (m.ids.x >> 4) & 15u;
+    g.roughness = m.pbr.y * mr.g;
+    g.metallic = m.pbr.x * mr.b;
+    g.material_index = draw.material;
+    g.shadow_mask = sample_slot(m, SLOT_SHADOW_MASK, t_shadow_mask, vec4(1.0)).r;
+    g.face_sdf = 0.0;
+    g.face_sdf_mirrored = 0.0;
+    if (material_has(m, SLOT_FACE_SDF)) {
+        vec2 uv = material_uv(m, SLOT_FACE_SDF, v_uv0, v_uv1);
+        g.face_sdf = texture(t_face_sdf, uv).r;
+        g.face_sdf_mirrored = texture(t_face_sdf, vec2(1.0 - uv.x, uv.y)).r;
+    }
+    g.highlight_mask = sample_slot(m, SLOT_HIGHLIGHT_MASK, t_highlight_mask, vec4(1.0)).r;
+    g.outline_id = uint(m.rim_params.z * 255.0 + 0.5);
+    g.lines_mask = sample_slot(m, SLOT_LINES_MASK, t_lines_mask, vec4(0.0)).r;
+    g.hair_mask = m.rim_params.w;
+    encode_gbuffer(g, o_t0, o_t1, o_t2, o_t3, o_t4);
+}
