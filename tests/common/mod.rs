@@ -1,6 +1,8 @@
 //! Helpers shared by the lavapipe integration tests.
 #![allow(dead_code)]
 
+pub mod scenes;
+
 use sumi_core::{Device, DeviceOptions};
 
 /// A device with validation and synchronization validation on.

@@ -14,12 +14,12 @@ pub fn mip_count(width: u32, height: u32) -> u32 {
 type State = (vk::PipelineStageFlags2, vk::AccessFlags2, vk::ImageLayout);
 
 const TRANSFER_DST: State = (
-    vk::PipelineStageFlags2::BLIT,
+    vk::PipelineStageFlags2::ALL_TRANSFER,
     vk::AccessFlags2::TRANSFER_WRITE,
     vk::ImageLayout::TRANSFER_DST_OPTIMAL,
 );
 const TRANSFER_SRC: State = (
-    vk::PipelineStageFlags2::BLIT,
+    vk::PipelineStageFlags2::ALL_TRANSFER,
     vk::AccessFlags2::TRANSFER_READ,
     vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
 );

@@ -2,10 +2,13 @@
 //! Rust and GLSL (the GLSL header is generated from [`layout`] at build time).
 #![warn(missing_docs)]
 
+pub mod base_pass;
 pub mod camera;
+pub mod debug_view;
 pub mod encoding;
 pub mod error;
 pub mod gpu_types;
+pub mod inspect;
 pub mod layout;
 pub mod normal;
 pub mod pack;

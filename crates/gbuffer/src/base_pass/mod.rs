@@ -1,0 +1,10 @@
+//! The base pass: meshes and materials into the G-buffer, depth and stencil, plus the
+//! eyebrow custom depth and the hair depth.
+
+mod passes;
+mod pipelines;
+
+pub use passes::{add_base_passes, GBufferTargets};
+pub use pipelines::{
+    BasePipelines, CUSTOM_DEPTH_FORMAT, DEPTH_FORMAT, SLOT_BINDINGS, TABLE_BINDINGS,
+};

@@ -1,0 +1,154 @@
+//! The base pass (G-buffer + depth/stencil) and the depth-only passes (eyebrow custom
+//! depth, hair depth), added to a render graph.
+
+use super::pipelines::{
+    BasePipelines, CUSTOM_DEPTH_FORMAT, DEPTH_FORMAT, SLOT_BINDINGS, TABLE_BINDINGS,
+};
+use crate::gpu_types::TEXTURE_SLOTS;
+use crate::layout::TARGETS;
+use crate::pack::target_format;
+use crate::shaders::depth_only_frag;
+use crate::upload::{Draw, GpuScene};
+use sumi_core::graph::{
+    ClearValue, ImageHandle, LoadOp, PassContext, PassKind, RenderGraph, TransientImage,
+};
+use sumi_core::{CoreError, Pipeline};
+
+/// The graph images the base passes write.
+pub struct GBufferTargets {
+    /// The colour targets in [`TARGETS`] order (color, normal, surface, toon, masks).
+    pub targets: Vec<ImageHandle>,
+    /// Scene depth (cleared to 1 = background) and stencil (`gpu_types::STENCIL_*`).
+    pub depth: ImageHandle,
+    /// Depth of the eyebrows alone (1 where there is no eyebrow).
+    pub custom_depth: ImageHandle,
+    /// Depth of the hair alone (1 where there is no hair).
+    pub hair_depth: ImageHandle,
+    /// Render width.
+    pub width: u32,
+    /// Render height.
+    pub height: u32,
+}
+
+fn push_constants(draw: &Draw) -> [u8; 8] {
+    let mut bytes = [0u8; 8];
+    bytes[..4].copy_from_slice(&draw.instance.to_le_bytes());
+    bytes[4..].copy_from_slice(&draw.material.to_le_bytes());
+    bytes
+}
+
+fn missing(kind: &str) -> CoreError {
+    CoreError::Invalid(format!(
+        "no {kind} pipeline for a draw (BasePipelines made for another scene?)"
+    ))
+}
+
+/// Records `draws` with the pipeline `pick` gives each, binding the tables once per pipeline
+/// and the material's textures per draw.
+fn record_draws<'p>(
+    ctx: &mut PassContext<'_>,
+    scene: &GpuScene,
+    draws: impl Iterator<Item = &'p Draw>,
+    pick: impl Fn(&Draw) -> Option<&'p Pipeline>,
+    slot_bindings: &[u32],
+    stencil: bool,
+) -> sumi_core::Result<()> {
+    let [frame, instances, materials] = TABLE_BINDINGS;
+    let tables = scene.table_descriptors(frame, instances, materials);
+    let mut bound: Option<*const Pipeline> = None;
+    ctx.bind_vertex_buffer(scene.vertices.raw, 0);
+    ctx.bind_index_buffer_u32(scene.indices.raw);
+    for draw in draws {
+        let pipeline = pick(draw).ok_or_else(|| missing("base"))?;
+        let textures = scene.material_descriptors(draw.material, slot_bindings);
+        if bound != Some(pipeline as *const Pipeline) {
+            let mut all = tables.to_vec();
+            all.extend_from_slice(&textures);
+            ctx.bind_pipeline_with(pipeline, &all)?;
+            bound = Some(pipeline as *const Pipeline);
+        } else {
+            ctx.push_per_draw(pipeline, &textures)?;
+        }
+        if stencil {
+            ctx.set_stencil_reference(draw.stencil);
+        }
+        ctx.push_constants(pipeline, &push_constants(draw))?;
+        ctx.draw_indexed(draw.index_count, draw.first_index, draw.vertex_offset);
+    }
+    Ok(())
+}
+
+/// Adds the base pass and the two depth-only passes for `scene` at `width` x `height`
+/// (the view comes from [`GpuScene::set_view`]).
+pub fn add_base_passes<'a>(
+    graph: &mut RenderGraph<'a>,
+    scene: &'a GpuScene,
+    pipelines: &'a BasePipelines,
+    width: u32,
+    height: u32,
+) -> GBufferTargets {
+    let image = |graph: &mut RenderGraph<'a>, name: &str, format| {
+        graph.create_image(
+            name,
+            TransientImage {
+                format,
+                width,
+                height,
+            },
+        )
+    };
+    let mut targets: Vec<ImageHandle> = TARGETS
+        .iter()
+        .enumerate()
+        .map(|(i, t)| image(graph, &format!("gbuffer {}", t.name), target_format(i)))
+        .collect();
+    let mut depth = image(graph, "scene depth", DEPTH_FORMAT);
+    let mut custom_depth = image(graph, "eyebrow custom depth", CUSTOM_DEPTH_FORMAT);
+    let mut hair_depth = image(graph, "hair depth", CUSTOM_DEPTH_FORMAT);
+
+    let mut pass = graph.add_pass("base pass", PassKind::Raster);
+    for t in &mut targets {
+        pass.color(t, LoadOp::Clear(ClearValue::Color([0.0; 4])));
+    }
+    pass.depth(&mut depth, LoadOp::Clear(ClearValue::DepthStencil(1.0, 0)));
+    pass.execute(move |ctx| {
+        record_draws(
+            ctx,
+            scene,
+            scene.draws.iter(),
+            |d| pipelines.gbuffer(d.key),
+            &SLOT_BINDINGS[..TEXTURE_SLOTS.len()],
+            true,
+        )
+    });
+
+    for (name, target, hair) in [
+        ("eyebrow custom depth", &mut custom_depth, false),
+        ("hair depth", &mut hair_depth, true),
+    ] {
+        let mut pass = graph.add_pass(name, PassKind::Raster);
+        pass.depth(target, LoadOp::Clear(ClearValue::DepthStencil(1.0, 0)));
+        pass.execute(move |ctx| {
+            let selected = scene
+                .draws
+                .iter()
+                .filter(move |d| if hair { d.hair } else { d.eyebrow });
+            record_draws(
+                ctx,
+                scene,
+                selected,
+                |d| pipelines.depth(d.key),
+                &[depth_only_frag::T_BASE_COLOR],
+                false,
+            )
+        });
+    }
+    GBufferTargets {
+        targets,
+        depth,
+        custom_depth,
+        hair_depth,
+        width,
+        height,
+    }
+}

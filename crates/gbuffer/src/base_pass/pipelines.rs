@@ -1,0 +1,228 @@
+//! The base-pass pipelines: one per variant (alpha test x double-sided x mirrored) that
+//! the scene's draws use, for the G-buffer pass and for the depth-only passes (eyebrow
+//! custom depth, hair depth).
+
+use crate::error::Result;
+use crate::gpu_types::TEXTURE_SLOTS;
+use crate::layout::TARGETS;
+use crate::pack::target_format;
+use crate::scene::Vertex;
+use crate::shaders::{self, base_frag, base_vert, depth_only_frag};
+use crate::upload::{GpuScene, PipelineKey};
+use std::collections::btree_map::{BTreeMap, Entry};
+use std::mem::offset_of;
+use sumi_core::pipeline::DepthState;
+use sumi_core::vk;
+use sumi_core::{BindingDecl, DescriptorKind, Device, GraphicsPipelineDesc, Pipeline};
+
+/// Format of the scene depth-stencil target.
+pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT_S8_UINT;
+/// Format of the eyebrow custom depth and the hair depth.
+pub const CUSTOM_DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
+
+/// Binding of each texture slot in the base fragment shader, in slot order.
+pub const SLOT_BINDINGS: [u32; TEXTURE_SLOTS.len()] = [
+    base_frag::T_BASE_COLOR,
+    base_frag::T_METALLIC_ROUGHNESS,
+    base_frag::T_NORMAL,
+    base_frag::T_OCCLUSION,
+    base_frag::T_SHADOW_MASK,
+    base_frag::T_TOON_AO,
+    base_frag::T_FACE_SDF,
+    base_frag::T_HIGHLIGHT_MASK,
+    base_frag::T_LINES_MASK,
+];
+
+/// Bindings of the frame uniforms, instance table and material table (shared by the base
+/// and depth-only shaders; `build.rs` reflection checks them at pipeline creation).
+pub const TABLE_BINDINGS: [u32; 3] = [base_vert::FRAME, base_vert::INSTANCES, base_frag::MATERIALS];
+
+const TABLES: [BindingDecl; 3] = [
+    BindingDecl::new(TABLE_BINDINGS[0], DescriptorKind::UniformBuffer),
+    BindingDecl::new(TABLE_BINDINGS[1], DescriptorKind::StorageBuffer),
+    BindingDecl::new(TABLE_BINDINGS[2], DescriptorKind::StorageBuffer),
+];
+
+fn vertex_input() -> (
+    [vk::VertexInputBindingDescription; 1],
+    [vk::VertexInputAttributeDescription; 6],
+) {
+    let attr =
+        |location: u32, format: vk::Format, offset: usize| vk::VertexInputAttributeDescription {
+            location,
+            binding: 0,
+            format,
+            offset: offset as u32,
+        };
+    (
+        [vk::VertexInputBindingDescription {
+            binding: 0,
+            stride: std::mem::size_of::<Vertex>() as u32,
+            input_rate: vk::VertexInputRate::VERTEX,
+        }],
+        [
+            attr(
+                0,
+                vk::Format::R32G32B32_SFLOAT,
+                offset_of!(Vertex, position),
+            ),
+            attr(1, vk::Format::R32G32B32_SFLOAT, offset_of!(Vertex, normal)),
+            attr(
+                2,
+                vk::Format::R32G32B32A32_SFLOAT,
+                offset_of!(Vertex, tangent),
+            ),
+            attr(3, vk::Format::R32G32_SFLOAT, offset_of!(Vertex, uv0)),
+            attr(4, vk::Format::R32G32_SFLOAT, offset_of!(Vertex, uv1)),
+            attr(
+                5,
+                vk::Format::R32G32B32A32_SFLOAT,
+                offset_of!(Vertex, color),
+            ),
+        ],
+    )
+}
+
+/// Vertex locations `depth_only.vert` reads: position, UV0, UV1, colour (for the alpha test).
+const DEPTH_ONLY_LOCATIONS: [u32; 4] = [0, 3, 4, 5];
+
+fn raster_state(key: PipelineKey) -> (vk::CullModeFlags, vk::FrontFace) {
+    let cull = if key.double_sided {
+        vk::CullModeFlags::NONE
+    } else {
+        vk::CullModeFlags::BACK
+    };
+    let front = if key.mirrored {
+        vk::FrontFace::CLOCKWISE
+    } else {
+        vk::FrontFace::COUNTER_CLOCKWISE
+    };
+    (cull, front)
+}
+
+fn variant_name(prefix: &str, key: PipelineKey) -> String {
+    format!(
+        "{prefix}{}{}{}",
+        if key.alpha_test { " alpha-test" } else { "" },
+        if key.double_sided {
+            " double-sided"
+        } else {
+            ""
+        },
+        if key.mirrored { " mirrored" } else { "" }
+    )
+}
+
+fn gbuffer_pipeline(device: &Device, key: PipelineKey) -> Result<Pipeline> {
+    let (bindings, attributes) = vertex_input();
+    let mut decls = TABLES.to_vec();
+    decls.extend(
+        SLOT_BINDINGS
+            .iter()
+            .map(|&b| BindingDecl::new(b, DescriptorKind::CombinedImageSampler)),
+    );
+    let formats: Vec<vk::Format> = (0..TARGETS.len()).map(target_format).collect();
+    let blend = vec![false; formats.len()];
+    let (cull, front) = raster_state(key);
+    let name = variant_name("base pass", key);
+    let stencil = vk::StencilOpState {
+        fail_op: vk::StencilOp::KEEP,
+        pass_op: vk::StencilOp::REPLACE,
+        depth_fail_op: vk::StencilOp::KEEP,
+        compare_op: vk::CompareOp::ALWAYS,
+        compare_mask: 0xff,
+        write_mask: 0xff,
+        reference: 0,
+    };
+    let mut desc = GraphicsPipelineDesc::new(&name, &shaders::BASE_VERT, Some(&shaders::BASE_FRAG));
+    desc.bindings = &decls;
+    desc.vertex_bindings = &bindings;
+    desc.vertex_attributes = &attributes;
+    desc.color_formats = &formats;
+    desc.blend = &blend;
+    desc.depth_format = Some(DEPTH_FORMAT);
+    desc.depth = Some(DepthState {
+        test: true,
+        write: true,
+        compare: vk::CompareOp::LESS_OR_EQUAL,
+    });
+    desc.stencil = Some(stencil);
+    desc.cull_mode = cull;
+    desc.front_face = front;
+    let spec = [(0, u32::from(key.alpha_test))];
+    desc.specialization = &spec;
+    Ok(Pipeline::graphics(device, &desc)?)
+}
+
+fn depth_pipeline(device: &Device, key: PipelineKey) -> Result<Pipeline> {
+    let (bindings, all_attributes) = vertex_input();
+    let attributes: Vec<_> = all_attributes
+        .into_iter()
+        .filter(|a| DEPTH_ONLY_LOCATIONS.contains(&a.location))
+        .collect();
+    let mut decls = TABLES.to_vec();
+    decls.push(BindingDecl::new(
+        depth_only_frag::T_BASE_COLOR,
+        DescriptorKind::CombinedImageSampler,
+    ));
+    let (cull, front) = raster_state(key);
+    let name = variant_name("depth only", key);
+    let mut desc = GraphicsPipelineDesc::new(
+        &name,
+        &shaders::DEPTH_ONLY_VERT,
+        Some(&shaders::DEPTH_ONLY_FRAG),
+    );
+    desc.bindings = &decls;
+    desc.vertex_bindings = &bindings;
+    desc.vertex_attributes = &attributes;
+    desc.depth_format = Some(CUSTOM_DEPTH_FORMAT);
+    desc.depth = Some(DepthState {
+        test: true,
+        write: true,
+        compare: vk::CompareOp::LESS_OR_EQUAL,
+    });
+    desc.cull_mode = cull;
+    desc.front_face = front;
+    let spec = [(0, u32::from(key.alpha_test))];
+    desc.specialization = &spec;
+    Ok(Pipeline::graphics(device, &desc)?)
+}
+
+/// The pipelines a scene's draws need (created once, at scene setup).
+pub struct BasePipelines {
+    gbuffer: BTreeMap<PipelineKey, Pipeline>,
+    depth: BTreeMap<PipelineKey, Pipeline>,
+}
+
+impl BasePipelines {
+    /// Creates the variants `scene` uses: every G-buffer variant of its draws and the
+    /// depth-only variants of its eyebrow and hair draws.
+    pub fn new(device: &Device, scene: &GpuScene) -> Result<BasePipelines> {
+        let mut gbuffer = BTreeMap::new();
+        let mut depth = BTreeMap::new();
+        for d in &scene.draws {
+            if let Entry::Vacant(slot) = gbuffer.entry(d.key) {
+                slot.insert(gbuffer_pipeline(device, d.key)?);
+            }
+            if let (true, Entry::Vacant(slot)) = (d.eyebrow || d.hair, depth.entry(d.key)) {
+                slot.insert(depth_pipeline(device, d.key)?);
+            }
+        }
+        Ok(BasePipelines { gbuffer, depth })
+    }
+
+    /// The G-buffer pipeline of `key`.
+    pub fn gbuffer(&self, key: PipelineKey) -> Option<&Pipeline> {
+        self.gbuffer.get(&key)
+    }
+
+    /// The depth-only pipeline of `key`.
+    pub fn depth(&self, key: PipelineKey) -> Option<&Pipeline> {
+        self.depth.get(&key)
+    }
+
+    /// Number of pipelines created.
+    pub fn count(&self) -> usize {
+        self.gbuffer.len() + self.depth.len()
+    }
+}
