@@ -268,6 +268,27 @@ fn non_monotone_masks_are_reported_and_still_baked() {
 }
 
 #[test]
+fn all_unlit_and_all_lit_masks() {
+    let masks = vec![
+        Mask::from_fn(32, 4, "dark", |_, _| false),
+        Mask::from_fn(32, 4, "half", |x, _| x < 16),
+        Mask::from_fn(32, 4, "full", |_, _| true),
+    ];
+    let map = bake_face_map(&masks, &FaceMapOptions::default()).expect("bake");
+    // The half mask's lit texels appear at once at its position (0.5), and the full mask
+    // lights the rest at once from there too.
+    assert!(
+        map.values.iter().all(|&v| (v - 0.5).abs() < 1e-6),
+        "{:?}",
+        map.values
+    );
+    // Two dark masks: never lit.
+    let dark = vec![masks[0].clone(), masks[0].clone()];
+    let map = bake_face_map(&dark, &FaceMapOptions::default()).expect("bake");
+    assert!(map.values.iter().all(|&v| v == 1.0));
+}
+
+#[test]
 fn blur_keeps_the_mean() {
     let sweep = Sweep::new(5);
     let masks = sweep.masks();

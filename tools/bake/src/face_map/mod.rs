@@ -115,6 +115,11 @@ impl FaceMap {
     }
 
     /// The map as a 16-bit grayscale image: `round(v * 65535)`.
+    ///
+    /// # Panics
+    ///
+    /// If `values` does not hold `width * height` texels, which only happens when the
+    /// fields were edited by hand.
     pub fn to_image16(&self) -> ImageBuffer<Luma<u16>, Vec<u16>> {
         let raw = self
             .values
