@@ -4,6 +4,11 @@
 #[allow(dead_code)]
 mod layout;
 
+#[path = "../core/src/gpu_struct.rs"]
+#[macro_use]
+#[allow(dead_code)]
+mod gpu_struct;
+
 #[path = "src/gpu_types.rs"]
 #[allow(dead_code)]
 mod gpu_types;
@@ -15,6 +20,7 @@ fn main() {
     println!("cargo:rerun-if-changed=src/layout.rs");
     println!("cargo:rerun-if-changed=src/glsl_gen.rs");
     println!("cargo:rerun-if-changed=src/gpu_types.rs");
+    println!("cargo:rerun-if-changed=../core/src/gpu_struct.rs");
     let header = glsl_gen::layout_header();
     let scene_types = glsl_gen::scene_types_header();
     sumi_shader_build::build_script_main_with(

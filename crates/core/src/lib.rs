@@ -7,6 +7,7 @@ pub mod demo;
 pub mod device;
 pub mod error;
 pub mod format;
+pub mod gpu_struct;
 pub mod graph;
 pub mod image;
 mod instance;

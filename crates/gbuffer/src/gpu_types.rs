@@ -1,72 +1,8 @@
 //! The structs the GPU reads (frame uniforms, instance table, material table), declared
-//! once: the macro below produces the Rust `#[repr(C)]` struct and the field list from which
-//! `build.rs` writes the GLSL twin (`scene_types.glsl`). Every member is 16-byte aligned,
-//! so std140 and std430 agree with `repr(C)`.
+//! once with `sumi_core::gpu_struct!`, which produces the Rust `#[repr(C)]` struct and the
+//! field list from which `build.rs` writes the GLSL twin (`scene_types.glsl`).
 //!
 //! Plain data with no dependencies so that `build.rs` can include it.
-
-/// A GLSL member type of a GPU struct.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum GpuType {
-    /// `vec4` = `[f32; 4]`.
-    Vec4,
-    /// `uvec4` = `[u32; 4]`.
-    UVec4,
-    /// `mat4` = `[[f32; 4]; 4]` (column-major).
-    Mat4,
-    /// `vec4 name[N]` = `[[f32; 4]; N]`.
-    Vec4Array(usize),
-}
-
-/// One member of a GPU struct: name, type, meaning.
-pub type GpuField = (&'static str, GpuType, &'static str);
-
-macro_rules! gpu_struct {
-    (@rust vec4) => { [f32; 4] };
-    (@rust uvec4) => { [u32; 4] };
-    (@rust mat4) => { [[f32; 4]; 4] };
-    (@rust [vec4; $n:literal]) => { [[f32; 4]; $n] };
-    (@ty vec4) => { GpuType::Vec4 };
-    (@ty uvec4) => { GpuType::UVec4 };
-    (@ty mat4) => { GpuType::Mat4 };
-    (@ty [vec4; $n:literal]) => { GpuType::Vec4Array($n) };
-    ($(#[doc = $sdoc:literal])* $name:ident { $($(#[doc = $doc:literal])+ $field:ident : $ty:tt),* $(,)? }) => {
-        $(#[doc = $sdoc])*
-        #[derive(Debug, Clone, Copy, PartialEq, Default)]
-        #[repr(C)]
-        pub struct $name {
-            $($(#[doc = $doc])+ pub $field: gpu_struct!(@rust $ty),)*
-        }
-        impl $name {
-            /// The members in order, for the generated GLSL struct.
-            pub const FIELDS: &'static [GpuField] = &[
-                $((stringify!($field), gpu_struct!(@ty $ty), concat!($($doc),+)),)*
-            ];
-            /// The GLSL struct name.
-            pub const GLSL_NAME: &'static str = stringify!($name);
-            /// The struct as bytes, for upload.
-            pub fn as_bytes(&self) -> &[u8] {
-                // SAFETY: repr(C), 4-byte scalars only, every member 16-byte sized: no padding.
-                unsafe {
-                    std::slice::from_raw_parts(
-                        (self as *const Self).cast::<u8>(),
-                        std::mem::size_of::<Self>(),
-                    )
-                }
-            }
-            /// A slice of these structs as bytes, for upload.
-            pub fn slice_as_bytes(items: &[Self]) -> &[u8] {
-                // SAFETY: as for `as_bytes`.
-                unsafe {
-                    std::slice::from_raw_parts(
-                        items.as_ptr().cast::<u8>(),
-                        std::mem::size_of_val(items),
-                    )
-                }
-            }
-        }
-    };
-}
 
 gpu_struct! {
     /// Per-frame camera data (uniform buffer of the base and lighting passes).

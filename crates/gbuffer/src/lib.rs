@@ -2,6 +2,11 @@
 //! Rust and GLSL (the GLSL header is generated from [`layout`] at build time).
 #![warn(missing_docs)]
 
+#[macro_use]
+extern crate sumi_core;
+
+use sumi_core::gpu_struct;
+
 pub mod base_pass;
 pub mod camera;
 pub mod debug_view;
