@@ -4,7 +4,7 @@
 mod passes;
 mod pipelines;
 
-pub use passes::{add_base_passes, GBufferTargets};
+pub use passes::{add_base_passes, add_depth_pass, DepthPass, GBufferTargets};
 pub use pipelines::{
     BasePipelines, CUSTOM_DEPTH_FORMAT, DEPTH_FORMAT, SLOT_BINDINGS, TABLE_BINDINGS,
 };

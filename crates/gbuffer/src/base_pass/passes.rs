@@ -9,10 +9,12 @@ use crate::layout::TARGETS;
 use crate::pack::target_format;
 use crate::shaders::depth_only_frag;
 use crate::upload::{Draw, GpuScene};
+use sumi_core::graph::StaticDescriptor;
 use sumi_core::graph::{
     ClearValue, ImageHandle, LoadOp, PassContext, PassKind, RenderGraph, TransientImage,
 };
-use sumi_core::{CoreError, Pipeline};
+use sumi_core::vk;
+use sumi_core::{CoreError, DescriptorKind, Pipeline};
 
 /// The graph images the base passes write.
 pub struct GBufferTargets {
@@ -52,9 +54,11 @@ fn record_draws<'p>(
     pick: impl Fn(&Draw) -> Option<&'p Pipeline>,
     slot_bindings: &[u32],
     stencil: bool,
+    frame_uniforms: vk::Buffer,
 ) -> sumi_core::Result<()> {
     let [frame, instances, materials] = TABLE_BINDINGS;
-    let tables = scene.table_descriptors(frame, instances, materials);
+    let mut tables = scene.table_descriptors(frame, instances, materials);
+    tables[0] = StaticDescriptor::buffer(frame, DescriptorKind::UniformBuffer, frame_uniforms);
     let mut bound: Option<*const Pipeline> = None;
     ctx.bind_vertex_buffer(scene.vertices.raw, 0);
     ctx.bind_index_buffer_u32(scene.indices.raw);
@@ -103,8 +107,6 @@ pub fn add_base_passes<'a>(
         .map(|(i, t)| image(graph, &format!("gbuffer {}", t.name), target_format(i)))
         .collect();
     let mut depth = image(graph, "scene depth", DEPTH_FORMAT);
-    let mut custom_depth = image(graph, "eyebrow custom depth", CUSTOM_DEPTH_FORMAT);
-    let mut hair_depth = image(graph, "hair depth", CUSTOM_DEPTH_FORMAT);
 
     let mut pass = graph.add_pass("base pass", PassKind::Raster);
     for t in &mut targets {
@@ -119,30 +121,34 @@ pub fn add_base_passes<'a>(
             |d| pipelines.gbuffer(d.key),
             &SLOT_BINDINGS[..TEXTURE_SLOTS.len()],
             true,
+            scene.frame.raw,
         )
     });
 
-    for (name, target, hair) in [
-        ("eyebrow custom depth", &mut custom_depth, false),
-        ("hair depth", &mut hair_depth, true),
-    ] {
-        let mut pass = graph.add_pass(name, PassKind::Raster);
-        pass.depth(target, LoadOp::Clear(ClearValue::DepthStencil(1.0, 0)));
-        pass.execute(move |ctx| {
-            let selected = scene
-                .draws
-                .iter()
-                .filter(move |d| if hair { d.hair } else { d.eyebrow });
-            record_draws(
-                ctx,
-                scene,
-                selected,
-                |d| pipelines.depth(d.key),
-                &[depth_only_frag::T_BASE_COLOR],
-                false,
-            )
-        });
-    }
+    let custom_depth = add_depth_pass(
+        graph,
+        scene,
+        pipelines,
+        DepthPass {
+            name: "eyebrow custom depth",
+            frame_uniforms: scene.frame.raw,
+            width,
+            height,
+        },
+        |d| d.eyebrow,
+    );
+    let hair_depth = add_depth_pass(
+        graph,
+        scene,
+        pipelines,
+        DepthPass {
+            name: "hair depth",
+            frame_uniforms: scene.frame.raw,
+            width,
+            height,
+        },
+        |d| d.hair,
+    );
     GBufferTargets {
         targets,
         depth,
@@ -151,4 +157,53 @@ pub fn add_base_passes<'a>(
         width,
         height,
     }
+}
+
+/// What a depth-only pass renders: its name, the frame uniforms it uses (a camera's, or a
+/// light's for a shadow map) and its size.
+#[derive(Debug, Clone, Copy)]
+pub struct DepthPass<'n> {
+    /// Pass and image name.
+    pub name: &'n str,
+    /// Uniform buffer holding the `FrameUniforms` of the view to render from.
+    pub frame_uniforms: vk::Buffer,
+    /// Width of the depth image.
+    pub width: u32,
+    /// Height of the depth image.
+    pub height: u32,
+}
+
+/// Adds a depth-only pass ([`CUSTOM_DEPTH_FORMAT`], cleared to 1) of the draws `select`
+/// keeps, alpha-tested like the base pass, and returns its depth image. The eyebrow custom
+/// depth, the hair depth and the toon crate's shadow map are such passes.
+pub fn add_depth_pass<'a>(
+    graph: &mut RenderGraph<'a>,
+    scene: &'a GpuScene,
+    pipelines: &'a BasePipelines,
+    pass: DepthPass<'_>,
+    select: impl Fn(&Draw) -> bool + 'a,
+) -> ImageHandle {
+    let mut target = graph.create_image(
+        pass.name,
+        TransientImage {
+            format: CUSTOM_DEPTH_FORMAT,
+            width: pass.width,
+            height: pass.height,
+        },
+    );
+    let frame = pass.frame_uniforms;
+    let mut node = graph.add_pass(pass.name, PassKind::Raster);
+    node.depth(&mut target, LoadOp::Clear(ClearValue::DepthStencil(1.0, 0)));
+    node.execute(move |ctx| {
+        record_draws(
+            ctx,
+            scene,
+            scene.draws.iter().filter(|d| select(d)),
+            |d| pipelines.depth(d.key),
+            &[depth_only_frag::T_BASE_COLOR],
+            false,
+            frame,
+        )
+    });
+    target
 }

@@ -195,8 +195,8 @@ pub struct BasePipelines {
 }
 
 impl BasePipelines {
-    /// Creates the variants `scene` uses: every G-buffer variant of its draws and the
-    /// depth-only variants of its eyebrow and hair draws.
+    /// Creates the variants `scene` uses: every G-buffer and depth-only variant of its draws
+    /// (depth-only passes: eyebrow custom depth, hair depth, shadow maps).
     pub fn new(device: &Device, scene: &GpuScene) -> Result<BasePipelines> {
         let mut gbuffer = BTreeMap::new();
         let mut depth = BTreeMap::new();
@@ -204,7 +204,7 @@ impl BasePipelines {
             if let Entry::Vacant(slot) = gbuffer.entry(d.key) {
                 slot.insert(gbuffer_pipeline(device, d.key)?);
             }
-            if let (true, Entry::Vacant(slot)) = (d.eyebrow || d.hair, depth.entry(d.key)) {
+            if let Entry::Vacant(slot) = depth.entry(d.key) {
                 slot.insert(depth_pipeline(device, d.key)?);
             }
         }
