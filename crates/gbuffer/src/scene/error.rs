@@ -48,7 +48,7 @@ pub enum SceneError {
         problem: String,
     },
     /// An image could not be decoded.
-    #[error("{}: image {what}: {problem}", path.display())]
+    #[error("{}: {what}: {problem}", path.display())]
     Image {
         /// The file that holds or names the image.
         path: PathBuf,

@@ -7,6 +7,8 @@
 
 mod error;
 mod geometry;
+mod load;
+mod look;
 mod material;
 mod nodes;
 mod texture;
@@ -14,6 +16,8 @@ mod toon;
 
 pub use error::SceneError;
 pub use geometry::{Aabb, Primitive, Vertex};
+pub use load::load;
+pub use look::apply_look;
 pub use material::{AlphaMode, Material, TextureRef, TextureTransform};
 pub use nodes::{Camera, Head, Instance, Light, LightKind, Node, Projection};
 pub use texture::{Filter, ImageData, SamplerInfo, Texture, Wrap};

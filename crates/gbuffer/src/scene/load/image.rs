@@ -1,0 +1,89 @@
+//! Image decoding to RGBA8, with the dimensions checked against the caps before decoding.
+
+use super::{buffers, Ctx};
+use crate::scene::{ImageData, Limits, SceneError};
+use gltf::json;
+use std::borrow::Cow;
+use std::io::Cursor;
+use std::path::Path;
+
+/// Decodes `bytes` (PNG or JPEG) named `name`; `holder` is the file that holds or names it.
+pub(crate) fn decode(
+    bytes: &[u8],
+    name: &str,
+    holder: &Path,
+    limits: &Limits,
+) -> Result<ImageData, SceneError> {
+    let image_error = |problem: String| SceneError::Image {
+        path: holder.to_path_buf(),
+        what: name.to_string(),
+        problem,
+    };
+    let reader = || {
+        ::image::ImageReader::new(Cursor::new(bytes))
+            .with_guessed_format()
+            .map_err(|e| image_error(e.to_string()))
+    };
+    let probe = reader()?;
+    if probe.format().is_none() {
+        return Err(image_error(
+            "unknown format (PNG and JPEG are supported)".into(),
+        ));
+    }
+    let (width, height) = probe
+        .into_dimensions()
+        .map_err(|e| image_error(e.to_string()))?;
+    if width > limits.max_image_side || height > limits.max_image_side {
+        return Err(SceneError::TooLarge {
+            path: holder.to_path_buf(),
+            problem: format!(
+                "{name} is {width}x{height}, the limit (max_image_side) is {}",
+                limits.max_image_side
+            ),
+        });
+    }
+    if width == 0 || height == 0 {
+        return Err(image_error(format!("empty image ({width}x{height})")));
+    }
+    let mut decoder = reader()?;
+    let mut caps = ::image::Limits::default();
+    caps.max_image_width = Some(limits.max_image_side);
+    caps.max_image_height = Some(limits.max_image_side);
+    decoder.limits(caps);
+    let decoded = decoder.decode().map_err(|e| image_error(e.to_string()))?;
+    let rgba = decoded.into_rgba8();
+    Ok(ImageData {
+        name: name.to_string(),
+        width: rgba.width(),
+        height: rgba.height(),
+        rgba8: rgba.into_raw(),
+    })
+}
+
+/// Decodes every image of the document, in order.
+pub(crate) fn decode_gltf_images(
+    root: &json::Root,
+    buffers: &[Cow<'_, [u8]>],
+    ctx: &Ctx,
+) -> Result<Vec<ImageData>, SceneError> {
+    let mut out = Vec::with_capacity(root.images.len());
+    for (i, image) in root.images.iter().enumerate() {
+        let shown = image.name.clone().or_else(|| {
+            image
+                .uri
+                .as_deref()
+                .filter(|u| !u.starts_with("data:"))
+                .map(|u| u.rsplit('/').next().unwrap_or(u).to_string())
+        });
+        let name = super::label("image", i, shown.as_deref());
+        let bytes: Cow<[u8]> = match (&image.uri, image.buffer_view) {
+            (Some(uri), _) => Cow::Owned(ctx.origin.read_uri(uri, ctx.limits)?),
+            (None, Some(view)) => Cow::Borrowed(buffers::view(root, buffers, view.value(), ctx)?.0),
+            (None, None) => {
+                return Err(ctx.content(format!("{name} has neither a uri nor a bufferView")))
+            }
+        };
+        out.push(decode(&bytes, &name, ctx.path, ctx.limits)?);
+    }
+    Ok(out)
+}
