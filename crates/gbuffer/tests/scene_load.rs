@@ -582,3 +582,117 @@ fn cameras_and_lights_follow_their_nodes() {
         l.direction
     );
 }
+
+#[test]
+fn sparse_accessors_with_and_without_a_buffer_view() {
+    let mut b = Builder::default();
+    let (mut attributes, indices) = quad(&mut b);
+    // POSITION: vertex 2 moved to (5, 5, 0) by a sparse substitution.
+    let sparse_indices = b.view(&[2u8]);
+    let sparse_values = b.view(
+        &[5.0f32, 5.0, 0.0]
+            .iter()
+            .flat_map(|v| v.to_le_bytes())
+            .collect::<Vec<u8>>(),
+    );
+    b.accessors[attributes["POSITION"].as_u64().unwrap() as usize]["sparse"] = json!({
+        "count": 1,
+        "indices": {"bufferView": sparse_indices, "componentType": 5121},
+        "values": {"bufferView": sparse_values}
+    });
+    // TEXCOORD_0: no buffer view (all zeros) except vertex 1.
+    let uv_indices = b.view(&1u16.to_le_bytes());
+    let uv_values = b.view(
+        &[0.5f32, 0.25]
+            .iter()
+            .flat_map(|v| v.to_le_bytes())
+            .collect::<Vec<u8>>(),
+    );
+    b.accessors.push(json!({
+        "componentType": 5126, "count": 4, "type": "VEC2",
+        "sparse": {
+            "count": 1,
+            "indices": {"bufferView": uv_indices, "componentType": 5123},
+            "values": {"bufferView": uv_values}
+        }
+    }));
+    attributes["TEXCOORD_0"] = json!(b.accessors.len() - 1);
+    let doc = b.embed(json!({
+        "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [{"attributes": attributes, "indices": indices}]}]
+    }));
+    let s = one_primitive(doc);
+    let v = &s.primitives[0].vertices;
+    assert_eq!(v[2].position, [5.0, 5.0, 0.0]);
+    assert_eq!(v[1].position, [1.0, 0.0, 0.0]);
+    assert_eq!(v[0].uv0, [0.0, 0.0]);
+    assert_eq!(v[1].uv0, [0.5, 0.25]);
+    assert_eq!(s.primitives[0].bounds.max, Vec3::new(5.0, 5.0, 0.0));
+}
+
+#[test]
+fn normalised_uvs_and_colours() {
+    let mut b = Builder::default();
+    let (mut attributes, indices) = quad(&mut b);
+    let uv1: Vec<u8> = [0u16, 65535, 65535, 65535, 65535, 0, 0, 0]
+        .iter()
+        .flat_map(|v| v.to_le_bytes())
+        .collect();
+    attributes["TEXCOORD_1"] = json!(b.raw(&uv1, 5123, 4, "VEC2", true));
+    let colors = [
+        255u8, 0, 0, 255, 0, 255, 0, 128, 0, 0, 255, 0, 255, 255, 255, 255,
+    ];
+    attributes["COLOR_0"] = json!(b.raw(&colors, 5121, 4, "VEC4", true));
+    let doc = b.embed(json!({
+        "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [{"attributes": attributes, "indices": indices}]}]
+    }));
+    let s = one_primitive(doc);
+    let v = &s.primitives[0].vertices;
+    assert_eq!(v[0].uv1, [0.0, 1.0]);
+    assert_eq!(v[2].uv1, [1.0, 0.0]);
+    assert_eq!(v[0].uv0, [0.0, 1.0], "UV0 from the float accessor");
+    assert_eq!(v[0].color, [1.0, 0.0, 0.0, 1.0]);
+    assert!((v[1].color[3] - 128.0 / 255.0).abs() < 1e-6);
+
+    // COLOR_0 as float VEC3: alpha 1.
+    let mut b = Builder::default();
+    let (mut attributes, indices) = quad(&mut b);
+    attributes["COLOR_0"] = json!(b.floats(&[0.5, 0.25, 0.125].repeat(4), 3));
+    let doc = b.embed(json!({
+        "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [{"attributes": attributes, "indices": indices}]}]
+    }));
+    let s = one_primitive(doc);
+    assert_eq!(s.primitives[0].vertices[3].color, [0.5, 0.25, 0.125, 1.0]);
+}
+
+#[test]
+fn percent_encoded_file_names_and_glb_images() {
+    let dir = TempDir::new("percent");
+    dir.write("my tex.png", png(3, 2, [9, 8, 7, 255]));
+    let mut doc = one_quad(json!({"material": 0}));
+    doc["images"] = json!([{"uri": "my%20tex.png"}]);
+    doc["textures"] = json!([{"source": 0}]);
+    doc["materials"] = json!([{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}]);
+    let path = write_json(&dir, "m.gltf", &doc);
+    let s = load(&path);
+    assert_eq!((s.images[0].width, s.images[0].height), (3, 2));
+    assert!(s.images[0].name.contains("my%20tex.png"));
+
+    // The same as a GLB: the buffer in the BIN chunk, the image in a buffer view.
+    let mut b = Builder::default();
+    let (attributes, indices) = quad(&mut b);
+    let image_view = b.view(&png(5, 1, [1, 1, 1, 255]));
+    let mut doc = b.embed(json!({
+        "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [{"attributes": attributes, "indices": indices}]}],
+        "images": [{"bufferView": image_view, "mimeType": "image/png"}]
+    }));
+    doc["buffers"] = json!([{"byteLength": b.bin.len()}]);
+    let path = dir.write("m.glb", glb(&doc, &b.bin));
+    let s = load(&path);
+    check_invariants(&s);
+    assert_eq!((s.images[0].width, s.images[0].height), (5, 1));
+    assert_eq!(s.images[0].name, "image 0");
+}

@@ -405,3 +405,36 @@ fn garbage_never_panics() {
         let _ = load(&path);
     }
 }
+
+#[test]
+fn odd_uris_fail_cleanly() {
+    let dir = TempDir::new("odduri");
+    let mut doc = one_quad(json!({}));
+    for (uri, keyword) in [
+        ("dät€:x", "cannot read"),
+        ("data€;base64,AAAA", "cannot read"),
+        ("data:application/octet-stream;base64,@@@@", "base64"),
+        ("data:application/octet-stream;bäse64", "comma"),
+        ("data:;base64,AAAA", "shorter"),
+        ("bad%zzescape.bin", "percent"),
+        ("", "empty"),
+    ] {
+        doc["buffers"] = json!([{"byteLength": 16, "uri": uri}]);
+        let path = write_json(&dir, "u.gltf", &doc);
+        expect_error(load(&path), "u.gltf", &[keyword]);
+    }
+}
+
+#[test]
+fn non_unorm_uvs_are_refused() {
+    let dir = TempDir::new("uvint");
+    let mut b = Builder::default();
+    let (mut attributes, indices) = quad(&mut b);
+    attributes["TEXCOORD_0"] = json!(b.raw(&[0u8; 8], 5121, 4, "VEC2", false));
+    let doc = b.embed(json!({
+        "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [{"attributes": attributes, "indices": indices}]}]
+    }));
+    let path = write_json(&dir, "uv.gltf", &doc);
+    expect_error(load(&path), "uv.gltf", &["TEXCOORD_0", "normalized"]);
+}

@@ -158,7 +158,8 @@ pub struct Builder {
 }
 
 impl Builder {
-    fn view(&mut self, bytes: &[u8]) -> usize {
+    /// A buffer view of `bytes` (4-byte aligned in the buffer).
+    pub fn view(&mut self, bytes: &[u8]) -> usize {
         while self.bin.len() % 4 != 0 {
             self.bin.push(0);
         }
@@ -190,6 +191,23 @@ impl Builder {
             a["max"] = json!(max);
         }
         self.accessors.push(a);
+        self.accessors.len() - 1
+    }
+
+    /// An accessor over `bytes` with any component type, type and normalisation.
+    pub fn raw(
+        &mut self,
+        bytes: &[u8],
+        component: u32,
+        count: usize,
+        ty: &str,
+        normalized: bool,
+    ) -> usize {
+        let view = self.view(bytes);
+        self.accessors.push(json!({
+            "bufferView": view, "componentType": component, "count": count, "type": ty,
+            "normalized": normalized
+        }));
         self.accessors.len() - 1
     }
 

@@ -298,7 +298,10 @@ mod tests {
             to_triangle_list(Mode::TriangleFan, vec![0, 1, 2, 3]),
             vec![1, 2, 0, 2, 3, 0]
         );
-        assert_eq!(to_triangle_list(Mode::TriangleStrip, vec![0, 1]), Vec::<u32>::new());
+        assert_eq!(
+            to_triangle_list(Mode::TriangleStrip, vec![0, 1]),
+            Vec::<u32>::new()
+        );
         assert_eq!(
             to_triangle_list(Mode::Triangles, vec![0, 1, 2, 3]),
             vec![0, 1, 2]

@@ -141,7 +141,9 @@ fn load_gltf(path: &Path, limits: &Limits) -> Result<Scene, SceneError> {
     })
 }
 
-/// Parses and schema-checks the JSON.
+/// Parses and schema-checks the JSON. This is what `gltf::Gltf::from_slice` does, minus its
+/// GLB framing (see [`glb`]), plus a pre-check of what its validation indexes unchecked, and
+/// with `extensionsRequired` checked against this loader rather than the `gltf` crate.
 fn parse_json(bytes: &[u8], ctx: &Ctx) -> Result<json::Root, SceneError> {
     use json::validation::Validate;
     let format = |problem: String| SceneError::Format {

@@ -139,8 +139,10 @@ pub(crate) fn place(
         lights: Vec::new(),
         bounds: Aabb::EMPTY,
     };
+    // Depth-first, in document order (the stack holds children reversed).
     let mut visited = vec![false; count];
     let mut stack = scene_roots;
+    stack.reverse();
     while let Some(i) = stack.pop() {
         if i >= count {
             return Err(ctx.content(format!("the scene names node {i}, which does not exist")));
@@ -149,7 +151,14 @@ pub(crate) fn place(
             continue;
         }
         place_node(root, i, by_mesh, primitives, &mut placed, ctx)?;
-        stack.extend(root.nodes[i].children.iter().flatten().map(|c| c.value()));
+        stack.extend(
+            root.nodes[i]
+                .children
+                .iter()
+                .flatten()
+                .rev()
+                .map(|c| c.value()),
+        );
     }
     Ok(placed)
 }

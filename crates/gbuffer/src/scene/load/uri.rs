@@ -41,7 +41,10 @@ impl Origin {
 
     /// The bytes a glTF URI names: a `data:` URI or a percent-encoded relative path.
     pub fn read_uri(&self, uri: &str, limits: &Limits) -> Result<Vec<u8>, SceneError> {
-        if uri.len() >= 5 && uri[..5].eq_ignore_ascii_case("data:") {
+        if uri
+            .get(..5)
+            .is_some_and(|p| p.eq_ignore_ascii_case("data:"))
+        {
             return self.read_data_uri(uri, limits);
         }
         let decoded = percent_decode(uri).map_err(|p| self.uri_error(uri, p))?;
@@ -110,7 +113,7 @@ impl Origin {
     }
 
     fn read_data_uri(&self, uri: &str, limits: &Limits) -> Result<Vec<u8>, SceneError> {
-        let rest = &uri[5..];
+        let rest = uri.get(5..).unwrap_or_default();
         let comma = rest
             .find(',')
             .ok_or_else(|| self.uri_error(short(uri), "data: URI without a comma"))?;
@@ -125,8 +128,11 @@ impl Origin {
                 ),
             });
         }
-        let is_base64 =
-            header.len() >= 7 && header[header.len() - 7..].eq_ignore_ascii_case(";base64");
+        let is_base64 = header
+            .len()
+            .checked_sub(7)
+            .and_then(|at| header.get(at..))
+            .is_some_and(|tail| tail.eq_ignore_ascii_case(";base64"));
         if is_base64 {
             base64_decode(payload).map_err(|p| self.uri_error(short(uri), p))
         } else {

@@ -96,7 +96,7 @@ fn toml_message(e: &toml::de::Error, text: &str) -> String {
     let message = e.message().trim();
     match e.span() {
         Some(span) => {
-            let before = &text[..span.start.min(text.len())];
+            let before = text.get(..span.start).unwrap_or(text);
             let line = before.matches('\n').count() + 1;
             let column = before.len() - before.rfind('\n').map_or(0, |n| n + 1) + 1;
             format!("TOML error at line {line}, column {column}: {message}")
