@@ -95,24 +95,6 @@ pub fn layout_header() -> String {
     s
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn header_names_every_field_model_and_flag() {
-        let h = layout_header();
-        for f in FIELDS {
-            assert!(h.contains(&format!(" {};", f.name)), "{}", f.name);
-        }
-        for (name, id) in SHADING_MODELS {
-            assert!(h.contains(&format!("SHADING_MODEL_{name} = {id}u;")));
-        }
-        assert!(h.contains("w1 |= (f.shading_model & 15u) << 24u;"), "{h}");
-        assert!(h.contains("f.flags = ((w1 >> 28u) & 15u);"), "{h}");
-    }
-}
-
 /// The complete text of `scene_types.glsl`: the GPU structs, texture slots, stencil bits.
 pub fn scene_types_header() -> String {
     use super::gpu_types::{
@@ -131,4 +113,22 @@ pub fn scene_types_header() -> String {
     }
     s.push_str("\n#endif\n");
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn header_names_every_field_model_and_flag() {
+        let h = layout_header();
+        for f in FIELDS {
+            assert!(h.contains(&format!(" {};", f.name)), "{}", f.name);
+        }
+        for (name, id) in SHADING_MODELS {
+            assert!(h.contains(&format!("SHADING_MODEL_{name} = {id}u;")));
+        }
+        assert!(h.contains("w1 |= (f.shading_model & 15u) << 24u;"), "{h}");
+        assert!(h.contains("f.flags = ((w1 >> 28u) & 15u);"), "{h}");
+    }
 }

@@ -137,6 +137,38 @@ pub fn build_script_main_with(
     }
 }
 
+/// The generated GLSL headers a dependency published with `cargo:glsl_include=DIR` (the
+/// dependency has `links = "<name>"`; `links_upper` is that name upper-cased, e.g.
+/// `SUMI_GBUFFER`), as (file name, text) pairs for [`build_script_main_with`]. Fails the
+/// build with a clear message when the dependency published none.
+pub fn dependency_includes(links_upper: &str) -> Vec<(String, String)> {
+    let var = format!("DEP_{links_upper}_GLSL_INCLUDE");
+    let Some(dir) = env::var_os(&var) else {
+        fail(&format!(
+            "{var} is not set: the dependency publishes no generated GLSL headers"
+        ));
+    };
+    let dir = PathBuf::from(dir);
+    println!("cargo:rerun-if-changed={}", dir.display());
+    let entries = match fs::read_dir(&dir) {
+        Ok(e) => e,
+        Err(e) => fail(&format!("cannot read {}: {e}", dir.display())),
+    };
+    let mut out = Vec::new();
+    for entry in entries.flatten() {
+        let path = entry.path();
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if path.extension().is_some_and(|e| e == "glsl") {
+            match fs::read_to_string(&path) {
+                Ok(text) => out.push((name, text)),
+                Err(e) => fail(&format!("cannot read {}: {e}", path.display())),
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
 /// The `glsl/` directory of the nearest ancestor of `start` (or `start` itself) that has a
 /// `glsl/include` directory.
 pub fn find_glsl_root(start: &Path) -> Option<PathBuf> {

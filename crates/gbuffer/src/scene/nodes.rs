@@ -117,8 +117,12 @@ pub struct Head {
 impl Head {
     /// World-space unit front and right vectors under the node transform `world`.
     pub fn world_vectors(&self, world: &Mat4) -> (Vec3, Vec3) {
-        let front = world.transform_vector3(self.local_front).normalize_or(Vec3::Z);
-        let right = world.transform_vector3(self.local_right).normalize_or(Vec3::NEG_X);
+        let front = world
+            .transform_vector3(self.local_front)
+            .normalize_or(Vec3::Z);
+        let right = world
+            .transform_vector3(self.local_right)
+            .normalize_or(Vec3::NEG_X);
         (front, right)
     }
 }

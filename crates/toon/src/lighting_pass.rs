@@ -1,0 +1,279 @@
+//! The deferred lighting pass (full-screen raster or compute) and the main light's shadow
+//! map pass, with the per-frame light buffers they read.
+
+use crate::error::Result;
+use crate::gpu_types::{LightData, LightingParams, MAX_LIGHTS};
+use crate::lights::LightRig;
+use crate::shaders::{self, lighting_comp, lighting_frag as b};
+use sumi_core::graph::{ImageHandle, LoadOp, PassKind, RenderGraph, TransientImage};
+use sumi_core::vk;
+use sumi_core::{BindingDecl, Buffer, BufferDesc, DescriptorKind, Device, GraphicsPipelineDesc};
+use sumi_core::{Image, ImageDesc, MemoryLocation, Pipeline, Sampler, SamplerDesc};
+use sumi_gbuffer::base_pass::{add_depth_pass, BasePipelines, DepthPass, GBufferTargets};
+use sumi_gbuffer::camera::View;
+use sumi_gbuffer::gpu_types::FrameUniforms;
+use sumi_gbuffer::upload::GpuScene;
+
+/// Format of the lit HDR scene colour.
+pub const HDR_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
+
+/// Which implementation of the lighting pass runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LightingVariant {
+    /// A full-screen triangle (the faster one on lavapipe; see docs/performance.md).
+    #[default]
+    Fullscreen,
+    /// A compute dispatch writing a storage image.
+    Compute,
+}
+
+const SAMPLED: [u32; 7] = [
+    b::U_COLOR,
+    b::U_NORMAL,
+    b::U_SURFACE,
+    b::U_TOON,
+    b::U_DEPTH,
+    b::U_RAMP,
+    b::U_SHADOW,
+];
+
+fn decls(output: Option<u32>) -> Vec<BindingDecl> {
+    let mut d: Vec<BindingDecl> = SAMPLED
+        .iter()
+        .map(|&i| BindingDecl::new(i, DescriptorKind::CombinedImageSampler))
+        .collect();
+    d.push(BindingDecl::new(b::FRAME, DescriptorKind::UniformBuffer));
+    d.push(BindingDecl::new(b::PARAMS, DescriptorKind::UniformBuffer));
+    d.push(BindingDecl::new(
+        b::MATERIALS,
+        DescriptorKind::StorageBuffer,
+    ));
+    d.push(BindingDecl::new(b::LIGHTS, DescriptorKind::StorageBuffer));
+    if let Some(o) = output {
+        d.push(BindingDecl::new(o, DescriptorKind::StorageImage));
+    }
+    d
+}
+
+/// The lighting pipelines, samplers, the per-frame light buffers and the shadow view.
+pub struct ToonLighting {
+    fullscreen: Pipeline,
+    compute: Pipeline,
+    nearest: Sampler,
+    no_shadow: Image,
+    lights: Buffer,
+    params: Buffer,
+    shadow_frame: Buffer,
+    rig: LightRig,
+}
+
+fn host_buffer(
+    device: &Device,
+    name: &str,
+    size: usize,
+    usage: vk::BufferUsageFlags,
+) -> Result<Buffer> {
+    Ok(Buffer::new(
+        device,
+        name,
+        BufferDesc {
+            size: size as u64,
+            usage,
+            location: MemoryLocation::CpuToGpu,
+        },
+    )?)
+}
+
+impl ToonLighting {
+    /// Creates the pipelines and buffers (once).
+    pub fn new(device: &Device) -> Result<ToonLighting> {
+        let frag_decls = decls(None);
+        let mut desc = GraphicsPipelineDesc::new(
+            "toon lighting",
+            &sumi_core::shaders::FULLSCREEN_VERT,
+            Some(&shaders::LIGHTING_FRAG),
+        );
+        desc.bindings = &frag_decls;
+        desc.color_formats = &[HDR_FORMAT];
+        desc.blend = &[false];
+        let fullscreen = Pipeline::graphics(device, &desc)?;
+        let compute = Pipeline::compute(
+            device,
+            "toon lighting (compute)",
+            &shaders::LIGHTING_COMP,
+            &decls(Some(lighting_comp::O_COLOR)),
+            &[],
+        )?;
+        let white = ImageDesc::new(vk::Format::R32_SFLOAT, 1, 1, vk::ImageUsageFlags::SAMPLED);
+        let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
+        let uniform = vk::BufferUsageFlags::UNIFORM_BUFFER;
+        let mut lighting = ToonLighting {
+            fullscreen,
+            compute,
+            nearest: Sampler::new(device, "lighting nearest", SamplerDesc::NEAREST_CLAMP)?,
+            no_shadow: Image::with_data(device, "no shadow map", white, &1.0f32.to_le_bytes())?,
+            lights: host_buffer(
+                device,
+                "lights",
+                MAX_LIGHTS * std::mem::size_of::<LightData>(),
+                storage,
+            )?,
+            params: host_buffer(
+                device,
+                "lighting params",
+                std::mem::size_of::<LightingParams>(),
+                uniform,
+            )?,
+            shadow_frame: host_buffer(
+                device,
+                "shadow view",
+                std::mem::size_of::<FrameUniforms>(),
+                uniform,
+            )?,
+            rig: LightRig::default(),
+        };
+        lighting.set_lights(&LightRig::default(), &sumi_gbuffer::scene::Aabb::EMPTY)?;
+        Ok(lighting)
+    }
+
+    /// Writes the lights of the next frame; the shadow map is fitted to `bounds` (the
+    /// scene's). Call between frames.
+    pub fn set_lights(&mut self, rig: &LightRig, bounds: &sumi_gbuffer::scene::Aabb) -> Result<()> {
+        let data = rig.light_data();
+        let params = rig.params(bounds);
+        if !data.is_empty() {
+            self.lights.write(0, LightData::slice_as_bytes(&data))?;
+        }
+        self.params.write(0, params.as_bytes())?;
+        let view_proj = glam::Mat4::from_cols_array_2d(&params.shadow_view_proj);
+        let resolution = rig.shadows.map_or(1, |s| s.resolution);
+        let shadow_view = FrameUniforms {
+            view_proj: params.shadow_view_proj,
+            inv_view_proj: view_proj.inverse().to_cols_array_2d(),
+            viewport: [
+                resolution as f32,
+                resolution as f32,
+                1.0 / resolution as f32,
+                1.0 / resolution as f32,
+            ],
+            ..View::default().uniforms()
+        };
+        self.shadow_frame.write(0, shadow_view.as_bytes())?;
+        self.rig = rig.clone();
+        Ok(())
+    }
+
+    /// The rig last written with [`ToonLighting::set_lights`].
+    pub fn rig(&self) -> &LightRig {
+        &self.rig
+    }
+
+    /// Adds the main light's shadow-map pass when the rig casts one; returns its depth.
+    pub fn add_shadow_pass<'a>(
+        &'a self,
+        graph: &mut RenderGraph<'a>,
+        scene: &'a GpuScene,
+        pipelines: &'a BasePipelines,
+    ) -> Option<ImageHandle> {
+        if !self.rig.casts_shadow_map() {
+            return None;
+        }
+        let resolution = self.rig.shadows.map_or(2048, |s| s.resolution);
+        Some(add_depth_pass(
+            graph,
+            scene,
+            pipelines,
+            DepthPass {
+                name: "shadow map",
+                frame_uniforms: self.shadow_frame.raw,
+                width: resolution,
+                height: resolution,
+            },
+            |_| true,
+        ))
+    }
+
+    /// Adds the lighting pass: `gbuffer` lit by the rig into a new HDR image (alpha 0 on
+    /// background), reading `shadow_map` when given.
+    pub fn add_lighting_pass<'a>(
+        &'a self,
+        graph: &mut RenderGraph<'a>,
+        scene: &'a GpuScene,
+        gbuffer: &GBufferTargets,
+        shadow_map: Option<&ImageHandle>,
+        variant: LightingVariant,
+    ) -> ImageHandle {
+        let mut out = graph.create_image(
+            "scene colour (HDR)",
+            TransientImage {
+                format: HDR_FORMAT,
+                width: gbuffer.width,
+                height: gbuffer.height,
+            },
+        );
+        let kind = match variant {
+            LightingVariant::Fullscreen => PassKind::Raster,
+            LightingVariant::Compute => PassKind::Compute,
+        };
+        let mut pass = graph.add_pass("toon lighting", kind);
+        let nearest = self.nearest.raw;
+        let sources = gbuffer.targets[..4].iter().chain([&gbuffer.depth]);
+        for (binding, image) in SAMPLED[..5].iter().zip(sources) {
+            pass.bind_sampled_with(*binding, image, nearest);
+        }
+        pass.bind_static_image(b::U_RAMP, scene.ramp_image.view, Some(nearest));
+        match shadow_map {
+            Some(map) => pass.bind_sampled_with(b::U_SHADOW, map, nearest),
+            None => pass.bind_static_image(b::U_SHADOW, self.no_shadow.view, Some(nearest)),
+        };
+        let whole = vk::WHOLE_SIZE;
+        pass.bind_static_buffer(
+            b::FRAME,
+            DescriptorKind::UniformBuffer,
+            scene.frame.raw,
+            0,
+            whole,
+        )
+        .bind_static_buffer(
+            b::PARAMS,
+            DescriptorKind::UniformBuffer,
+            self.params.raw,
+            0,
+            whole,
+        )
+        .bind_static_buffer(
+            b::MATERIALS,
+            DescriptorKind::StorageBuffer,
+            scene.materials.raw,
+            0,
+            whole,
+        )
+        .bind_static_buffer(
+            b::LIGHTS,
+            DescriptorKind::StorageBuffer,
+            self.lights.raw,
+            0,
+            whole,
+        );
+        let (width, height) = (gbuffer.width, gbuffer.height);
+        match variant {
+            LightingVariant::Fullscreen => {
+                pass.color(&mut out, LoadOp::DontCare);
+                pass.execute(move |ctx| {
+                    ctx.bind_pipeline(&self.fullscreen)?;
+                    ctx.draw(3);
+                    Ok(())
+                });
+            }
+            LightingVariant::Compute => {
+                pass.bind_storage_write(lighting_comp::O_COLOR, &mut out);
+                pass.execute(move |ctx| {
+                    ctx.bind_pipeline(&self.compute)?;
+                    ctx.dispatch_2d(width, height, [16, 8]);
+                    Ok(())
+                });
+            }
+        }
+        out
+    }
+}

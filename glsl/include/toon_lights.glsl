@@ -1,0 +1,57 @@
+// Punctual lights (KHR_lights_punctual attenuation) and the main light's shadow map.
+// Rust twin: crates/toon/src/twin/lights.rs.
+#ifndef SUMI_TOON_LIGHTS
+#define SUMI_TOON_LIGHTS
+#include "toon_types.glsl"
+
+// Direction towards the light (xyz) and the radiance arriving at `p` (in w: attenuation).
+vec4 light_direction_attenuation(LightData light, vec3 p) {
+    if (light.position_kind.w == 0.0) {
+        return vec4(-light.direction_range.xyz, 1.0);
+    }
+    vec3 d = light.position_kind.xyz - p;
+    float dist2 = max(dot(d, d), 1e-8);
+    float dist = sqrt(dist2);
+    vec3 l = d / dist;
+    float att = 1.0 / dist2;
+    float range = light.direction_range.w;
+    if (range > 0.0) {
+        float x = dist / range;
+        float window = clamp(1.0 - x * x * x * x, 0.0, 1.0);
+        att *= window * window;
+    }
+    if (light.position_kind.w == 2.0) {
+        float cd = dot(light.direction_range.xyz, -l);
+        float t = clamp((cd - light.cone.x) / max(light.cone.y - light.cone.x, 1e-4), 0.0, 1.0);
+        att *= t * t;
+    }
+    return vec4(l, att);
+}
+
+// Crisp received shadow from a 3x3 depth comparison: the lit fraction through a
+// smoothstep of half-width `edge` around 0.5 (a hard step when `edge` is 0).
+float shadow_visibility(sampler2D shadow_map, LightingParams params, vec3 p, vec3 n) {
+    if ((params.counts.z & OPTION_SHADOWS) == 0u) {
+        return 1.0;
+    }
+    vec4 c = params.shadow_view_proj * vec4(p + n * params.shadow.z, 1.0);
+    vec3 s = c.xyz / c.w;
+    vec2 uv = s.xy * 0.5 + 0.5;
+    if (uv.x < 0.0 || uv.x > 1.0 || uv.y < 0.0 || uv.y > 1.0 || s.z > 1.0) {
+        return 1.0;
+    }
+    ivec2 size = textureSize(shadow_map, 0);
+    ivec2 center = ivec2(uv * vec2(size));
+    float lit = 0.0;
+    for (int dy = -1; dy <= 1; dy++) {
+        for (int dx = -1; dx <= 1; dx++) {
+            ivec2 q = clamp(center + ivec2(dx, dy), ivec2(0), size - 1);
+            lit += (s.z - params.shadow.y <= texelFetch(shadow_map, q, 0).r) ? 1.0 : 0.0;
+        }
+    }
+    float pcf = lit / 9.0;
+    float edge = params.shadow.x;
+    return edge > 0.0 ? smoothstep(0.5 - edge, 0.5 + edge, pcf) : step(0.5, pcf);
+}
+
+#endif

@@ -1,0 +1,95 @@
+// One G-buffer pixel lit by every light: the per-model BxDFs of toon_brdf.glsl combined by
+// the documented multi-light rule (docs/lighting.md). Rust twin: crates/toon/src/twin/shade.rs.
+// The including shader declares the bindings named below.
+#ifndef SUMI_TOON_SHADE
+#define SUMI_TOON_SHADE
+#include "gbuffer.glsl"
+#include "scene_types.glsl"
+#include "toon_brdf.glsl"
+#include "toon_lights.glsl"
+
+// The ramp atlas row `row` at shading value `s`, filtered linearly along the row exactly
+// like the Rust twin (two texel fetches, so GPU and twin agree to float precision).
+vec3 ramp_lookup(float s, int row) {
+    int width = textureSize(u_ramp, 0).x;
+    float p = clamp(s, 0.0, 1.0) * float(width) - 0.5;
+    float i = floor(p);
+    float f = p - i;
+    int i0 = clamp(int(i), 0, width - 1);
+    int i1 = clamp(int(i) + 1, 0, width - 1);
+    return mix(texelFetch(u_ramp, ivec2(i0, row), 0).rgb, texelFetch(u_ramp, ivec2(i1, row), 0).rgb, f);
+}
+
+// The toon shading value of `model` for one light.
+float toon_value(GBuffer g, MaterialParams m, vec3 l, float visibility) {
+    if (g.shading_model == SHADING_MODEL_TOON_FACE) {
+        return face_shade(g.face_sdf, g.face_sdf_mirrored, m.head_front.xyz, m.head_right.xyz, l,
+                          m.toon.z, g.shadow_mask, m.toon.x, visibility);
+    }
+    return body_shade(half_lambert(g.normal, l), g.ao, g.shadow_mask, m.toon.x, visibility);
+}
+
+vec3 shade_pixel(GBuffer g, MaterialParams m, vec3 p, vec3 v) {
+    vec3 base = g.base_color;
+    if (g.shading_model == SHADING_MODEL_UNLIT) {
+        return base;
+    }
+    uint count = min(params.counts.x, uint(lights.length()));
+    uint main_light = params.counts.y;
+    vec3 total = params.ambient.rgb * base * g.ao;
+    float receives = m.rim_params.y;
+    int row = int(m.toon.w * float(textureSize(u_ramp, 0).y));
+    vec3 ramp_floor = ramp_lookup(0.0, row);
+    vec3 main_l = vec3(0.0);
+    for (uint i = 0u; i < count; i++) {
+        LightData light = lights[i];
+        vec4 la = light_direction_attenuation(light, p);
+        vec3 l = la.xyz;
+        vec3 radiance = light.color.rgb * la.w;
+        float visibility = 1.0;
+        if (i == main_light) {
+            main_l = l;
+            visibility = mix(1.0, shadow_visibility(u_shadow, params, p, g.normal), receives);
+        }
+        if (g.shading_model == SHADING_MODEL_DEFAULT_LIT) {
+            total += default_lit(base, g.metallic, g.roughness, g.normal, v, l) * radiance * visibility;
+        } else if (g.shading_model == SHADING_MODEL_TOON_HAIR) {
+            total += hair_light(base, g.normal, l, v, g.highlight_mask, m.hair.x, m.hair.y, m.hair.zw,
+                                visibility) * radiance;
+        } else {
+            vec3 ramp = ramp_lookup(toon_value(g, m, l, visibility), row);
+            vec3 band = i == main_light ? ramp : max(ramp - ramp_floor, vec3(0.0));
+            total += base * band * radiance;
+        }
+    }
+    if (g.shading_model >= SHADING_MODEL_TOON_BODY) {
+        vec3 rim = rim_light(g.normal, v, m.rim.rgb, m.rim.w, m.rim_params.x);
+        if ((params.counts.z & OPTION_RIM_LIT_SIDE) != 0u) {
+            rim *= dot(g.normal, main_l) > 0.0 ? 1.0 : 0.0;
+        }
+        total += rim;
+    }
+    return total;
+}
+
+// The lit colour of pixel `px` (alpha 0 on background).
+vec4 light_pixel(ivec2 px, vec2 size) {
+    float depth = texelFetch(u_depth, px, 0).r;
+    if (depth >= 1.0) {
+        return vec4(0.0);
+    }
+    GBuffer g = decode_gbuffer(
+        texelFetch(u_color, px, 0),
+        texelFetch(u_normal, px, 0),
+        texelFetch(u_surface, px, 0),
+        texelFetch(u_toon, px, 0),
+        vec4(0.0)); // the masks target is for the post passes
+    vec4 ndc = vec4((vec2(px) + 0.5) / size * 2.0 - 1.0, depth, 1.0);
+    vec4 world = frame.inv_view_proj * ndc;
+    vec3 p = world.xyz / world.w;
+    vec3 v = normalize(frame.camera_position.xyz - p);
+    MaterialParams m = materials[g.material_index];
+    return vec4(shade_pixel(g, m, p, v), 1.0);
+}
+
+#endif
