@@ -1,6 +1,7 @@
 //! Helpers shared by the lavapipe integration tests.
 #![allow(dead_code)]
 
+pub mod gbuffer;
 pub mod scenes;
 
 use sumi_core::{Device, DeviceOptions};
