@@ -2,5 +2,10 @@
 #![warn(missing_docs)]
 
 pub mod capture;
+pub mod renderer;
+
+pub use renderer::{Frame, FrameRequest, Renderer};
 
 pub use sumi_core as core;
+pub use sumi_gbuffer as gbuffer;
+pub use sumi_toon as toon;

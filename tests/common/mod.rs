@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 pub mod gbuffer;
+pub mod lit;
 pub mod scenes;
 
 use sumi_core::{Device, DeviceOptions};

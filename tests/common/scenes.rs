@@ -91,3 +91,54 @@ pub fn horizontal_ramp(name: &str, width: u32, height: u32) -> ImageData {
         rgba8,
     }
 }
+
+/// A UV sphere of `radius` at `center` (`rings` x `segments`), outward normals, UVs with
+/// u around (0 at -Z... increasing counter-clockwise seen from +Y) and v from the top.
+pub fn sphere(
+    name: &str,
+    center: Vec3,
+    radius: f32,
+    rings: u32,
+    segments: u32,
+    material: usize,
+) -> Primitive {
+    let mut vertices = Vec::new();
+    let mut bounds = Aabb::EMPTY;
+    for r in 0..=rings {
+        let theta = std::f32::consts::PI * r as f32 / rings as f32;
+        for s in 0..=segments {
+            let phi = std::f32::consts::TAU * s as f32 / segments as f32;
+            let n = Vec3::new(
+                theta.sin() * phi.sin(),
+                theta.cos(),
+                theta.sin() * phi.cos(),
+            );
+            let p = center + n * radius;
+            bounds.add_point(p);
+            let tangent = Vec3::new(phi.cos(), 0.0, -phi.sin());
+            vertices.push(Vertex {
+                position: p.to_array(),
+                normal: n.to_array(),
+                tangent: tangent.extend(1.0).to_array(),
+                uv0: [s as f32 / segments as f32, r as f32 / rings as f32],
+                uv1: [s as f32 / segments as f32, r as f32 / rings as f32],
+                color: [1.0; 4],
+            });
+        }
+    }
+    let mut indices = Vec::new();
+    let row = segments + 1;
+    for r in 0..rings {
+        for s in 0..segments {
+            let (a, b) = (r * row + s, (r + 1) * row + s);
+            indices.extend_from_slice(&[a, b, b + 1, a, b + 1, a + 1]);
+        }
+    }
+    Primitive {
+        name: name.into(),
+        vertices,
+        indices,
+        material,
+        bounds,
+    }
+}

@@ -1,0 +1,123 @@
+//! `Renderer`: the whole toon pipeline over one loaded scene — upload, base pass, custom
+//! depths, the main light's shadow map, deferred toon lighting — behind one type, for hosts
+//! that do not assemble the passes themselves.
+
+mod frame;
+
+pub use frame::{add_frame_passes, FramePasses, FrameRequest};
+
+use anyhow::{Context, Result};
+use std::path::Path;
+use sumi_core::graph::{GraphExecutor, RenderGraph};
+use sumi_core::Device;
+use sumi_gbuffer::base_pass::BasePipelines;
+use sumi_gbuffer::camera::View;
+use sumi_gbuffer::scene::{self, Limits, Scene};
+use sumi_gbuffer::upload::GpuScene;
+use sumi_toon::{LightRig, ToonLighting};
+
+/// A scene on the GPU with everything needed to render it.
+pub struct Renderer {
+    device: Device,
+    scene: Scene,
+    gpu: GpuScene,
+    base: BasePipelines,
+    lighting: ToonLighting,
+    executor: GraphExecutor,
+}
+
+/// The outputs of one rendered frame.
+pub struct Frame {
+    /// Width.
+    pub width: u32,
+    /// Height.
+    pub height: u32,
+    /// Linear HDR RGBA, row-major from the top (alpha 0 on background).
+    pub beauty: Vec<[f32; 4]>,
+    /// GPU time of each pass, in execution order.
+    pub timings: Vec<(String, f64)>,
+}
+
+impl Renderer {
+    /// Uploads `scene` and creates the pipelines it needs.
+    pub fn new(device: &Device, scene: Scene) -> Result<Renderer> {
+        let gpu = GpuScene::upload(device, &scene).context("uploading the scene")?;
+        let base = BasePipelines::new(device, &gpu).context("creating base-pass pipelines")?;
+        let lighting = ToonLighting::new(device).context("creating the lighting pass")?;
+        Ok(Renderer {
+            device: device.clone(),
+            scene,
+            gpu,
+            base,
+            lighting,
+            executor: GraphExecutor::new(device)?,
+        })
+    }
+
+    /// Loads a glTF / GLB / VRM file (and a look file) and uploads it.
+    pub fn load(device: &Device, path: &Path, look: Option<&Path>) -> Result<Renderer> {
+        let scene = scene::load(path, look, &Limits::default())?;
+        Renderer::new(device, scene)
+    }
+
+    /// The loaded scene.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The device.
+    pub fn device(&self) -> &Device {
+        &self.device
+    }
+
+    /// Sets the camera of the next frames.
+    pub fn set_view(&mut self, view: &View) -> Result<()> {
+        Ok(self.gpu.set_view(view)?)
+    }
+
+    /// Sets the lights of the next frames (the shadow map is fitted to the scene bounds).
+    pub fn set_lights(&mut self, rig: &LightRig) -> Result<()> {
+        Ok(self.lighting.set_lights(rig, &self.scene.bounds)?)
+    }
+
+    /// Renders one frame of `request` and reads the beauty back.
+    pub fn render(&mut self, request: &FrameRequest) -> Result<Frame> {
+        let mut graph = RenderGraph::new();
+        let passes = add_frame_passes(&mut graph, &self.gpu, &self.base, &self.lighting, request);
+        let beauty_id = graph.readback(&passes.beauty);
+        let out = self.executor.run(graph)?;
+        let beauty = out
+            .readback(beauty_id)
+            .chunks_exact(8)
+            .map(|p| {
+                let h = |i: usize| half::f16::from_le_bytes([p[i], p[i + 1]]).to_f32();
+                [h(0), h(2), h(4), h(6)]
+            })
+            .collect();
+        Ok(Frame {
+            width: request.width,
+            height: request.height,
+            beauty,
+            timings: out
+                .timings()
+                .iter()
+                .map(|t| (t.name.clone(), t.gpu_ms))
+                .collect(),
+        })
+    }
+
+    /// Runs one frame of `request` (the beauty read back but not converted); returns the
+    /// per-pass GPU times and the total. For benchmarks.
+    pub fn render_timed(&mut self, request: &FrameRequest) -> Result<(Vec<(String, f64)>, f64)> {
+        let mut graph = RenderGraph::new();
+        let passes = add_frame_passes(&mut graph, &self.gpu, &self.base, &self.lighting, request);
+        graph.readback(&passes.beauty);
+        let out = self.executor.run(graph)?;
+        let timings = out
+            .timings()
+            .iter()
+            .map(|t| (t.name.clone(), t.gpu_ms))
+            .collect();
+        Ok((timings, out.total_gpu_ms()))
+    }
+}

@@ -1,0 +1,160 @@
+//! The toon lighting pass on lavapipe against its Rust twin, per shading model, with
+//! directional, point and spot lights together; both the full-screen and the compute
+//! variant; and with the main light's shadow map.
+
+mod common;
+
+use common::lit::render_lit;
+use common::scenes::{horizontal_ramp, quad, scene_of, sphere};
+use glam::{Vec3, Vec4};
+use sumi_gbuffer::camera::View;
+use sumi_gbuffer::scene::{LightKind, Material, Scene, TextureRef, ToonMaterial, ToonModel};
+use sumi_gbuffer::ShadingModel;
+use sumi_toon::{LightRig, LightingVariant, RigLight, ShadowSettings};
+
+const BOUND: f32 = 2e-3;
+
+fn toon(name: &str, model: ToonModel) -> Material {
+    Material {
+        name: name.into(),
+        base_color_factor: Vec4::new(0.9, 0.7, 0.6, 1.0),
+        toon: Some(ToonMaterial::new(model)),
+        ..Material::default()
+    }
+}
+
+/// Four spheres (default lit, toon body, toon face, toon hair) on a default-lit floor.
+fn spheres() -> Scene {
+    let mut face = toon("face", ToonModel::Face);
+    if let Some(t) = face.toon.as_mut() {
+        t.face_sdf = Some(TextureRef::default());
+        t.sdf_smoothing = 0.05;
+    }
+    let lit = Material {
+        name: "pbr".into(),
+        base_color_factor: Vec4::new(0.8, 0.3, 0.2, 1.0),
+        metallic_factor: 0.3,
+        roughness_factor: 0.45,
+        ..Material::default()
+    };
+    let floor = Material {
+        name: "floor".into(),
+        base_color_factor: Vec4::new(0.5, 0.5, 0.5, 1.0),
+        metallic_factor: 0.0,
+        roughness_factor: 0.8,
+        ..Material::default()
+    };
+    let mut floor_quad = quad("floor", Vec3::ZERO, [4.0, 4.0], 4);
+    for v in &mut floor_quad.vertices {
+        let p = v.position;
+        v.position = [p[0], -0.9, -p[1]];
+        v.normal = [0.0, 1.0, 0.0];
+    }
+    scene_of(
+        vec![
+            sphere("pbr", Vec3::new(-2.1, 0.0, 0.0), 0.65, 24, 48, 0),
+            sphere("body", Vec3::new(-0.7, 0.0, 0.0), 0.65, 24, 48, 1),
+            sphere("face", Vec3::new(0.7, 0.0, 0.0), 0.65, 24, 48, 2),
+            sphere("hair", Vec3::new(2.1, 0.0, 0.0), 0.65, 24, 48, 3),
+            floor_quad,
+        ],
+        vec![
+            lit,
+            toon("body", ToonModel::Body),
+            face,
+            toon("hair", ToonModel::Hair),
+            floor,
+        ],
+        vec![horizontal_ramp("face map", 64, 4)],
+    )
+}
+
+fn three_lights() -> LightRig {
+    let mut rig = LightRig::single(Vec3::new(-0.4, -0.6, -0.7));
+    rig.lights.push(RigLight {
+        kind: LightKind::Point,
+        color: Vec3::new(1.0, 0.6, 0.3),
+        intensity: 4.0,
+        position: Vec3::new(1.5, 1.2, 1.5),
+        direction: Vec3::NEG_Z,
+        range: Some(8.0),
+    });
+    rig.lights.push(RigLight {
+        kind: LightKind::Spot {
+            inner_cone: 0.2,
+            outer_cone: 0.45,
+        },
+        color: Vec3::new(0.3, 0.5, 1.0),
+        intensity: 6.0,
+        position: Vec3::new(-2.0, 2.0, 2.0),
+        direction: Vec3::new(0.3, -0.7, -0.6).normalize(),
+        range: None,
+    });
+    rig.ambient = Vec3::splat(0.05);
+    rig
+}
+
+fn view() -> View {
+    View::look_at(
+        Vec3::new(0.0, 1.0, 6.0),
+        Vec3::new(0.0, -0.2, 0.0),
+        45f32.to_radians(),
+        320,
+        160,
+    )
+}
+
+#[test]
+fn every_shading_model_matches_the_rust_twin_with_three_kinds_of_light() {
+    let device = common::validated_device();
+    let scene = spheres();
+    for variant in [LightingVariant::Fullscreen, LightingVariant::Compute] {
+        let lit = render_lit(&device, &scene, &view(), &three_lights(), variant);
+        for model in [
+            ShadingModel::DefaultLit,
+            ShadingModel::ToonBody,
+            ShadingModel::ToonFace,
+            ShadingModel::ToonHair,
+        ] {
+            let (worst, count, at) = lit.worst_error(Some(model as u8));
+            assert!(count > 1000, "{model:?}: {count} pixels covered");
+            assert!(
+                worst <= BOUND,
+                "{variant:?} {model:?}: GPU and twin differ by {worst} at pixel {at} (GPU {:?}, twin {:?})",
+                lit.hdr[at],
+                lit.twin(at)
+            );
+        }
+    }
+    common::assert_clean(&device);
+}
+
+#[test]
+fn shadowed_frame_matches_the_rust_twin() {
+    let device = common::validated_device();
+    let scene = spheres();
+    let mut rig = three_lights();
+    rig.shadows = Some(ShadowSettings {
+        resolution: 1024,
+        ..ShadowSettings::default()
+    });
+    let lit = render_lit(&device, &scene, &view(), &rig, LightingVariant::Fullscreen);
+    assert!(lit.shadow.is_some(), "the main light casts a shadow map");
+    let mut over = 0;
+    let mut total = 0;
+    for i in 0..lit.depth.len() {
+        if let Some(want) = lit.twin(i) {
+            total += 1;
+            let e = (lit.hdr[i].truncate() - want).abs().max_element()
+                / want.abs().max_element().max(1.0);
+            if e > BOUND {
+                over += 1;
+            }
+        }
+    }
+    assert!(
+        over * 1000 <= total * 2,
+        "{over} of {total} pixels differ from the twin by more than {BOUND}"
+    );
+    common::assert_clean(&device);
+}
