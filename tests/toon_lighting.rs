@@ -108,7 +108,11 @@ fn view() -> View {
 fn every_shading_model_matches_the_rust_twin_with_three_kinds_of_light() {
     let device = common::validated_device();
     let scene = spheres();
-    for variant in [LightingVariant::Fullscreen, LightingVariant::Compute] {
+    for variant in [
+        LightingVariant::Fullscreen,
+        LightingVariant::FullscreenUnified,
+        LightingVariant::Compute,
+    ] {
         let lit = render_lit(&device, &scene, &view(), &three_lights(), variant);
         for model in [
             ShadingModel::DefaultLit,

@@ -1,7 +1,7 @@
 #version 460
 // Base pass fragment stage: a material's textures and constants -> the G-buffer.
 #include "gbuffer.glsl"
-#include "material_sampling.glsl"
+#include "scene_types.glsl"
 
 layout(constant_id = 0) const bool ALPHA_TEST = false;
 
@@ -13,6 +13,8 @@ layout(push_constant) uniform Draw {
 layout(binding = 2, std430) readonly buffer Materials {
     MaterialParams materials[];
 };
+
+#include "material_sampling.glsl"
 
 layout(binding = 3) uniform sampler2D t_base_color;
 layout(binding = 4) uniform sampler2D t_metallic_roughness;
@@ -36,14 +38,15 @@ layout(location = 2) out vec4 o_t2;
 layout(location = 3) out vec4 o_t3;
 layout(location = 4) out vec4 o_t4;
 
-vec4 sample_slot(MaterialParams m, uint slot, sampler2D tex, vec4 fallback) {
-    return material_has(m, slot) ? texture(tex, material_uv(m, slot, v_uv0, v_uv1)) : fallback;
+vec4 sample_slot(uvec4 ids, uint slot, sampler2D tex, vec4 fallback) {
+    return material_has(ids, slot) ? texture(tex, material_uv(draw.material, ids, slot, v_uv0, v_uv1)) : fallback;
 }
 
 void main() {
-    MaterialParams m = materials[draw.material];
-    vec4 base = m.base_color * v_color * sample_slot(m, SLOT_BASE_COLOR, t_base_color, vec4(1.0));
-    if (ALPHA_TEST && base.a < m.emissive_cutoff.w) {
+    uint mi = draw.material;
+    uvec4 ids = materials[mi].ids;
+    vec4 base = materials[mi].base_color * v_color * sample_slot(ids, SLOT_BASE_COLOR, t_base_color, vec4(1.0));
+    if (ALPHA_TEST && base.a < materials[mi].emissive_cutoff.w) {
         discard;
     }
 
@@ -54,21 +57,22 @@ void main() {
         n = -n;
         t = -t;
     }
-    if (material_has(m, SLOT_NORMAL)) {
+    vec4 pbr = materials[mi].pbr;
+    if (material_has(ids, SLOT_NORMAL)) {
         t = normalize(t - n * dot(n, t));
         vec3 b = cross(n, t) * (handedness < 0.0 ? -1.0 : 1.0);
-        vec3 tn = texture(t_normal, material_uv(m, SLOT_NORMAL, v_uv0, v_uv1)).xyz * 2.0 - 1.0;
-        tn.xy *= m.pbr.z;
+        vec3 tn = texture(t_normal, material_uv(mi, ids, SLOT_NORMAL, v_uv0, v_uv1)).xyz * 2.0 - 1.0;
+        tn.xy *= pbr.z;
         n = normalize(t * tn.x + b * tn.y + n * tn.z);
     }
 
-    uint model = m.ids.x & 15u;
-    vec4 mr = sample_slot(m, SLOT_METALLIC_ROUGHNESS, t_metallic_roughness, vec4(1.0));
-    float occlusion = sample_slot(m, SLOT_OCCLUSION, t_occlusion, vec4(1.0)).r;
-    float ao = 1.0 + m.pbr.w * (occlusion - 1.0);
+    uint model = ids.x & 15u;
+    vec4 mr = sample_slot(ids, SLOT_METALLIC_ROUGHNESS, t_metallic_roughness, vec4(1.0));
+    float occlusion = sample_slot(ids, SLOT_OCCLUSION, t_occlusion, vec4(1.0)).r;
+    float ao = 1.0 + pbr.w * (occlusion - 1.0);
     if (model >= SHADING_MODEL_TOON_BODY) {
-        float toon_ao = sample_slot(m, SLOT_TOON_AO, t_toon_ao, vec4(occlusion)).r;
-        ao = mix(1.0, toon_ao, m.toon.y);
+        float toon_ao = sample_slot(ids, SLOT_TOON_AO, t_toon_ao, vec4(occlusion)).r;
+        ao = mix(1.0, toon_ao, materials[mi].toon.y);
     }
 
     GBuffer g;
@@ -76,21 +80,22 @@ void main() {
     g.ao = ao;
     g.normal = n;
     g.shading_model = model;
-    g.flags = (m.ids.x >> 4) & 15u;
-    g.roughness = m.pbr.y * mr.g;
-    g.metallic = m.pbr.x * mr.b;
+    g.flags = (ids.x >> 4) & 15u;
+    g.roughness = pbr.y * mr.g;
+    g.metallic = pbr.x * mr.b;
     g.material_index = draw.material;
-    g.shadow_mask = sample_slot(m, SLOT_SHADOW_MASK, t_shadow_mask, vec4(1.0)).r;
+    g.shadow_mask = sample_slot(ids, SLOT_SHADOW_MASK, t_shadow_mask, vec4(1.0)).r;
     g.face_sdf = 0.0;
     g.face_sdf_mirrored = 0.0;
-    if (material_has(m, SLOT_FACE_SDF)) {
-        vec2 uv = material_uv(m, SLOT_FACE_SDF, v_uv0, v_uv1);
+    if (material_has(ids, SLOT_FACE_SDF)) {
+        vec2 uv = material_uv(mi, ids, SLOT_FACE_SDF, v_uv0, v_uv1);
         g.face_sdf = texture(t_face_sdf, uv).r;
         g.face_sdf_mirrored = texture(t_face_sdf, vec2(1.0 - uv.x, uv.y)).r;
     }
-    g.highlight_mask = sample_slot(m, SLOT_HIGHLIGHT_MASK, t_highlight_mask, vec4(1.0)).r;
-    g.outline_id = uint(m.rim_params.z * 255.0 + 0.5);
-    g.lines_mask = sample_slot(m, SLOT_LINES_MASK, t_lines_mask, vec4(0.0)).r;
-    g.hair_mask = m.rim_params.w;
+    g.highlight_mask = sample_slot(ids, SLOT_HIGHLIGHT_MASK, t_highlight_mask, vec4(1.0)).r;
+    vec4 rim_params = materials[mi].rim_params;
+    g.outline_id = uint(rim_params.z * 255.0 + 0.5);
+    g.lines_mask = sample_slot(ids, SLOT_LINES_MASK, t_lines_mask, vec4(0.0)).r;
+    g.hair_mask = rim_params.w;
     encode_gbuffer(g, o_t0, o_t1, o_t2, o_t3, o_t4);
 }

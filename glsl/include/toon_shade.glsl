@@ -20,25 +20,29 @@ vec3 ramp_lookup(float s, int row) {
     return mix(texelFetch(u_ramp, ivec2(i0, row), 0).rgb, texelFetch(u_ramp, ivec2(i1, row), 0).rgb, f);
 }
 
-// The toon shading value of `model` for one light.
-float toon_value(GBuffer g, MaterialParams m, vec3 l, float visibility) {
-    if (g.shading_model == SHADING_MODEL_TOON_FACE) {
-        return face_shade(g.face_sdf, g.face_sdf_mirrored, m.head_front.xyz, m.head_right.xyz, l,
-                          m.toon.z, g.shadow_mask, m.toon.x, visibility);
+// The toon shading value of `model` for one light (`toon` = the material's toon constants).
+float toon_value(GBuffer g, uint model, uint mi, vec4 toon, vec3 l, float visibility) {
+    if (model == SHADING_MODEL_TOON_FACE) {
+        return face_shade(g.face_sdf, g.face_sdf_mirrored, materials[mi].head_front.xyz,
+                          materials[mi].head_right.xyz, l, toon.z, g.shadow_mask, toon.x, visibility);
     }
-    return body_shade(half_lambert(g.normal, l), g.ao, g.shadow_mask, m.toon.x, visibility);
+    return body_shade(half_lambert(g.normal, l), g.ao, g.shadow_mask, toon.x, visibility);
 }
 
-vec3 shade_pixel(GBuffer g, MaterialParams m, vec3 p, vec3 v) {
+// The lit colour of a pixel of shading model `model` (a constant in the specialised
+// per-model pipelines, so the branches below fold away) and material row `mi`.
+vec3 shade_pixel(GBuffer g, uint model, uint mi, vec3 p, vec3 v) {
     vec3 base = g.base_color;
-    if (g.shading_model == SHADING_MODEL_UNLIT) {
+    if (model == SHADING_MODEL_UNLIT) {
         return base;
     }
     uint count = min(params.counts.x, uint(lights.length()));
     uint main_light = params.counts.y;
     vec3 total = params.ambient.rgb * base * g.ao;
-    float receives = m.rim_params.y;
-    int row = int(m.toon.w * float(textureSize(u_ramp, 0).y));
+    vec4 rim_params = materials[mi].rim_params;
+    vec4 toon = materials[mi].toon;
+    float receives = rim_params.y;
+    int row = int(toon.w * float(textureSize(u_ramp, 0).y));
     vec3 ramp_floor = ramp_lookup(0.0, row);
     vec3 main_l = vec3(0.0);
     for (uint i = 0u; i < count; i++) {
@@ -51,19 +55,21 @@ vec3 shade_pixel(GBuffer g, MaterialParams m, vec3 p, vec3 v) {
             main_l = l;
             visibility = mix(1.0, shadow_visibility(u_shadow, params, p, g.normal), receives);
         }
-        if (g.shading_model == SHADING_MODEL_DEFAULT_LIT) {
+        if (model == SHADING_MODEL_DEFAULT_LIT) {
             total += default_lit(base, g.metallic, g.roughness, g.normal, v, l) * radiance * visibility;
-        } else if (g.shading_model == SHADING_MODEL_TOON_HAIR) {
-            total += hair_light(base, g.normal, l, v, g.highlight_mask, m.hair.x, m.hair.y, m.hair.zw,
+        } else if (model == SHADING_MODEL_TOON_HAIR) {
+            vec4 hair = materials[mi].hair;
+            total += hair_light(base, g.normal, l, v, g.highlight_mask, hair.x, hair.y, hair.zw,
                                 visibility) * radiance;
         } else {
-            vec3 ramp = ramp_lookup(toon_value(g, m, l, visibility), row);
+            vec3 ramp = ramp_lookup(toon_value(g, model, mi, toon, l, visibility), row);
             vec3 band = i == main_light ? ramp : max(ramp - ramp_floor, vec3(0.0));
             total += base * band * radiance;
         }
     }
-    if (g.shading_model >= SHADING_MODEL_TOON_BODY) {
-        vec3 rim = rim_light(g.normal, v, m.rim.rgb, m.rim.w, m.rim_params.x);
+    if (model >= SHADING_MODEL_TOON_BODY) {
+        vec4 rim_color = materials[mi].rim;
+        vec3 rim = rim_light(g.normal, v, rim_color.rgb, rim_color.w, rim_params.x);
         if ((params.counts.z & OPTION_RIM_LIT_SIDE) != 0u) {
             rim *= dot(g.normal, main_l) > 0.0 ? 1.0 : 0.0;
         }
@@ -72,8 +78,9 @@ vec3 shade_pixel(GBuffer g, MaterialParams m, vec3 p, vec3 v) {
     return total;
 }
 
-// The lit colour of pixel `px` (alpha 0 on background).
-vec4 light_pixel(ivec2 px, vec2 size) {
+// The lit colour of pixel `px` (alpha 0 on background). `model_class` 0 branches on the
+// pixel's shading model; 1 body, 2 face, 3 hair fix it; 4 = the non-toon models.
+vec4 light_pixel(ivec2 px, vec2 size, uint model_class) {
     float depth = texelFetch(u_depth, px, 0).r;
     if (depth >= 1.0) {
         return vec4(0.0);
@@ -88,8 +95,17 @@ vec4 light_pixel(ivec2 px, vec2 size) {
     vec4 world = frame.inv_view_proj * ndc;
     vec3 p = world.xyz / world.w;
     vec3 v = normalize(frame.camera_position.xyz - p);
-    MaterialParams m = materials[g.material_index];
-    return vec4(shade_pixel(g, m, p, v), 1.0);
+    uint model = g.shading_model;
+    if (model_class == 1u) {
+        model = SHADING_MODEL_TOON_BODY;
+    } else if (model_class == 2u) {
+        model = SHADING_MODEL_TOON_FACE;
+    } else if (model_class == 3u) {
+        model = SHADING_MODEL_TOON_HAIR;
+    } else if (model_class == 4u) {
+        model = model == SHADING_MODEL_UNLIT ? SHADING_MODEL_UNLIT : SHADING_MODEL_DEFAULT_LIT;
+    }
+    return vec4(shade_pixel(g, model, g.material_index, p, v), 1.0);
 }
 
 #endif

@@ -11,5 +11,5 @@ void main() {
     if (px.x >= int(frame.viewport.x) || px.y >= int(frame.viewport.y)) {
         return;
     }
-    imageStore(o_color, px, light_pixel(px, frame.viewport.xy));
+    imageStore(o_color, px, light_pixel(px, frame.viewport.xy, 0u));
 }

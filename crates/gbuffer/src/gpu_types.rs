@@ -60,7 +60,7 @@ gpu_struct! {
         emissive_cutoff: vec4,
         /// Metallic, roughness, normal scale, occlusion strength.
         pbr: vec4,
-        /// G-buffer model byte (model | flags << 4), texture slot bits, UV1 slot bits, alpha mode (0 opaque, 1 mask, 2 blend).
+        /// G-buffer model byte (model | flags << 4), texture slot bits, UV1 slot bits, alpha mode (bits 0-7: 0 opaque, 1 mask, 2 blend) | transformed slot bits << 8.
         ids: uvec4,
         /// Shadow-mask alpha, AO intensity, face SDF smoothing, ramp atlas v of the material's row.
         toon: vec4,

@@ -5,13 +5,17 @@ use crate::error::Result;
 use crate::gpu_types::{LightData, LightingParams, MAX_LIGHTS};
 use crate::lights::LightRig;
 use crate::shaders::{self, lighting_comp, lighting_frag as b};
-use sumi_core::graph::{ImageHandle, LoadOp, PassKind, RenderGraph, TransientImage};
+use sumi_core::graph::{ClearValue, ImageHandle, LoadOp, PassKind, RenderGraph, TransientImage};
+use sumi_core::pipeline::DepthState;
 use sumi_core::vk;
 use sumi_core::{BindingDecl, Buffer, BufferDesc, DescriptorKind, Device, GraphicsPipelineDesc};
 use sumi_core::{Image, ImageDesc, MemoryLocation, Pipeline, Sampler, SamplerDesc};
-use sumi_gbuffer::base_pass::{add_depth_pass, BasePipelines, DepthPass, GBufferTargets};
+use sumi_gbuffer::base_pass::{
+    add_depth_pass, BasePipelines, DepthPass, GBufferTargets, DEPTH_FORMAT,
+};
 use sumi_gbuffer::camera::View;
 use sumi_gbuffer::gpu_types::FrameUniforms;
+use sumi_gbuffer::gpu_types::{STENCIL_FACE, STENCIL_HAIR, STENCIL_TOON};
 use sumi_gbuffer::upload::GpuScene;
 
 /// Format of the lit HDR scene colour.
@@ -20,12 +24,24 @@ pub const HDR_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
 /// Which implementation of the lighting pass runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum LightingVariant {
-    /// A full-screen triangle (the faster one on lavapipe; see docs/performance.md).
+    /// Four full-screen triangles, one per shading-model class, each a pipeline specialised
+    /// for its class and admitted by the stencil, background rejected by the depth test (the
+    /// fastest on lavapipe; see docs/performance.md).
     #[default]
     Fullscreen,
-    /// A compute dispatch writing a storage image.
+    /// One full-screen triangle over every pixel, branching on the shading model.
+    FullscreenUnified,
+    /// A compute dispatch writing a storage image, branching on the shading model.
     Compute,
 }
+
+/// Stencil compare mask and reference of each model class (body, face, hair, non-toon).
+const CLASS_STENCIL: [(u32, u32); 4] = [
+    (STENCIL_FACE | STENCIL_HAIR | STENCIL_TOON, STENCIL_TOON),
+    (STENCIL_FACE, STENCIL_FACE),
+    (STENCIL_HAIR, STENCIL_HAIR),
+    (STENCIL_TOON, 0),
+];
 
 const SAMPLED: [u32; 7] = [
     b::U_COLOR,
@@ -57,7 +73,8 @@ fn decls(output: Option<u32>) -> Vec<BindingDecl> {
 
 /// The lighting pipelines, samplers, the per-frame light buffers and the shadow view.
 pub struct ToonLighting {
-    fullscreen: Pipeline,
+    classes: Vec<Pipeline>,
+    unified: Pipeline,
     compute: Pipeline,
     nearest: Sampler,
     no_shadow: Image,
@@ -89,14 +106,50 @@ impl ToonLighting {
     pub fn new(device: &Device) -> Result<ToonLighting> {
         let frag_decls = decls(None);
         let mut desc = GraphicsPipelineDesc::new(
-            "toon lighting",
+            "toon lighting (unified)",
             &sumi_core::shaders::FULLSCREEN_VERT,
             Some(&shaders::LIGHTING_FRAG),
         );
         desc.bindings = &frag_decls;
         desc.color_formats = &[HDR_FORMAT];
         desc.blend = &[false];
-        let fullscreen = Pipeline::graphics(device, &desc)?;
+        let unified = Pipeline::graphics(device, &desc)?;
+        let classes = CLASS_STENCIL
+            .iter()
+            .enumerate()
+            .map(|(i, &(mask, _))| {
+                let name = format!(
+                    "toon lighting ({})",
+                    ["body", "face", "hair", "non-toon"][i]
+                );
+                let mut desc = GraphicsPipelineDesc::new(
+                    &name,
+                    &shaders::LIGHTING_VERT,
+                    Some(&shaders::LIGHTING_FRAG),
+                );
+                desc.bindings = &frag_decls;
+                desc.color_formats = &[HDR_FORMAT];
+                desc.blend = &[false];
+                desc.depth_format = Some(DEPTH_FORMAT);
+                desc.depth = Some(DepthState {
+                    test: true,
+                    write: false,
+                    compare: vk::CompareOp::GREATER,
+                });
+                desc.stencil = Some(vk::StencilOpState {
+                    fail_op: vk::StencilOp::KEEP,
+                    pass_op: vk::StencilOp::KEEP,
+                    depth_fail_op: vk::StencilOp::KEEP,
+                    compare_op: vk::CompareOp::EQUAL,
+                    compare_mask: mask,
+                    write_mask: 0,
+                    reference: 0,
+                });
+                let spec = [(0, i as u32 + 1)];
+                desc.specialization = &spec;
+                Pipeline::graphics(device, &desc)
+            })
+            .collect::<sumi_core::Result<Vec<_>>>()?;
         let compute = Pipeline::compute(
             device,
             "toon lighting (compute)",
@@ -108,7 +161,8 @@ impl ToonLighting {
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
         let uniform = vk::BufferUsageFlags::UNIFORM_BUFFER;
         let mut lighting = ToonLighting {
-            fullscreen,
+            classes,
+            unified,
             compute,
             nearest: Sampler::new(device, "lighting nearest", SamplerDesc::NEAREST_CLAMP)?,
             no_shadow: Image::with_data(device, "no shadow map", white, &1.0f32.to_le_bytes())?,
@@ -212,8 +266,8 @@ impl ToonLighting {
             },
         );
         let kind = match variant {
-            LightingVariant::Fullscreen => PassKind::Raster,
             LightingVariant::Compute => PassKind::Compute,
+            _ => PassKind::Raster,
         };
         let mut pass = graph.add_pass("toon lighting", kind);
         let nearest = self.nearest.raw;
@@ -258,9 +312,21 @@ impl ToonLighting {
         let (width, height) = (gbuffer.width, gbuffer.height);
         match variant {
             LightingVariant::Fullscreen => {
+                pass.color(&mut out, LoadOp::Clear(ClearValue::Color([0.0; 4])));
+                pass.depth_read_only(&gbuffer.depth);
+                pass.execute(move |ctx| {
+                    for (pipeline, &(_, reference)) in self.classes.iter().zip(&CLASS_STENCIL) {
+                        ctx.bind_pipeline(pipeline)?;
+                        ctx.set_stencil_reference(reference);
+                        ctx.draw(3);
+                    }
+                    Ok(())
+                });
+            }
+            LightingVariant::FullscreenUnified => {
                 pass.color(&mut out, LoadOp::DontCare);
                 pass.execute(move |ctx| {
-                    ctx.bind_pipeline(&self.fullscreen)?;
+                    ctx.bind_pipeline(&self.unified)?;
                     ctx.draw(3);
                     Ok(())
                 });

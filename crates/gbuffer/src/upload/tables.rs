@@ -7,7 +7,7 @@ use crate::encoding::{
 use crate::gpu_types::{
     InstanceData, MaterialParams, STENCIL_EYEBROW, STENCIL_FACE, STENCIL_HAIR, STENCIL_TOON,
 };
-use crate::scene::{AlphaMode, Material, Scene, TextureRef, ToonModel};
+use crate::scene::{AlphaMode, Material, Scene, TextureRef, TextureTransform, ToonModel};
 use glam::{Mat4, Vec3};
 
 /// The texture of each slot of [`crate::gpu_types::TEXTURE_SLOTS`] and whether it is sRGB.
@@ -90,11 +90,15 @@ pub fn material_params(scene: &Scene, m: &Material, atlas: &RampAtlas) -> Materi
     let slots = material_slots(m);
     let mut present = 0u32;
     let mut uv1 = 0u32;
+    let mut transformed = 0u32;
     let mut uv_transform = [[0.0; 4]; 18];
     for (i, (slot, _)) in slots.iter().enumerate() {
         let transform = slot.map(|r| r.transform).unwrap_or_default().matrix();
         if let Some(r) = slot {
             present |= 1 << i;
+            if r.transform != TextureTransform::default() {
+                transformed |= 1 << (8 + i);
+            }
             if r.tex_coord == 1 {
                 uv1 |= 1 << i;
             }
@@ -122,7 +126,7 @@ pub fn material_params(scene: &Scene, m: &Material, atlas: &RampAtlas) -> Materi
             model as u32 | u32::from(flags) << 4,
             present,
             uv1,
-            alpha_mode,
+            alpha_mode | transformed,
         ],
         head_front: v4(front, 0.0),
         head_right: v4(right, 0.0),

@@ -1,53 +1,14 @@
-//! `sumi bench`: per-pass GPU time of the demo graph and the graph's own CPU cost.
+//! `sumi bench` without a model: per-pass GPU time of the core demo graph and the graph's own
+//! CPU cost (compile and record of a 21-pass chain).
 
+use super::{ms, BenchArgs, Report, Row};
 use anyhow::{Context, Result};
-use std::time::Duration;
 use sumi_core::demo::DemoGraph;
 use sumi_core::graph::{
     compile, ClearValue, GraphExecutor, ImageHandle, LoadOp, PassKind, RenderGraph, TransientImage,
 };
 use sumi_core::shaders::{self, bench_step_comp as step};
 use sumi_core::{vk, BindingDecl, DescriptorKind, Device, DeviceOptions, Pipeline};
-
-/// Arguments of `sumi bench`.
-#[derive(clap::Args)]
-pub struct BenchArgs {
-    /// Frame size of the demo graph.
-    #[arg(long, default_value = "1920x1080", value_parser = super::parse_size)]
-    size: (u32, u32),
-    /// Measured frames (after warm-up).
-    #[arg(long, default_value_t = 20)]
-    frames: usize,
-    /// Warm-up frames, not measured.
-    #[arg(long, default_value_t = 3)]
-    warmup: usize,
-    /// Print JSON instead of a table.
-    #[arg(long)]
-    json: bool,
-}
-
-fn median(mut values: Vec<f64>) -> f64 {
-    if values.is_empty() {
-        return 0.0;
-    }
-    values.sort_by(f64::total_cmp);
-    let n = values.len();
-    if n % 2 == 1 {
-        values[n / 2]
-    } else {
-        (values[n / 2 - 1] + values[n / 2]) / 2.0
-    }
-}
-
-fn ms(d: Duration) -> f64 {
-    d.as_secs_f64() * 1e3
-}
-
-/// One measured figure: a name and its median over the frames, in milliseconds.
-struct Row {
-    name: String,
-    median_ms: f64,
-}
 
 /// Builds the 20-pass chain: a clear, 19 compute links, a readback.
 fn chain_graph<'a>(pipeline: &'a Pipeline) -> (RenderGraph<'a>, ImageHandle) {
@@ -82,8 +43,8 @@ fn chain_graph<'a>(pipeline: &'a Pipeline) -> (RenderGraph<'a>, ImageHandle) {
     (graph, last)
 }
 
-/// Runs the benchmark and prints its table or JSON.
-pub fn run(args: &BenchArgs) -> Result<()> {
+/// Measures the demo graph.
+pub fn run(args: &BenchArgs) -> Result<Report> {
     let (width, height) = args.size;
     let device = Device::new(&DeviceOptions::default()).context("creating the Vulkan device")?;
     let demo = DemoGraph::new(&device)?;
@@ -143,53 +104,18 @@ pub fn run(args: &BenchArgs) -> Result<()> {
 
     let mut rows: Vec<Row> = per_pass
         .into_iter()
-        .map(|(name, v)| Row {
-            name: format!("gpu: {name}"),
-            median_ms: median(v),
-        })
+        .map(|(name, v)| Row::new(format!("gpu: {name}"), v))
         .collect();
-    rows.push(Row {
-        name: "gpu: demo frame total".into(),
-        median_ms: median(gpu_total),
-    });
-    rows.push(Row {
-        name: "wall: demo frame (build+run+wait)".into(),
-        median_ms: median(wall),
-    });
-    rows.push(Row {
-        name: "cpu: 21-pass graph compile".into(),
-        median_ms: median(compile_ms),
-    });
-    rows.push(Row {
-        name: "cpu: 21-pass graph record".into(),
-        median_ms: median(record_ms),
-    });
-    if args.json {
-        let entries: Vec<String> = rows
-            .iter()
-            .map(|r| {
-                format!(
-                    "    {{\"name\": {:?}, \"median_ms\": {:.4}}}",
-                    r.name, r.median_ms
-                )
-            })
-            .collect();
-        println!(
-            "{{\n  \"device\": {:?},\n  \"size\": [{width}, {height}],\n  \"frames\": {},\n  \"steady_state_objects_created\": {steady_objects},\n  \"rows\": [\n{}\n  ]\n}}",
-            device.name,
-            args.frames,
-            entries.join(",\n")
-        );
-    } else {
-        println!(
-            "device: {}  size: {width}x{height}  frames: {} (after {} warm-up)",
-            device.name, args.frames, args.warmup
-        );
-        println!("{:<40} {:>12}", "measure", "median ms");
-        for r in &rows {
-            println!("{:<40} {:>12.3}", r.name, r.median_ms);
-        }
-        println!("Vulkan objects created in steady-state frames: {steady_objects}");
-    }
-    Ok(())
+    rows.push(Row::new("gpu: demo frame total", gpu_total));
+    rows.push(Row::new("wall: demo frame (build+run+wait)", wall));
+    rows.push(Row::new("cpu: 21-pass graph compile", compile_ms));
+    rows.push(Row::new("cpu: 21-pass graph record", record_ms));
+    Ok(Report {
+        device: device.name.clone(),
+        subject: "core demo graph".into(),
+        size: [width, height],
+        frames: args.frames,
+        steady_state_objects_created: steady_objects,
+        rows,
+    })
 }

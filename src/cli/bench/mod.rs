@@ -1,0 +1,126 @@
+//! `sumi bench`: per-pass GPU time (timestamps) and frame wall time, as a table or JSON —
+//! of a model's whole toon pipeline (`--model`), or of the core demo graph.
+
+mod demo;
+mod scene;
+
+use anyhow::Result;
+use serde::Serialize;
+use std::path::PathBuf;
+use std::time::Duration;
+
+/// How the lighting pass runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum LightingArg {
+    /// Full-screen triangles, one per shading-model class (stencil-selected).
+    Fullscreen,
+    /// One full-screen triangle branching on the shading model.
+    Unified,
+    /// Compute dispatch.
+    Compute,
+}
+
+/// Arguments of `sumi bench`.
+#[derive(clap::Args)]
+pub struct BenchArgs {
+    /// A glTF / GLB / VRM model: measure its whole pipeline (else the core demo graph).
+    #[arg(long)]
+    model: Option<PathBuf>,
+    /// A look file for the model.
+    #[arg(long, requires = "model")]
+    look: Option<PathBuf>,
+    /// Frame size.
+    #[arg(long, default_value = "1920x1080", value_parser = super::parse_size)]
+    size: (u32, u32),
+    /// Measured frames (after warm-up).
+    #[arg(long, default_value_t = 20)]
+    frames: usize,
+    /// Warm-up frames, not measured.
+    #[arg(long, default_value_t = 3)]
+    warmup: usize,
+    /// Number of lights (1 = one directional light; more adds point lights).
+    #[arg(long, default_value_t = 1)]
+    lights: usize,
+    /// Shadow map for the main light.
+    #[arg(long)]
+    shadows: bool,
+    /// Lighting pass implementation.
+    #[arg(long, value_enum, default_value = "fullscreen")]
+    lighting: LightingArg,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+/// One measured figure: its name and the median over the measured frames, in ms.
+#[derive(Serialize)]
+pub struct Row {
+    name: String,
+    median_ms: f64,
+    min_ms: f64,
+    max_ms: f64,
+}
+
+impl Row {
+    fn new(name: impl Into<String>, mut values: Vec<f64>) -> Row {
+        values.sort_by(f64::total_cmp);
+        let n = values.len();
+        let median = match n {
+            0 => 0.0,
+            _ if n % 2 == 1 => values[n / 2],
+            _ => (values[n / 2 - 1] + values[n / 2]) / 2.0,
+        };
+        Row {
+            name: name.into(),
+            median_ms: median,
+            min_ms: values.first().copied().unwrap_or(0.0),
+            max_ms: values.last().copied().unwrap_or(0.0),
+        }
+    }
+}
+
+/// What a benchmark run measured.
+#[derive(Serialize)]
+pub struct Report {
+    device: String,
+    subject: String,
+    size: [u32; 2],
+    frames: usize,
+    steady_state_objects_created: u64,
+    rows: Vec<Row>,
+}
+
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e3
+}
+
+/// Runs the benchmark and prints its table or JSON.
+pub fn run(args: &BenchArgs) -> Result<()> {
+    let report = match &args.model {
+        Some(model) => scene::run(args, model)?,
+        None => demo::run(args)?,
+    };
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+        return Ok(());
+    }
+    println!(
+        "{}  device: {}  size: {}x{}  frames: {} (after {} warm-up)",
+        report.subject, report.device, report.size[0], report.size[1], report.frames, args.warmup
+    );
+    println!(
+        "{:<44} {:>10} {:>10} {:>10}",
+        "measure", "median ms", "min", "max"
+    );
+    for r in &report.rows {
+        println!(
+            "{:<44} {:>10.3} {:>10.3} {:>10.3}",
+            r.name, r.median_ms, r.min_ms, r.max_ms
+        );
+    }
+    println!(
+        "Vulkan objects created in steady-state frames: {}",
+        report.steady_state_objects_created
+    );
+    Ok(())
+}

@@ -1,0 +1,107 @@
+//! `sumi bench --model`: the whole pipeline of a model (shadow map, base pass, custom
+//! depths, lighting) at the requested size, per pass.
+
+use super::{ms, BenchArgs, LightingArg, Report, Row};
+use anyhow::{Context, Result};
+use glam::Vec3;
+use std::path::Path;
+use sumi::{FrameRequest, Renderer};
+use sumi_core::{Device, DeviceOptions};
+use sumi_gbuffer::camera::View;
+use sumi_gbuffer::scene::LightKind;
+use sumi_toon::{LightRig, LightingVariant, RigLight, ShadowSettings};
+
+/// One directional light, plus point lights on a ring around the model for `count > 1`.
+fn rig(count: usize, shadows: bool, bounds: &sumi_gbuffer::scene::Aabb) -> LightRig {
+    let mut rig = LightRig::single(Vec3::new(-0.4, -0.5, -0.75));
+    let (center, radius) = (bounds.center(), bounds.radius().max(0.1));
+    for i in 1..count {
+        let a = i as f32 / (count - 1) as f32 * std::f32::consts::TAU;
+        rig.lights.push(RigLight {
+            kind: LightKind::Point,
+            color: Vec3::new(1.0, 0.9, 0.8),
+            intensity: radius * radius,
+            position: center + Vec3::new(a.cos(), 0.3, a.sin()) * radius * 1.5,
+            direction: Vec3::NEG_Z,
+            range: Some(radius * 4.0),
+        });
+    }
+    rig.ambient = Vec3::splat(0.05);
+    rig.shadows = shadows.then(ShadowSettings::default);
+    rig
+}
+
+/// Measures `model`'s pipeline.
+pub fn run(args: &BenchArgs, model: &Path) -> Result<Report> {
+    let (width, height) = args.size;
+    let device = Device::new(&DeviceOptions::default()).context("creating the Vulkan device")?;
+    let mut renderer = Renderer::load(&device, model, args.look.as_deref())?;
+    let bounds = renderer.scene().bounds;
+    renderer.set_view(&View::framing(
+        &bounds,
+        0.0,
+        0.0,
+        35f32.to_radians(),
+        1.05,
+        width,
+        height,
+    ))?;
+    renderer.set_lights(&rig(args.lights, args.shadows, &bounds))?;
+    let request = FrameRequest {
+        width,
+        height,
+        lighting: match args.lighting {
+            LightingArg::Fullscreen => LightingVariant::Fullscreen,
+            LightingArg::Unified => LightingVariant::FullscreenUnified,
+            LightingArg::Compute => LightingVariant::Compute,
+        },
+    };
+    let mut per_pass: Vec<(String, Vec<f64>)> = Vec::new();
+    let (mut gpu_total, mut wall) = (Vec::new(), Vec::new());
+    let mut objects_before = 0;
+    for frame in 0..args.warmup + args.frames {
+        if frame == args.warmup {
+            objects_before = device.objects_created();
+        }
+        let start = std::time::Instant::now();
+        let (timings, total) = renderer.render_timed(&request)?;
+        let elapsed = start.elapsed();
+        if frame < args.warmup {
+            continue;
+        }
+        wall.push(ms(elapsed));
+        gpu_total.push(total);
+        for (name, t) in timings {
+            match per_pass.iter_mut().find(|(n, _)| *n == name) {
+                Some((_, v)) => v.push(t),
+                None => per_pass.push((name, vec![t])),
+            }
+        }
+    }
+    let mut rows: Vec<Row> = per_pass
+        .into_iter()
+        .map(|(name, v)| Row::new(format!("gpu: {name}"), v))
+        .collect();
+    rows.push(Row::new("gpu: frame total", gpu_total));
+    rows.push(Row::new("wall: frame (build+run+wait)", wall));
+    let triangles: usize = renderer
+        .scene()
+        .instances
+        .iter()
+        .map(|i| renderer.scene().primitives[i.primitive].indices.len() / 3)
+        .sum();
+    Ok(Report {
+        device: device.name.clone(),
+        subject: format!(
+            "{} ({triangles} triangles, {} lights{}, {:?} lighting)",
+            model.display(),
+            args.lights,
+            if args.shadows { ", shadows" } else { "" },
+            request.lighting
+        ),
+        size: [width, height],
+        frames: args.frames,
+        steady_state_objects_created: device.objects_created() - objects_before,
+        rows,
+    })
+}
