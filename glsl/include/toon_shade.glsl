@@ -48,6 +48,9 @@ vec3 shade_pixel(GBuffer g, uint model, uint mi, vec3 p, vec3 v) {
     for (uint i = 0u; i < count; i++) {
         LightData light = lights[i];
         vec4 la = light_direction_attenuation(light, p);
+        if (la.w <= 0.0 && i != main_light) {
+            continue; // out of range or outside the cone: this light does not touch the pixel
+        }
         vec3 l = la.xyz;
         vec3 radiance = light.color.rgb * la.w;
         float visibility = 1.0;

@@ -87,8 +87,8 @@ pub fn render_lit(
         shadow: shadow_id.map(|id| (shadow_res, floats(frame.readback(id)))),
         materials: gpu.material_params.clone(),
         ramp: gpu.ramp_atlas.clone(),
-        lights: rig.light_data(),
-        params: rig.params(&scene.bounds),
+        lights: lighting.rig().light_data(),
+        params: lighting.rig().params(&scene.bounds),
         view: *view,
         timings: frame
             .timings()

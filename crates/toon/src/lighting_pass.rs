@@ -190,9 +190,11 @@ impl ToonLighting {
         Ok(lighting)
     }
 
-    /// Writes the lights of the next frame; the shadow map is fitted to `bounds` (the
-    /// scene's). Call between frames.
+    /// Writes the lights of the next frame: lights that cannot reach `bounds` (the scene's)
+    /// are culled ([`LightRig::culled`]) and the shadow map is fitted to `bounds`. Call
+    /// between frames.
     pub fn set_lights(&mut self, rig: &LightRig, bounds: &sumi_gbuffer::scene::Aabb) -> Result<()> {
+        let rig = &rig.culled(bounds);
         let data = rig.light_data();
         let params = rig.params(bounds);
         if !data.is_empty() {

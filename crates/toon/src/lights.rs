@@ -173,6 +173,37 @@ impl LightRig {
             .or((!self.lights.is_empty()).then_some(0))
     }
 
+    /// The rig without the point and spot lights whose range cannot reach `bounds` (range
+    /// sphere against the box), the main light kept and re-indexed. Lights without a range
+    /// are kept.
+    pub fn culled(&self, bounds: &Aabb) -> LightRig {
+        let main = self.main_light();
+        let reaches = |l: &RigLight| match (l.kind, l.range) {
+            (LightKind::Directional, _) | (_, None) => true,
+            (_, Some(range)) => {
+                bounds.is_empty()
+                    || l.position
+                        .clamp(bounds.min, bounds.max)
+                        .distance(l.position)
+                        <= range
+            }
+        };
+        let mut out = LightRig {
+            lights: Vec::with_capacity(self.lights.len()),
+            main: None,
+            ..self.clone()
+        };
+        for (i, l) in self.lights.iter().enumerate() {
+            if Some(i) == main {
+                out.main = Some(out.lights.len());
+                out.lights.push(*l);
+            } else if reaches(l) {
+                out.lights.push(*l);
+            }
+        }
+        out
+    }
+
     /// The lights as the GPU reads them (at most `MAX_LIGHTS`).
     pub fn light_data(&self) -> Vec<LightData> {
         self.lights

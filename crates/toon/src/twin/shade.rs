@@ -74,6 +74,9 @@ pub fn shade_pixel(
     let mut main_l = Vec3::ZERO;
     for (i, light) in inputs.lights[..count].iter().enumerate() {
         let (l, att) = light_direction_attenuation(light, p);
+        if att <= 0.0 && i != main_light {
+            continue;
+        }
         let radiance = v3(&light.color) * att;
         let mut visibility = 1.0;
         if i == main_light {
