@@ -3,6 +3,8 @@
 mod bench;
 mod demo;
 mod devices;
+mod render;
+mod view_args;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -20,6 +22,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Render a glTF / GLB / VRM model to EXR (with AOV layers) or PNG.
+    Render(render::RenderArgs),
     /// Render the core demo graph (G-buffer, compute, full-screen pass) to EXR or PNG.
     Demo(demo::DemoArgs),
     /// Measure per-pass GPU time and graph compile/record cost.
@@ -60,6 +64,7 @@ pub fn main() -> ExitCode {
         .with_writer(std::io::stderr)
         .init();
     let result = match cli.command {
+        Command::Render(args) => render::run(&args),
         Command::Demo(args) => demo::run(&args),
         Command::Bench(args) => bench::run(&args),
         Command::Devices => devices::run(),

@@ -14,6 +14,20 @@ pub struct FrameRequest {
     pub height: u32,
     /// Lighting pass implementation.
     pub lighting: LightingVariant,
+    /// Also read back the G-buffer and depth (for AOVs and the inspector).
+    pub gbuffer: bool,
+}
+
+impl FrameRequest {
+    /// A beauty-only frame of `width` x `height` with the default lighting variant.
+    pub fn new(width: u32, height: u32) -> FrameRequest {
+        FrameRequest {
+            width,
+            height,
+            lighting: LightingVariant::default(),
+            gbuffer: false,
+        }
+    }
 }
 
 /// The graph images of a frame.

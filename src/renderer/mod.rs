@@ -8,7 +8,8 @@ pub use frame::{add_frame_passes, FramePasses, FrameRequest};
 
 use anyhow::{Context, Result};
 use std::path::Path;
-use sumi_core::graph::{GraphExecutor, RenderGraph};
+use sumi_core::graph::{GraphExecutor, ReadbackRegion, RenderGraph};
+use sumi_core::vk;
 use sumi_core::Device;
 use sumi_gbuffer::base_pass::BasePipelines;
 use sumi_gbuffer::camera::View;
@@ -34,8 +35,42 @@ pub struct Frame {
     pub height: u32,
     /// Linear HDR RGBA, row-major from the top (alpha 0 on background).
     pub beauty: Vec<[f32; 4]>,
+    /// The G-buffer, when the request asked for it.
+    pub gbuffer: Option<GBufferData>,
+    /// The camera of the frame.
+    pub view: View,
     /// GPU time of each pass, in execution order.
     pub timings: Vec<(String, f64)>,
+}
+
+/// A G-buffer read back to the host.
+pub struct GBufferData {
+    /// Raw texels of each colour target (`sumi_gbuffer::layout::TARGETS` order).
+    pub targets: Vec<Vec<u8>>,
+    /// Scene depth (0..1, 1 = background).
+    pub depth: Vec<f32>,
+    /// Stencil bits.
+    pub stencil: Vec<u8>,
+}
+
+impl GBufferData {
+    /// The decoded G-buffer of pixel index `i`.
+    pub fn decode(&self, i: usize) -> sumi_gbuffer::GBuffer {
+        let mut texels: sumi_gbuffer::Texels = Default::default();
+        for (t, target) in texels.iter_mut().zip(&self.targets) {
+            if let Some(b) = target.get(i * 4..i * 4 + 4) {
+                t.copy_from_slice(b);
+            }
+        }
+        sumi_gbuffer::GBuffer::decode(&texels)
+    }
+}
+
+fn floats(bytes: &[u8]) -> Vec<f32> {
+    bytes
+        .chunks_exact(4)
+        .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+        .collect()
 }
 
 impl Renderer {
@@ -80,11 +115,29 @@ impl Renderer {
         Ok(self.lighting.set_lights(rig, &self.scene.bounds)?)
     }
 
-    /// Renders one frame of `request` and reads the beauty back.
+    /// Renders one frame of `request` and reads the beauty (and the G-buffer if asked) back.
     pub fn render(&mut self, request: &FrameRequest) -> Result<Frame> {
         let mut graph = RenderGraph::new();
         let passes = add_frame_passes(&mut graph, &self.gpu, &self.base, &self.lighting, request);
         let beauty_id = graph.readback(&passes.beauty);
+        let gbuffer_ids = request.gbuffer.then(|| {
+            let full = |aspect| ReadbackRegion {
+                aspect,
+                offset: [0, 0],
+                extent: [request.width, request.height],
+            };
+            let targets: Vec<_> = passes
+                .gbuffer
+                .targets
+                .iter()
+                .map(|t| graph.readback(t))
+                .collect();
+            let depth =
+                graph.readback_region(&passes.gbuffer.depth, full(vk::ImageAspectFlags::DEPTH));
+            let stencil =
+                graph.readback_region(&passes.gbuffer.depth, full(vk::ImageAspectFlags::STENCIL));
+            (targets, depth, stencil)
+        });
         let out = self.executor.run(graph)?;
         let beauty = out
             .readback(beauty_id)
@@ -94,16 +147,31 @@ impl Renderer {
                 [h(0), h(2), h(4), h(6)]
             })
             .collect();
+        let gbuffer = gbuffer_ids.map(|(targets, depth, stencil)| GBufferData {
+            targets: targets
+                .iter()
+                .map(|&id| out.readback(id).to_vec())
+                .collect(),
+            depth: floats(out.readback(depth)),
+            stencil: out.readback(stencil).to_vec(),
+        });
         Ok(Frame {
             width: request.width,
             height: request.height,
             beauty,
+            gbuffer,
+            view: self.gpu.view,
             timings: out
                 .timings()
                 .iter()
                 .map(|t| (t.name.clone(), t.gpu_ms))
                 .collect(),
         })
+    }
+
+    /// The material names, by material index.
+    pub fn material_names(&self) -> &[String] {
+        &self.gpu.material_names
     }
 
     /// Runs one frame of `request` (the beauty read back but not converted); returns the

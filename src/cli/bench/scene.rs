@@ -50,6 +50,7 @@ pub fn run(args: &BenchArgs, model: &Path) -> Result<Report> {
     let request = FrameRequest {
         width,
         height,
+        gbuffer: false,
         lighting: match args.lighting {
             LightingArg::Fullscreen => LightingVariant::Fullscreen,
             LightingArg::Unified => LightingVariant::FullscreenUnified,

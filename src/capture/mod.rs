@@ -3,6 +3,12 @@
 //! Every file is written to a temporary sibling first and renamed into place, so a failed
 //! or interrupted write never leaves a half-written file under the requested name.
 
+mod aov;
+mod exr_layers;
+
+pub use aov::{downsample, layers, linear_depth, Aov, Layer};
+pub use exr_layers::{write_exr_layers, ExrCompression, ExrHeader};
+
 use anyhow::{bail, Context, Result};
 use std::path::{Path, PathBuf};
 
@@ -110,4 +116,24 @@ pub fn write_png(path: &Path, width: u32, height: u32, rgba8: &[u8]) -> Result<(
         )
         .with_context(|| format!("{}: cannot write PNG", path.display()))
     })
+}
+
+/// The display transform of the PNG preview (until the post crate's GPU output transform
+/// replaces it): exposure, clamp, sRGB encoding; alpha kept.
+pub fn display_rgba8(pixels: &[[f32; 4]], exposure: f32) -> Vec<u8> {
+    let scale = 2f32.powf(exposure);
+    pixels
+        .iter()
+        .flat_map(|p| {
+            let c = |v: f32| {
+                (sumi_gbuffer::pack::srgb_encode((v * scale).clamp(0.0, 1.0)) * 255.0 + 0.5) as u8
+            };
+            [
+                c(p[0]),
+                c(p[1]),
+                c(p[2]),
+                (p[3].clamp(0.0, 1.0) * 255.0 + 0.5) as u8,
+            ]
+        })
+        .collect()
 }

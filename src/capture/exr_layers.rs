@@ -1,0 +1,106 @@
+//! Multi-layer OpenEXR output: the beauty and AOV layers, half or float, a chosen
+//! compression, the camera matrices and the render settings in the header.
+
+use super::aov::Layer;
+use super::write_atomically;
+use anyhow::{Context, Result};
+use exr::prelude::*;
+use std::path::Path;
+
+/// How the EXR samples are stored.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum ExrCompression {
+    /// No compression (fastest to write).
+    None,
+    /// Run-length encoding.
+    Rle,
+    /// ZIP over 16 scan lines (small, lossless; the default).
+    #[default]
+    Zip,
+    /// PIZ wavelet (lossless, good on noisy images).
+    Piz,
+}
+
+impl ExrCompression {
+    fn exr(self) -> Compression {
+        match self {
+            ExrCompression::None => Compression::Uncompressed,
+            ExrCompression::Rle => Compression::RLE,
+            ExrCompression::Zip => Compression::ZIP16,
+            ExrCompression::Piz => Compression::PIZ,
+        }
+    }
+}
+
+/// What goes into the header besides the pixels.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExrHeader {
+    /// World to camera (glam column-major = Imath row-vector order, `worldToCamera`).
+    pub world_to_camera: [f32; 16],
+    /// World to clip (`worldToNDC`).
+    pub world_to_ndc: [f32; 16],
+    /// Render settings, one `key=value` per line (the `comments` attribute).
+    pub settings: String,
+}
+
+/// Writes `layers` (all `width` x `height`) as one EXR image whose channels carry the
+/// conventional layer prefixes (`R`, `G`, `B`, `A`, `Z`, `albedo.R`, `N.X`, ...), as
+/// compositors expect, atomically. Channels are half floats unless `float` is set (depth `Z`
+/// is always 32-bit float).
+///
+/// Header: the standard `worldToCamera` and `worldToNDC` attributes (Imath row-vector
+/// convention; NDC is sumi's Vulkan clip space: y down, depth 0..1), `software` and the
+/// render settings as the standard `comments` text. Only standard attributes are used: the
+/// crate keeps custom ones in a hash map, whose order would make the bytes differ between
+/// runs.
+pub fn write_exr_layers(
+    path: &Path,
+    width: u32,
+    height: u32,
+    layers: &[Layer],
+    float: bool,
+    compression: ExrCompression,
+    header: &ExrHeader,
+) -> Result<()> {
+    let size = (width as usize, height as usize);
+    let encoding = Encoding {
+        compression: compression.exr(),
+        ..Encoding::SMALL_LOSSLESS
+    };
+    let channels: SmallVec<[AnyChannel<FlatSamples>; 4]> = layers
+        .iter()
+        .flat_map(|layer| {
+            layer.channels.iter().map(move |(name, values)| {
+                let full = if layer.name.is_empty() {
+                    (*name).to_string()
+                } else {
+                    format!("{}.{name}", layer.name)
+                };
+                let samples = if float || *name == "Z" && layer.name.is_empty() {
+                    FlatSamples::F32(values.clone())
+                } else {
+                    FlatSamples::F16(values.iter().map(|&v| f16::from_f32(v)).collect())
+                };
+                AnyChannel::new(full.as_str(), samples)
+            })
+        })
+        .collect();
+    let attributes = LayerAttributes {
+        world_to_camera: Some(header.world_to_camera),
+        world_to_normalized_device: Some(header.world_to_ndc),
+        comments: Some(Text::from(header.settings.as_str())),
+        software_name: Some(Text::from(concat!("sumi ", env!("CARGO_PKG_VERSION")))),
+        ..LayerAttributes::default()
+    };
+    let layer = exr::image::Layer::new(size, attributes, encoding, AnyChannels::sort(channels));
+    let image = Image::new(
+        ImageAttributes::new(IntegerBounds::from_dimensions(size)),
+        layer,
+    );
+    write_atomically(path, |tmp| {
+        image
+            .write()
+            .to_file(tmp)
+            .with_context(|| format!("{}: cannot write OpenEXR", path.display()))
+    })
+}

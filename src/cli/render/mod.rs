@@ -1,0 +1,194 @@
+//! `sumi render`: frames of a model to EXR (multi-layer AOVs) or PNG, single stills, frame
+//! ranges and turntables, written on a background thread while the next frame renders.
+
+mod frames;
+mod writer;
+
+use super::view_args::{CameraArgs, LightArgs};
+use anyhow::{bail, Context, Result};
+use frames::{frame_path, parse_range, FrameRange};
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use sumi::capture::{downsample, layers, Aov, ExrCompression, ExrHeader};
+use sumi::{FrameRequest, Renderer};
+use sumi_core::{Device, DeviceOptions};
+use writer::{Encoding, WriteJob, Writer};
+
+/// Arguments of `sumi render`.
+#[derive(clap::Args)]
+pub struct RenderArgs {
+    /// The model: glTF (.gltf with its files), GLB or VRM.
+    input: PathBuf,
+    /// A look file (TOML) assigning toon materials by material-name globs.
+    #[arg(long)]
+    look: Option<PathBuf>,
+    /// Output file, .exr (scene-linear) or .png (display-transformed); several frames need a
+    /// `#` run in the name for the zero-padded frame number, e.g. `out/turn_###.exr`.
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Image size.
+    #[arg(long, default_value = "1920x1080", value_parser = super::parse_size)]
+    size: (u32, u32),
+    #[command(flatten)]
+    camera: CameraArgs,
+    #[command(flatten)]
+    light: LightArgs,
+    /// Frames to render, `A..B` inclusive (frames of a turntable, or repeated stills).
+    #[arg(long, value_parser = parse_range)]
+    frames: Option<FrameRange>,
+    /// A turntable of N frames: the camera orbits a full turn (light rig fixed).
+    #[arg(long)]
+    turntable: Option<u32>,
+    /// AOV layers to add to EXR files (comma separated).
+    #[arg(long, value_enum, value_delimiter = ',')]
+    aov: Vec<Aov>,
+    /// Every AOV.
+    #[arg(long, conflicts_with = "aov")]
+    all_aovs: bool,
+    /// Render N times larger and box-filter down (anti-aliased stills).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=8))]
+    supersample: u32,
+    /// 32-bit float EXR channels instead of half.
+    #[arg(long)]
+    float: bool,
+    /// EXR compression.
+    #[arg(long, value_enum, default_value = "zip")]
+    compression: ExrCompression,
+    /// Also write a PNG preview next to each EXR.
+    #[arg(long)]
+    preview: bool,
+    /// Exposure of the PNG display transform, in stops.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    exposure: f32,
+}
+
+fn check_output(args: &RenderArgs) -> Result<()> {
+    let ext = args
+        .output
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    if !matches!(ext.as_deref(), Some("exr" | "png")) {
+        bail!(
+            "{}: the output must end in .exr or .png",
+            args.output.display()
+        );
+    }
+    let folder = args
+        .output
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(std::path::Path::new("."));
+    if !folder.is_dir() {
+        bail!("{}: the output folder does not exist", folder.display());
+    }
+    let (w, h) = args.size;
+    if w * args.supersample > 16384 || h * args.supersample > 16384 {
+        bail!(
+            "--size {w}x{h} with --supersample {} exceeds 16384 pixels",
+            args.supersample
+        );
+    }
+    Ok(())
+}
+
+/// Renders the requested frames.
+pub fn run(args: &RenderArgs) -> Result<()> {
+    check_output(args)?;
+    let frames: Vec<u32> = match (args.frames, args.turntable) {
+        (Some(r), _) => (r.first..=r.last).collect(),
+        (None, Some(n)) => (0..n.max(1)).collect(),
+        (None, None) => vec![0],
+    };
+    let count = frames.len();
+    let paths = frames
+        .iter()
+        .map(|&f| frame_path(&args.output, f, count))
+        .collect::<Result<Vec<_>>>()?;
+    let device = Device::new(&DeviceOptions::default()).context("creating the Vulkan device")?;
+    let mut renderer = Renderer::load(&device, &args.input, args.look.as_deref())?;
+    let (w, h) = args.size;
+    let n = args.supersample;
+    let rig = args.light.rig(renderer.scene(), args.camera.yaw)?;
+    renderer.set_lights(&rig)?;
+    let mut aovs = if args.all_aovs {
+        Aov::ALL.to_vec()
+    } else {
+        args.aov.clone()
+    };
+    aovs.sort();
+    aovs.dedup();
+    let request = FrameRequest {
+        gbuffer: !aovs.is_empty(),
+        ..FrameRequest::new(w * n, h * n)
+    };
+    let encoding = Encoding {
+        float: args.float,
+        compression: args.compression,
+        exposure: args.exposure,
+    };
+    let progress = (count > 1 && std::io::stderr().is_terminal()).then(|| {
+        let bar = indicatif::ProgressBar::new(count as u64);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} frames {elapsed} eta {eta}",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        bar
+    });
+    let start = std::time::Instant::now();
+    let mut writer = Writer::start(encoding);
+    for (frame, path) in frames.iter().zip(&paths) {
+        let turn = match args.turntable {
+            Some(t) => *frame as f32 / t.max(1) as f32,
+            None => 0.0,
+        };
+        let view = args.camera.view(renderer.scene(), turn, w * n, h * n)?;
+        renderer.set_view(&view)?;
+        let rendered = renderer.render(&request)?;
+        let full = layers(&rendered, &aovs);
+        let header = ExrHeader {
+            world_to_camera: view.view.to_cols_array(),
+            world_to_ndc: view.view_proj().to_cols_array(),
+            settings: format!(
+                "renderer=sumi {}\ninput={}\nframe={frame}\nsize={w}x{h}\nsupersample={n}\nlights={:?}\nshadows={}\nyaw={}\npitch={}\nfov={}",
+                env!("CARGO_PKG_VERSION"),
+                args.input.display(),
+                args.light.lights,
+                !args.light.no_shadows,
+                args.camera.yaw + turn * 360.0,
+                args.camera.pitch,
+                args.camera.fov
+            ),
+        };
+        writer.push(WriteJob {
+            path: path.clone(),
+            width: w,
+            height: h,
+            layers: downsample(&full, w * n, h * n, n),
+            header,
+            preview: args.preview,
+        })?;
+        if let Some(bar) = &progress {
+            bar.inc(1);
+        }
+    }
+    writer.finish()?;
+    if let Some(bar) = progress {
+        bar.finish_and_clear();
+    }
+    let seconds = start.elapsed().as_secs_f64();
+    match paths.as_slice() {
+        [one] => eprintln!("wrote {} ({w}x{h}, {seconds:.2} s)", one.display()),
+        many => eprintln!(
+            "wrote {} frames to {} ({:.2} frames/s)",
+            many.len(),
+            args.output
+                .parent()
+                .map_or(".".into(), |p| p.display().to_string()),
+            many.len() as f64 / seconds
+        ),
+    }
+    Ok(())
+}

@@ -1,0 +1,153 @@
+//! Camera and light options shared by `sumi render` and `sumi inspect`.
+
+use anyhow::{bail, Result};
+use glam::{Quat, Vec3};
+use sumi_gbuffer::camera::View;
+use sumi_gbuffer::scene::Scene;
+use sumi_toon::{LightRig, RigLight, ShadowSettings};
+
+/// Where the camera is.
+#[derive(clap::Args, Debug, Clone)]
+pub struct CameraArgs {
+    /// A glTF camera of the file, by name or index (default: frame the model's bounds).
+    #[arg(long)]
+    pub camera: Option<String>,
+    /// Frame the head node (the look's or extension's head) and shoulders.
+    #[arg(long, conflicts_with = "camera")]
+    pub portrait: bool,
+    /// Orbit angle around the model in degrees (0 = from +Z, the glTF front).
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub yaw: f32,
+    /// Elevation in degrees (positive looks down).
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub pitch: f32,
+    /// Camera distance from the framed centre (default: fit the bounding sphere).
+    #[arg(long)]
+    pub distance: Option<f32>,
+    /// Vertical field of view in degrees.
+    #[arg(long, default_value_t = 35.0)]
+    pub fov: f32,
+}
+
+/// Which lights light the frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum LightsArg {
+    /// The file's lights if it has any, else the default rig.
+    Auto,
+    /// The file's `KHR_lights_punctual` lights.
+    File,
+    /// The default key / fill / rim rig, turned with the camera's yaw.
+    Rig,
+    /// One directional light from the camera's upper left.
+    Single,
+}
+
+/// Light options.
+#[derive(clap::Args, Debug, Clone)]
+pub struct LightArgs {
+    /// Light setup.
+    #[arg(long, value_enum, default_value = "auto")]
+    pub lights: LightsArg,
+    /// Ambient intensity (overrides the setup's).
+    #[arg(long)]
+    pub ambient: Option<f32>,
+    /// No shadow map for the main light.
+    #[arg(long)]
+    pub no_shadows: bool,
+    /// Rim light only on the main light's lit side.
+    #[arg(long)]
+    pub rim_lit_side: bool,
+}
+
+impl CameraArgs {
+    /// The view of frame `turn` (0..1 of a full turn added to the yaw) at `width` x `height`.
+    pub fn view(&self, scene: &Scene, turn: f32, width: u32, height: u32) -> Result<View> {
+        let fov = self.fov.clamp(1.0, 170.0).to_radians();
+        if let Some(which) = &self.camera {
+            let index = which
+                .parse::<usize>()
+                .ok()
+                .filter(|&i| i < scene.cameras.len())
+                .or_else(|| scene.cameras.iter().position(|c| &c.name == which));
+            let Some(i) = index else {
+                let names: Vec<&str> = scene.cameras.iter().map(|c| c.name.as_str()).collect();
+                bail!("no camera {which:?} in the file (cameras: {names:?})");
+            };
+            return Ok(View::from_camera(&scene.cameras[i], width, height));
+        }
+        let yaw = (self.yaw + turn * 360.0).to_radians();
+        let pitch = self.pitch.to_radians();
+        let (center, radius) = if self.portrait {
+            let Some(head) = scene.heads.first() else {
+                bail!("--portrait needs a head node (from SUMI_materials_toon or a look file)");
+            };
+            let height = (scene.bounds.max.y - scene.bounds.min.y).max(1e-3);
+            let p = scene.nodes[head.node].world.transform_point3(Vec3::ZERO);
+            (p - Vec3::Y * height * 0.04, height * 0.16)
+        } else if scene.bounds.is_empty() {
+            (Vec3::ZERO, 1.0)
+        } else {
+            (scene.bounds.center(), scene.bounds.radius())
+        };
+        let dir = Vec3::new(
+            yaw.sin() * pitch.cos(),
+            pitch.sin(),
+            yaw.cos() * pitch.cos(),
+        );
+        let aspect = width.max(1) as f32 / height.max(1) as f32;
+        let half = (fov * 0.5).tan().min((fov * 0.5).tan() * aspect).atan();
+        let distance = self
+            .distance
+            .unwrap_or(radius.max(1e-3) * 1.05 / half.sin());
+        Ok(View::look_at(
+            center + dir * distance,
+            center,
+            fov,
+            width,
+            height,
+        ))
+    }
+}
+
+impl LightArgs {
+    /// The light rig for `scene` seen from yaw `yaw_degrees`.
+    pub fn rig(&self, scene: &Scene, yaw_degrees: f32) -> Result<LightRig> {
+        let turn = Quat::from_rotation_y(yaw_degrees.to_radians());
+        let mut rig = match self.lights {
+            LightsArg::Auto if !scene.lights.is_empty() => LightRig::from_scene(scene),
+            LightsArg::File => {
+                if scene.lights.is_empty() {
+                    bail!("--lights file: the file has no KHR_lights_punctual lights");
+                }
+                LightRig::from_scene(scene)
+            }
+            LightsArg::Auto | LightsArg::Rig => {
+                let mut rig = LightRig::key_fill_rim();
+                for l in &mut rig.lights {
+                    l.direction = turn * l.direction;
+                }
+                rig
+            }
+            LightsArg::Single => LightRig {
+                lights: vec![RigLight::directional(
+                    turn * Vec3::new(0.5, -0.55, -0.65),
+                    Vec3::ONE,
+                    1.0,
+                )],
+                ambient: Vec3::splat(0.05),
+                shadows: Some(ShadowSettings::default()),
+                ..LightRig::default()
+            },
+        };
+        if let Some(a) = self.ambient {
+            rig.ambient = Vec3::splat(a.max(0.0));
+        }
+        if self.no_shadows {
+            rig.shadows = None;
+        } else if rig.shadows.is_none() {
+            rig.shadows = Some(ShadowSettings::default());
+        }
+        rig.rim_lit_side = self.rim_lit_side;
+        Ok(rig)
+    }
+}
