@@ -21,91 +21,6 @@ const QUADS: [(&str, [f32; 3], f32, f32); 5] = [
     ("Prop", [1.7, 0.0, 0.0], 0.3, 0.3),
 ];
 
-fn glb() -> Vec<u8> {
-    let mut bin: Vec<u8> = Vec::new();
-    let mut accessors = Vec::new();
-    let mut views = Vec::new();
-    let mut meshes = Vec::new();
-    let mut push = |bytes: Vec<u8>, target: u32| {
-        views.push(format!(
-            r#"{{"buffer":0,"byteOffset":{},"byteLength":{},"target":{target}}}"#,
-            bin.len(),
-            bytes.len()
-        ));
-        bin.extend_from_slice(&bytes);
-        views.len() - 1
-    };
-    for (i, (_, c, hw, hh)) in QUADS.iter().enumerate() {
-        let corners = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)];
-        let positions: Vec<f32> = corners
-            .iter()
-            .flat_map(|(sx, sy)| [c[0] + sx * hw, c[1] + sy * hh, c[2]])
-            .collect();
-        let normals: Vec<f32> = (0..4).flat_map(|_| [0.0, 0.0, 1.0]).collect();
-        let indices: Vec<u16> = vec![0, 1, 2, 0, 2, 3];
-        let f = |v: &[f32]| v.iter().flat_map(|x| x.to_le_bytes()).collect::<Vec<u8>>();
-        let pv = push(f(&positions), 34962);
-        let nv = push(f(&normals), 34962);
-        let mut ib: Vec<u8> = indices.iter().flat_map(|x| x.to_le_bytes()).collect();
-        ib.resize(16, 0);
-        let iv = push(ib, 34963);
-        let (min, max) = ([c[0] - hw, c[1] - hh, c[2]], [c[0] + hw, c[1] + hh, c[2]]);
-        accessors.push(format!(
-            r#"{{"bufferView":{pv},"componentType":5126,"count":4,"type":"VEC3","min":{min:?},"max":{max:?}}}"#
-        ));
-        accessors.push(format!(
-            r#"{{"bufferView":{nv},"componentType":5126,"count":4,"type":"VEC3"}}"#
-        ));
-        accessors.push(format!(
-            r#"{{"bufferView":{iv},"componentType":5123,"count":6,"type":"SCALAR"}}"#
-        ));
-        let a = i * 3;
-        meshes.push(format!(
-            r#"{{"primitives":[{{"attributes":{{"POSITION":{a},"NORMAL":{}}},"indices":{},"material":{i}}}]}}"#,
-            a + 1,
-            a + 2
-        ));
-    }
-    let nodes: Vec<String> = QUADS
-        .iter()
-        .enumerate()
-        .map(|(i, (n, ..))| format!(r#"{{"name":"{n}Node","mesh":{i}}}"#))
-        .chain([r#"{"name":"HeadNode","translation":[0,0.5,0]}"#.to_string()])
-        .collect();
-    let materials: Vec<String> = QUADS
-        .iter()
-        .map(|(n, ..)| format!(r#"{{"name":"{n}_mat"}}"#))
-        .collect();
-    let json = format!(
-        r#"{{"asset":{{"version":"2.0"}},"scene":0,"scenes":[{{"nodes":[0,1,2,3,4,5]}}],"nodes":[{}],"meshes":[{}],"materials":[{}],"accessors":[{}],"bufferViews":[{}],"buffers":[{{"byteLength":{}}}]}}"#,
-        nodes.join(","),
-        meshes.join(","),
-        materials.join(","),
-        accessors.join(","),
-        views.join(","),
-        bin.len()
-    );
-    let mut json = json.into_bytes();
-    while json.len() % 4 != 0 {
-        json.push(b' ');
-    }
-    while bin.len() % 4 != 0 {
-        bin.push(0);
-    }
-    let total = 12 + 8 + json.len() + 8 + bin.len();
-    let mut out = Vec::with_capacity(total);
-    out.extend_from_slice(b"glTF");
-    out.extend_from_slice(&2u32.to_le_bytes());
-    out.extend_from_slice(&(total as u32).to_le_bytes());
-    out.extend_from_slice(&(json.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"JSON");
-    out.extend_from_slice(&json);
-    out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"BIN\0");
-    out.extend_from_slice(&bin);
-    out
-}
-
 const LOOK: &str = r#"
 [[heads]]
 name = "head"
@@ -138,7 +53,7 @@ fn look_file_drives_models_flags_stencil_and_the_eyebrow_custom_depth() {
     std::fs::create_dir_all(&dir).unwrap();
     let model = dir.join("quads.glb");
     let look = dir.join("quads.look.toml");
-    std::fs::write(&model, glb()).unwrap();
+    std::fs::write(&model, common::glb::quads_glb(&QUADS)).unwrap();
     std::fs::write(&look, LOOK).unwrap();
     let scene = load(&model, Some(&look), &Limits::default()).unwrap_or_else(|e| panic!("{e}"));
     std::fs::remove_dir_all(&dir).ok();

@@ -3,6 +3,8 @@
 mod bench;
 mod demo;
 mod devices;
+mod info;
+mod inspect;
 mod render;
 mod view_args;
 
@@ -24,6 +26,10 @@ struct Cli {
 enum Command {
     /// Render a glTF / GLB / VRM model to EXR (with AOV layers) or PNG.
     Render(render::RenderArgs),
+    /// Print one pixel's decoded G-buffer and lit value (the pixel inspector).
+    Inspect(inspect::InspectArgs),
+    /// Print a model's materials, shading models, heads, lights and cameras.
+    Info(info::InfoArgs),
     /// Render the core demo graph (G-buffer, compute, full-screen pass) to EXR or PNG.
     Demo(demo::DemoArgs),
     /// Measure per-pass GPU time and graph compile/record cost.
@@ -65,6 +71,8 @@ pub fn main() -> ExitCode {
         .init();
     let result = match cli.command {
         Command::Render(args) => render::run(&args),
+        Command::Inspect(args) => inspect::run(&args),
+        Command::Info(args) => info::run(&args),
         Command::Demo(args) => demo::run(&args),
         Command::Bench(args) => bench::run(&args),
         Command::Devices => devices::run(),

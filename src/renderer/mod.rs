@@ -13,6 +13,7 @@ use sumi_core::vk;
 use sumi_core::Device;
 use sumi_gbuffer::base_pass::BasePipelines;
 use sumi_gbuffer::camera::View;
+use sumi_gbuffer::inspect::{add_pixel_readback, PixelInfo};
 use sumi_gbuffer::scene::{self, Limits, Scene};
 use sumi_gbuffer::upload::GpuScene;
 use sumi_toon::{LightRig, ToonLighting};
@@ -167,6 +168,36 @@ impl Renderer {
                 .map(|t| (t.name.clone(), t.gpu_ms))
                 .collect(),
         })
+    }
+
+    /// The decoded G-buffer of pixel (`x`, `y`) and its lit value, from one frame of
+    /// `request` (the pixel inspector; reads back only that pixel).
+    pub fn inspect(
+        &mut self,
+        request: &FrameRequest,
+        x: u32,
+        y: u32,
+    ) -> Result<(PixelInfo, [f32; 4])> {
+        let mut graph = RenderGraph::new();
+        let passes = add_frame_passes(&mut graph, &self.gpu, &self.base, &self.lighting, request);
+        let pixel = add_pixel_readback(&mut graph, &passes.gbuffer, x, y)?;
+        let lit = graph.readback_region(
+            &passes.beauty,
+            ReadbackRegion {
+                aspect: vk::ImageAspectFlags::COLOR,
+                offset: [x, y],
+                extent: [1, 1],
+            },
+        );
+        let out = self.executor.run(graph)?;
+        let info = pixel.decode(&out, &self.gpu);
+        let bytes = out.readback(lit);
+        let h = |i: usize| {
+            bytes
+                .get(i..i + 2)
+                .map_or(0.0, |b| half::f16::from_le_bytes([b[0], b[1]]).to_f32())
+        };
+        Ok((info, [h(0), h(2), h(4), h(6)]))
     }
 
     /// The material names, by material index.

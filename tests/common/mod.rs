@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 pub mod gbuffer;
+pub mod glb;
 pub mod lit;
 pub mod scenes;
 

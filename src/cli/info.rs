@@ -1,0 +1,100 @@
+//! `sumi info`: what a model holds — materials with their shading models and toon inputs,
+//! lights, cameras, heads, geometry.
+
+use anyhow::Result;
+use std::path::PathBuf;
+use sumi_gbuffer::scene::{self, Limits};
+use sumi_gbuffer::upload::{model_and_flags, stencil_bits};
+
+/// Arguments of `sumi info`.
+#[derive(clap::Args)]
+pub struct InfoArgs {
+    /// The model.
+    input: PathBuf,
+    /// A look file.
+    #[arg(long)]
+    look: Option<PathBuf>,
+}
+
+/// Loads the model and prints its contents.
+pub fn run(args: &InfoArgs) -> Result<()> {
+    let scene = scene::load(&args.input, args.look.as_deref(), &Limits::default())?;
+    let triangles: usize = scene
+        .instances
+        .iter()
+        .map(|i| scene.primitives[i.primitive].indices.len() / 3)
+        .sum();
+    let vertices: usize = scene.primitives.iter().map(|p| p.vertices.len()).sum();
+    println!("{}", args.input.display());
+    println!(
+        "geometry   {} primitives, {} instances, {vertices} vertices, {triangles} triangles",
+        scene.primitives.len(),
+        scene.instances.len()
+    );
+    let b = scene.bounds;
+    println!(
+        "bounds     min {:.3} {:.3} {:.3}  max {:.3} {:.3} {:.3}",
+        b.min.x, b.min.y, b.min.z, b.max.x, b.max.y, b.max.z
+    );
+    println!("nodes      {}", scene.nodes.len());
+    println!(
+        "images     {} ({} textures)",
+        scene.images.len(),
+        scene.textures.len()
+    );
+    println!("materials  {}", scene.materials.len());
+    for (i, m) in scene.materials.iter().enumerate() {
+        let (model, flags) = model_and_flags(m);
+        let toon = m.toon.as_ref().map_or(String::new(), |t| {
+            format!(
+                " toon {:?}{}{}{}",
+                t.model,
+                if t.face_sdf.is_some() {
+                    ", face map"
+                } else {
+                    ""
+                },
+                if t.ramp.is_some() { ", ramp" } else { "" },
+                if t.highlight_mask.is_some() {
+                    ", highlight mask"
+                } else {
+                    ""
+                },
+            )
+        });
+        println!(
+            "  {i:3} {:30} {model:?} flags {flags} stencil {} {:?}{}{}",
+            m.name,
+            stencil_bits(m),
+            m.alpha_mode,
+            if m.double_sided { " double-sided" } else { "" },
+            toon
+        );
+    }
+    println!("heads      {}", scene.heads.len());
+    for h in &scene.heads {
+        println!(
+            "  {} on node {:?} front {:?} right {:?}",
+            h.name,
+            scene.nodes.get(h.node).map_or("?", |n| n.name.as_str()),
+            h.local_front.to_array(),
+            h.local_right.to_array()
+        );
+    }
+    println!("lights     {}", scene.lights.len());
+    for l in &scene.lights {
+        println!(
+            "  {} {:?} colour {:?} intensity {} direction {:?}",
+            l.name,
+            l.kind,
+            l.color.to_array(),
+            l.intensity,
+            l.direction.to_array()
+        );
+    }
+    println!("cameras    {}", scene.cameras.len());
+    for c in &scene.cameras {
+        println!("  {} {:?}", c.name, c.projection);
+    }
+    Ok(())
+}

@@ -1,0 +1,116 @@
+//! `sumi inspect`: the pixel inspector from the command line — one pixel's decoded G-buffer
+//! and its lit value.
+
+use super::view_args::{CameraArgs, LightArgs};
+use anyhow::{Context, Result};
+use std::path::PathBuf;
+use sumi::{FrameRequest, Renderer};
+use sumi_core::{Device, DeviceOptions};
+use sumi_gbuffer::encoding::{
+    FLAG_CASTS_HAIR_SHADOW, FLAG_EYEBROW, FLAG_OUTLINE, FLAG_RECEIVES_HAIR_SHADOW,
+};
+
+/// Arguments of `sumi inspect`.
+#[derive(clap::Args)]
+pub struct InspectArgs {
+    /// The model.
+    input: PathBuf,
+    /// A look file.
+    #[arg(long)]
+    look: Option<PathBuf>,
+    /// The pixel, `X,Y` from the top-left.
+    #[arg(long, value_parser = parse_pixel)]
+    pixel: (u32, u32),
+    /// Image size.
+    #[arg(long, default_value = "1920x1080", value_parser = super::parse_size)]
+    size: (u32, u32),
+    #[command(flatten)]
+    camera: CameraArgs,
+    #[command(flatten)]
+    light: LightArgs,
+}
+
+fn parse_pixel(text: &str) -> Result<(u32, u32), String> {
+    let bad = || format!("{text:?} is not a pixel like 960,540");
+    let (x, y) = text.split_once(',').ok_or_else(bad)?;
+    Ok((
+        x.trim().parse().map_err(|_| bad())?,
+        y.trim().parse().map_err(|_| bad())?,
+    ))
+}
+
+fn flag_names(flags: u8) -> String {
+    let names: Vec<&str> = [
+        (FLAG_EYEBROW, "eyebrow"),
+        (FLAG_RECEIVES_HAIR_SHADOW, "receives-hair-shadow"),
+        (FLAG_CASTS_HAIR_SHADOW, "casts-hair-shadow"),
+        (FLAG_OUTLINE, "outline"),
+    ]
+    .into_iter()
+    .filter(|(bit, _)| flags & bit != 0)
+    .map(|(_, name)| name)
+    .collect();
+    if names.is_empty() {
+        "none".into()
+    } else {
+        names.join(", ")
+    }
+}
+
+/// Renders one frame and prints the pixel.
+pub fn run(args: &InspectArgs) -> Result<()> {
+    let (w, h) = args.size;
+    let (x, y) = args.pixel;
+    let device = Device::new(&DeviceOptions::default()).context("creating the Vulkan device")?;
+    let mut renderer = Renderer::load(&device, &args.input, args.look.as_deref())?;
+    let rig = args.light.rig(renderer.scene(), args.camera.yaw)?;
+    renderer.set_lights(&rig)?;
+    let view = args.camera.view(renderer.scene(), 0.0, w, h)?;
+    renderer.set_view(&view)?;
+    let (info, lit) = renderer.inspect(&FrameRequest::new(w, h), x, y)?;
+    println!("pixel ({x}, {y}) of {w}x{h}");
+    if info.is_background() {
+        println!("background (depth 1, nothing drawn)");
+        return Ok(());
+    }
+    let g = &info.gbuffer;
+    println!(
+        "material       {} (index {})",
+        info.material.as_deref().unwrap_or("?"),
+        g.material_index
+    );
+    println!("shading model  {} ({:?})", g.shading_model, info.model);
+    println!("flags          {} ({})", g.flags, flag_names(g.flags));
+    println!("stencil        {:#06b}", info.stencil);
+    println!(
+        "base colour    {:.4} {:.4} {:.4} (linear)",
+        g.base_color.x, g.base_color.y, g.base_color.z
+    );
+    println!("ao             {:.4}", g.ao);
+    println!(
+        "normal         {:.4} {:.4} {:.4}",
+        g.normal.x, g.normal.y, g.normal.z
+    );
+    println!("roughness      {:.4}", g.roughness);
+    println!("metallic       {:.4}", g.metallic);
+    println!(
+        "toon           shadow mask {:.4}, face SDF {:.4} / mirrored {:.4}, highlight {:.4}",
+        g.shadow_mask, g.face_sdf, g.face_sdf_mirrored, g.highlight_mask
+    );
+    println!(
+        "masks          outline id {}, lines {:.4}, hair {:.4}",
+        g.outline_id, g.lines_mask, g.hair_mask
+    );
+    println!(
+        "depth          {:.6} (custom depth {:.6}, hair depth {:.6})",
+        info.depth, info.custom_depth, info.hair_depth
+    );
+    if let Some(p) = info.world_position {
+        println!("world position {:.4} {:.4} {:.4}", p.x, p.y, p.z);
+    }
+    println!(
+        "lit value      {:.4} {:.4} {:.4} {:.4} (linear HDR)",
+        lit[0], lit[1], lit[2], lit[3]
+    );
+    Ok(())
+}
