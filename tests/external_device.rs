@@ -44,7 +44,8 @@ fn host_device() -> Host {
     let extensions = [ash::khr::push_descriptor::NAME.as_ptr()];
     let mut f13 = vk::PhysicalDeviceVulkan13Features::default()
         .dynamic_rendering(true)
-        .synchronization2(true);
+        .synchronization2(true)
+        .maintenance4(true);
     let info = vk::DeviceCreateInfo::default()
         .queue_create_infos(&queues)
         .enabled_extension_names(&extensions)

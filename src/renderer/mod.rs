@@ -8,9 +8,12 @@ pub use frame::{add_frame_passes, FramePasses, FrameRequest};
 
 use anyhow::{Context, Result};
 use std::path::Path;
-use sumi_core::graph::{GraphExecutor, ReadbackRegion, RenderGraph};
+use sumi_core::graph::{
+    Access, ExternalState, GraphExecutor, ImportedImage, PassKind, ReadbackRegion, RenderGraph,
+};
 use sumi_core::vk;
 use sumi_core::Device;
+use sumi_core::ImageDesc;
 use sumi_gbuffer::base_pass::BasePipelines;
 use sumi_gbuffer::camera::View;
 use sumi_gbuffer::inspect::{add_pixel_readback, PixelInfo};
@@ -42,6 +45,27 @@ pub struct Frame {
     pub view: View,
     /// GPU time of each pass, in execution order.
     pub timings: Vec<(String, f64)>,
+}
+
+/// An image the host owns, as [`Renderer::render_into`] writes it.
+#[derive(Debug, Clone, Copy)]
+pub struct HostImage {
+    /// The image (2D, one mip, one layer, usage including `TRANSFER_DST`).
+    pub image: vk::Image,
+    /// A view of it.
+    pub view: vk::ImageView,
+    /// Its format (any format that supports blit destinations).
+    pub format: vk::Format,
+    /// Width.
+    pub width: u32,
+    /// Height.
+    pub height: u32,
+    /// Its usage flags.
+    pub usage: vk::ImageUsageFlags,
+    /// Layout, stage and access it is in before the frame (the graph waits for them).
+    pub before: ExternalState,
+    /// Layout, stage and access the frame leaves it in.
+    pub after: ExternalState,
 }
 
 /// A G-buffer read back to the host.
@@ -198,6 +222,75 @@ impl Renderer {
                 .map_or(0.0, |b| half::f16::from_le_bytes([b[0], b[1]]).to_f32())
         };
         Ok((info, [h(0), h(2), h(4), h(6)]))
+    }
+
+    /// Renders one frame of `request` into an image the host owns: the beauty is blitted
+    /// into `target` (scaled and converted to its format; an sRGB target gets sRGB-encoded
+    /// values), which the graph takes from `target.before` and leaves in `target.after`.
+    pub fn render_into(&mut self, request: &FrameRequest, target: &HostImage) -> Result<()> {
+        let mut graph = RenderGraph::new();
+        let passes = add_frame_passes(&mut graph, &self.gpu, &self.base, &self.lighting, request);
+        let mut host = graph.import_image(
+            "host target",
+            ImportedImage {
+                raw: target.image,
+                view: target.view,
+                desc: ImageDesc::new(target.format, target.width, target.height, target.usage),
+                initial: target.before,
+            },
+        );
+        let (src, dst) = (passes.beauty.id(), host.id());
+        let (src_size, dst_size) = (
+            [request.width, request.height],
+            [target.width, target.height],
+        );
+        let mut pass = graph.add_pass("blit to host image", PassKind::Transfer);
+        pass.read(&passes.beauty, Access::TransferSrc)
+            .write(&mut host, Access::TransferDst);
+        pass.execute(move |ctx| {
+            let (Some((src, _)), Some((dst, _))) = (ctx.image_by_id(src), ctx.image_by_id(dst))
+            else {
+                return Err(sumi_core::CoreError::Invalid("blit images missing".into()));
+            };
+            let layers = vk::ImageSubresourceLayers {
+                aspect_mask: vk::ImageAspectFlags::COLOR,
+                mip_level: 0,
+                base_array_layer: 0,
+                layer_count: 1,
+            };
+            let corner = |s: [u32; 2]| vk::Offset3D {
+                x: s[0] as i32,
+                y: s[1] as i32,
+                z: 1,
+            };
+            let blit = vk::ImageBlit {
+                src_subresource: layers,
+                src_offsets: [vk::Offset3D::default(), corner(src_size)],
+                dst_subresource: layers,
+                dst_offsets: [vk::Offset3D::default(), corner(dst_size)],
+            };
+            let filter = if src_size == dst_size {
+                vk::Filter::NEAREST
+            } else {
+                vk::Filter::LINEAR
+            };
+            // SAFETY: the graph put the beauty in TRANSFER_SRC and the target in TRANSFER_DST.
+            unsafe {
+                ctx.device.raw.cmd_blit_image(
+                    ctx.cmd,
+                    src,
+                    vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                    dst,
+                    vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                    &[blit],
+                    filter,
+                )
+            };
+            Ok(())
+        });
+        graph.export_image(&host, target.after);
+        self.executor.run(graph)?;
+        Ok(())
     }
 
     /// The material names, by material index.

@@ -54,8 +54,9 @@ impl DeviceOptions {
 
 /// A Vulkan device that a host program created and hands to sumi.
 ///
-/// The device must be Vulkan 1.3 with `dynamicRendering` and `synchronization2` enabled and
-/// the `VK_KHR_push_descriptor` extension enabled. sumi never destroys these handles.
+/// The device must be Vulkan 1.3 with `dynamicRendering`, `synchronization2` and
+/// `maintenance4` (compute shaders declare their workgroup size with `LocalSizeId`) enabled
+/// and the `VK_KHR_push_descriptor` extension enabled. sumi never destroys these handles.
 pub struct ExternalDevice {
     /// The loader entry the host used.
     pub entry: ash::Entry,

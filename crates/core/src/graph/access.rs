@@ -233,7 +233,7 @@ impl Access {
                 false,
             ),
             Access::TransferSrc => (
-                S::COPY,
+                S::ALL_TRANSFER,
                 A::TRANSFER_READ,
                 L::TRANSFER_SRC_OPTIMAL,
                 U::TRANSFER_SRC,
@@ -242,7 +242,7 @@ impl Access {
                 false,
             ),
             Access::TransferDst => (
-                S::COPY,
+                S::ALL_TRANSFER,
                 A::TRANSFER_WRITE,
                 L::TRANSFER_DST_OPTIMAL,
                 U::TRANSFER_DST,

@@ -116,6 +116,15 @@ impl<'c> PassContext<'c> {
         }
     }
 
+    /// The raw image and view behind the graph image `id` (for closures that keep ids
+    /// rather than handles).
+    pub fn image_by_id(&self, id: super::handle::ResourceId) -> Option<(vk::Image, vk::ImageView)> {
+        match self.physical.get(id.0 as usize) {
+            Some(Physical::Image(img)) => Some((img.raw, img.view)),
+            _ => None,
+        }
+    }
+
     /// The raw buffer behind a graph buffer.
     pub fn buffer(&self, buffer: &BufferHandle) -> Option<vk::Buffer> {
         match self.physical.get(buffer.id.0 as usize) {

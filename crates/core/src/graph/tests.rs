@@ -120,7 +120,7 @@ fn exact_barriers_of_raster_compute_readback_chain() {
             ib,
             S::COMPUTE_SHADER,
             A::SHADER_STORAGE_WRITE,
-            S::COPY,
+            S::ALL_TRANSFER,
             A::TRANSFER_READ,
             L::GENERAL,
             L::TRANSFER_SRC_OPTIMAL
