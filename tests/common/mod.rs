@@ -4,6 +4,8 @@
 pub mod gbuffer;
 pub mod glb;
 pub mod lit;
+pub mod post_render;
+pub mod post_scenes;
 pub mod scenes;
 
 use sumi_core::{Device, DeviceOptions};

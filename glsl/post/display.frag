@@ -1,0 +1,20 @@
+#version 460
+// Display (output transform) pass: scene-linear HDR -> display-referred sRGB in an RGBA8
+// UNORM image (the values are sRGB-encoded by this shader): exposure, tone-mapping curve,
+// sRGB transfer function. Alpha is clamped to 0..1. See docs/post.md; Rust twin:
+// crates/post/src/output.rs.
+#include "post_types.glsl"
+#include "post_tonemap.glsl"
+
+layout(binding = 0) uniform sampler2D u_input;
+layout(push_constant) uniform Push {
+    DisplayConstants pc;
+};
+
+layout(location = 0) out vec4 o_color;
+
+void main() {
+    vec4 hdr = texelFetch(u_input, ivec2(gl_FragCoord.xy), 0);
+    vec3 linear = tonemap(max(hdr.rgb, vec3(0.0)) * pc.params.x, pc.mode.x);
+    o_color = vec4(srgb_encode(clamp(linear, 0.0, 1.0)), clamp(hdr.a, 0.0, 1.0));
+}
