@@ -4,7 +4,7 @@
 pub mod capture;
 pub mod renderer;
 
-pub use renderer::{Frame, FrameRequest, GBufferData, Renderer};
+pub use renderer::{Frame, FrameRequest, GBufferData, HostImage, Renderer};
 
 pub use sumi_core as core;
 pub use sumi_gbuffer as gbuffer;

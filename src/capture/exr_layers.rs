@@ -5,6 +5,7 @@ use super::aov::Layer;
 use super::write_atomically;
 use anyhow::{Context, Result};
 use exr::prelude::*;
+use half::slice::HalfFloatSliceExt;
 use std::path::Path;
 
 /// How the EXR samples are stored.
@@ -79,7 +80,9 @@ pub fn write_exr_layers(
                 let samples = if float || *name == "Z" && layer.name.is_empty() {
                     FlatSamples::F32(values.clone())
                 } else {
-                    FlatSamples::F16(values.iter().map(|&v| f16::from_f32(v)).collect())
+                    let mut halves = vec![f16::ZERO; values.len()];
+                    halves.convert_from_f32_slice(values);
+                    FlatSamples::F16(halves)
                 };
                 AnyChannel::new(full.as_str(), samples)
             })

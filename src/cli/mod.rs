@@ -5,7 +5,7 @@ mod demo;
 mod devices;
 mod info;
 mod inspect;
-mod render;
+pub(crate) mod render;
 mod view_args;
 
 use clap::{Parser, Subcommand};

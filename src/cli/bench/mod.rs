@@ -1,6 +1,7 @@
 //! `sumi bench`: per-pass GPU time (timestamps) and frame wall time, as a table or JSON —
 //! of a model's whole toon pipeline (`--model`), or of the core demo graph.
 
+mod capture;
 mod demo;
 mod scene;
 
@@ -47,6 +48,13 @@ pub struct BenchArgs {
     /// Lighting pass implementation.
     #[arg(long, value_enum, default_value = "fullscreen")]
     lighting: LightingArg,
+    /// Also measure capture throughput: a turntable of N frames rendered, then rendered and
+    /// written to EXR (needs --model).
+    #[arg(long, requires = "model")]
+    capture: Option<usize>,
+    /// EXR compression of the capture measurement.
+    #[arg(long, value_enum, default_value = "zip")]
+    compression: sumi::capture::ExrCompression,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -96,10 +104,15 @@ fn ms(d: Duration) -> f64 {
 
 /// Runs the benchmark and prints its table or JSON.
 pub fn run(args: &BenchArgs) -> Result<()> {
-    let report = match &args.model {
+    let mut report = match &args.model {
         Some(model) => scene::run(args, model)?,
         None => demo::run(args)?,
     };
+    if let (Some(model), Some(frames)) = (&args.model, args.capture) {
+        report
+            .rows
+            .extend(capture::run(args, model, frames.max(1), args.compression)?);
+    }
     if args.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
         return Ok(());

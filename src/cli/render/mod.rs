@@ -2,14 +2,14 @@
 //! ranges and turntables, written on a background thread while the next frame renders.
 
 mod frames;
-mod writer;
+pub(crate) mod writer;
 
 use super::view_args::{CameraArgs, LightArgs};
 use anyhow::{bail, Context, Result};
 use frames::{frame_path, parse_range, FrameRange};
 use std::io::IsTerminal;
 use std::path::PathBuf;
-use sumi::capture::{downsample, layers, Aov, ExrCompression, ExrHeader};
+use sumi::capture::{Aov, ExrCompression, ExrHeader};
 use sumi::{FrameRequest, Renderer};
 use sumi_core::{Device, DeviceOptions};
 use writer::{Encoding, WriteJob, Writer};
@@ -147,7 +147,6 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         let view = args.camera.view(renderer.scene(), turn, w * n, h * n)?;
         renderer.set_view(&view)?;
         let rendered = renderer.render(&request)?;
-        let full = layers(&rendered, &aovs);
         let header = ExrHeader {
             world_to_camera: view.view.to_cols_array(),
             world_to_ndc: view.view_proj().to_cols_array(),
@@ -164,9 +163,9 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         };
         writer.push(WriteJob {
             path: path.clone(),
-            width: w,
-            height: h,
-            layers: downsample(&full, w * n, h * n, n),
+            frame: rendered,
+            aovs: aovs.clone(),
+            supersample: n,
             header,
             preview: args.preview,
         })?;

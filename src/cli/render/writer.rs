@@ -1,21 +1,26 @@
-//! Writing frames on a background thread, so encoding frame N overlaps rendering N+1.
+//! Writing frames on a background thread, so turning frame N into layers and encoding it
+//! overlaps rendering frame N+1.
 
 use anyhow::{anyhow, Result};
 use std::path::PathBuf;
 use std::sync::mpsc::{sync_channel, SyncSender};
 use std::thread::JoinHandle;
-use sumi::capture::{display_rgba8, write_exr_layers, write_png, ExrCompression, ExrHeader, Layer};
+use sumi::capture::{
+    display_rgba8, downsample, layers, write_exr_layers, write_png, Aov, ExrCompression, ExrHeader,
+    Layer,
+};
+use sumi::Frame;
 
-/// One file to write.
+/// One file to write: a rendered frame, turned into layers on the writer thread.
 pub struct WriteJob {
     /// Where.
     pub path: PathBuf,
-    /// Size.
-    pub width: u32,
-    /// Size.
-    pub height: u32,
-    /// Layers (beauty first); for PNG only the beauty is used.
-    pub layers: Vec<Layer>,
+    /// The frame as rendered (`supersample` times the output size).
+    pub frame: Frame,
+    /// AOV layers to add to an EXR.
+    pub aovs: Vec<Aov>,
+    /// Box-filter factor down to the output size.
+    pub supersample: u32,
     /// EXR header.
     pub header: ExrHeader,
     /// Also write a PNG preview next to an EXR (same name, .png).
@@ -54,16 +59,24 @@ fn beauty_pixels(layer: &Layer) -> Vec<[f32; 4]> {
 }
 
 fn write(job: &WriteJob, encoding: Encoding) -> Result<()> {
+    let n = job.supersample.max(1);
+    let (width, height) = (job.frame.width / n, job.frame.height / n);
+    let layers = downsample(
+        &layers(&job.frame, &job.aovs),
+        job.frame.width,
+        job.frame.height,
+        n,
+    );
     let is_png = job
         .path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("png"));
     let png = |path: &std::path::Path| {
-        let pixels = job.layers.first().map(beauty_pixels).unwrap_or_default();
+        let pixels = layers.first().map(beauty_pixels).unwrap_or_default();
         write_png(
             path,
-            job.width,
-            job.height,
+            width,
+            height,
             &display_rgba8(&pixels, encoding.exposure),
         )
     };
@@ -72,9 +85,9 @@ fn write(job: &WriteJob, encoding: Encoding) -> Result<()> {
     }
     write_exr_layers(
         &job.path,
-        job.width,
-        job.height,
-        &job.layers,
+        width,
+        height,
+        &layers,
         encoding.float,
         encoding.compression,
         &job.header,

@@ -1,0 +1,111 @@
+//! `sumi bench --model M --capture N`: capture throughput. N frames of a turntable rendered
+//! and read back (render only), then the same N frames also written to EXR through the
+//! background writer of `sumi render`; plus the time from nothing (device creation) to the
+//! first frame on disk.
+
+use super::super::render::writer::{Encoding, WriteJob, Writer};
+use super::{BenchArgs, Row};
+use anyhow::{Context, Result};
+use std::path::Path;
+use std::time::Instant;
+use sumi::capture::{ExrCompression, ExrHeader};
+use sumi::{FrameRequest, Renderer};
+use sumi_core::{Device, DeviceOptions};
+use sumi_gbuffer::camera::View;
+use sumi_toon::LightRig;
+
+fn header() -> ExrHeader {
+    ExrHeader {
+        world_to_camera: [0.0; 16],
+        world_to_ndc: [0.0; 16],
+        settings: "bench".into(),
+    }
+}
+
+fn job(path: std::path::PathBuf, frame: sumi::Frame) -> WriteJob {
+    WriteJob {
+        path,
+        frame,
+        aovs: Vec::new(),
+        supersample: 1,
+        header: header(),
+        preview: false,
+    }
+}
+
+fn turntable_view(renderer: &Renderer, frame: usize, frames: usize, w: u32, h: u32) -> View {
+    let yaw = frame as f32 / frames.max(1) as f32 * std::f32::consts::TAU;
+    View::framing(
+        &renderer.scene().bounds,
+        yaw,
+        0.0,
+        35f32.to_radians(),
+        1.05,
+        w,
+        h,
+    )
+}
+
+/// Measures capture throughput; returns rows for the report.
+pub fn run(
+    args: &BenchArgs,
+    model: &Path,
+    frames: usize,
+    compression: ExrCompression,
+) -> Result<Vec<Row>> {
+    let (w, h) = args.size;
+    let dir = std::env::temp_dir().join(format!("sumi-bench-capture-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).with_context(|| format!("{}: cannot create", dir.display()))?;
+    let encoding = Encoding {
+        float: false,
+        compression,
+        exposure: 0.0,
+    };
+    let request = FrameRequest::new(w, h);
+
+    // Startup: device, load, upload, pipelines, first frame, first file written.
+    let start = Instant::now();
+    let device = Device::new(&DeviceOptions::default()).context("creating the Vulkan device")?;
+    let mut renderer = Renderer::load(&device, model, args.look.as_deref())?;
+    renderer.set_lights(&LightRig::key_fill_rim())?;
+    renderer.set_view(&turntable_view(&renderer, 0, frames, w, h))?;
+    let first = renderer.render(&request)?;
+    let mut writer = Writer::start(encoding);
+    writer.push(job(dir.join("first.exr"), first))?;
+    writer.finish()?;
+    let startup = start.elapsed().as_secs_f64() * 1e3;
+
+    let render_only = Instant::now();
+    for f in 0..frames {
+        renderer.set_view(&turntable_view(&renderer, f, frames, w, h))?;
+        std::hint::black_box(renderer.render(&request)?);
+    }
+    let render_fps = frames as f64 / render_only.elapsed().as_secs_f64();
+
+    let capture = Instant::now();
+    let mut writer = Writer::start(encoding);
+    for f in 0..frames {
+        renderer.set_view(&turntable_view(&renderer, f, frames, w, h))?;
+        let frame = renderer.render(&request)?;
+        writer.push(job(dir.join(format!("turn_{f:04}.exr")), frame))?;
+    }
+    writer.finish()?;
+    let capture_fps = frames as f64 / capture.elapsed().as_secs_f64();
+    let _ = std::fs::remove_dir_all(&dir);
+    let one = |name: String, v: f64| Row::new(name, vec![v]);
+    Ok(vec![
+        one("startup to first EXR on disk (ms)".into(), startup),
+        one(
+            format!("render-only turntable ({frames} frames, fps)"),
+            render_fps,
+        ),
+        one(
+            format!("capture to EXR {compression:?} ({frames} frames, fps)"),
+            capture_fps,
+        ),
+        one(
+            "capture / render-only (ratio)".into(),
+            capture_fps / render_fps,
+        ),
+    ])
+}
