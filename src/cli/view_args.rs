@@ -15,7 +15,8 @@ pub struct CameraArgs {
     /// Frame the head node (the look's or extension's head) and shoulders.
     #[arg(long, conflicts_with = "camera")]
     pub portrait: bool,
-    /// Orbit angle around the model in degrees (0 = from +Z, the glTF front).
+    /// Orbit angle around the model in degrees (0 = in front of it: +Z for glTF, -Z for VRM
+    /// 0.x avatars).
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     pub yaw: f32,
     /// Elevation in degrees (positive looks down).
@@ -59,6 +60,11 @@ pub struct LightArgs {
     pub rim_lit_side: bool,
 }
 
+/// The yaw, in degrees, that puts a camera in front of the model (0 for +Z, 180 for -Z).
+pub fn front_yaw(scene: &Scene) -> f32 {
+    scene.front.x.atan2(scene.front.z).to_degrees()
+}
+
 impl CameraArgs {
     /// The view of frame `turn` (0..1 of a full turn added to the yaw) at `width` x `height`.
     pub fn view(&self, scene: &Scene, turn: f32, width: u32, height: u32) -> Result<View> {
@@ -75,7 +81,7 @@ impl CameraArgs {
             };
             return Ok(View::from_camera(&scene.cameras[i], width, height));
         }
-        let yaw = (self.yaw + turn * 360.0).to_radians();
+        let yaw = (self.yaw + front_yaw(scene) + turn * 360.0).to_radians();
         let pitch = self.pitch.to_radians();
         let (center, radius) = if self.portrait {
             let Some(head) = scene.heads.first() else {
@@ -112,7 +118,7 @@ impl CameraArgs {
 impl LightArgs {
     /// The light rig for `scene` seen from yaw `yaw_degrees`.
     pub fn rig(&self, scene: &Scene, yaw_degrees: f32) -> Result<LightRig> {
-        let turn = Quat::from_rotation_y(yaw_degrees.to_radians());
+        let turn = Quat::from_rotation_y((yaw_degrees + front_yaw(scene)).to_radians());
         let mut rig = match self.lights {
             LightsArg::Auto if !scene.lights.is_empty() => LightRig::from_scene(scene),
             LightsArg::File => {

@@ -159,6 +159,7 @@ fn godette_vrm0() {
     assert!(size.y > size.x * 0.8);
     assert_eq!(s.nodes.len(), 71);
     assert!(s.node_by_name("head_Armature").is_some());
+    assert_eq!(s.front, glam::Vec3::NEG_Z, "VRM 0.x avatars face -Z");
 }
 
 #[test]
@@ -172,6 +173,7 @@ fn mtoon_uv_animation_test_vrm1() {
         assert!(s.material_by_name(name).is_some(), "material {name}");
     }
     assert_eq!(s.images.len(), 3);
+    assert_eq!(s.front, glam::Vec3::Z, "VRM 1.0 avatars face +Z");
 }
 
 #[test]

@@ -34,7 +34,8 @@ fn job(path: std::path::PathBuf, frame: sumi::Frame) -> WriteJob {
 }
 
 fn turntable_view(renderer: &Renderer, frame: usize, frames: usize, w: u32, h: u32) -> View {
-    let yaw = frame as f32 / frames.max(1) as f32 * std::f32::consts::TAU;
+    let front = renderer.scene().front;
+    let yaw = front.x.atan2(front.z) + frame as f32 / frames.max(1) as f32 * std::f32::consts::TAU;
     View::framing(
         &renderer.scene().bounds,
         yaw,

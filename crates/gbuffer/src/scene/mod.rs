@@ -50,7 +50,7 @@ impl Default for Limits {
 }
 
 /// A loaded scene, ready for upload. Indices between its vectors are checked at load.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct Scene {
     /// The file it came from.
     pub source: PathBuf,
@@ -74,6 +74,27 @@ pub struct Scene {
     pub heads: Vec<Head>,
     /// World-space bounds of every instance.
     pub bounds: Aabb,
+    /// The way the model faces: +Z for glTF (and VRM 1.0), -Z for VRM 0.x avatars.
+    pub front: glam::Vec3,
+}
+
+impl Default for Scene {
+    fn default() -> Self {
+        Scene {
+            source: PathBuf::new(),
+            primitives: Vec::new(),
+            instances: Vec::new(),
+            nodes: Vec::new(),
+            materials: Vec::new(),
+            textures: Vec::new(),
+            images: Vec::new(),
+            cameras: Vec::new(),
+            lights: Vec::new(),
+            heads: Vec::new(),
+            bounds: Aabb::EMPTY,
+            front: glam::Vec3::Z,
+        }
+    }
 }
 
 impl Scene {

@@ -138,6 +138,11 @@ fn load_gltf(path: &Path, limits: &Limits) -> Result<Scene, SceneError> {
         lights: placed.lights,
         heads,
         bounds: placed.bounds,
+        front: if root.extensions_used.iter().any(|e| e == "VRM") {
+            glam::Vec3::NEG_Z
+        } else {
+            glam::Vec3::Z
+        },
     })
 }
 
