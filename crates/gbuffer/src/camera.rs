@@ -153,6 +153,51 @@ impl View {
         }
     }
 
+    /// The pixel rectangle `(x, y, width, height)` that holds `bounds` on screen, grown by
+    /// `margin` pixels and clamped to the image; the whole image when part of the box is
+    /// behind the camera, and `None` when the box is empty or off screen.
+    pub fn screen_rect(&self, bounds: &Aabb, margin: f32) -> Option<(u32, u32, u32, u32)> {
+        if bounds.is_empty() {
+            return None;
+        }
+        let (w, h) = (self.width as f32, self.height as f32);
+        let (mut min, mut max) = (
+            glam::Vec2::splat(f32::INFINITY),
+            glam::Vec2::splat(f32::NEG_INFINITY),
+        );
+        for i in 0..8 {
+            let c = Vec3::new(
+                if i & 1 == 0 {
+                    bounds.min.x
+                } else {
+                    bounds.max.x
+                },
+                if i & 2 == 0 {
+                    bounds.min.y
+                } else {
+                    bounds.max.y
+                },
+                if i & 4 == 0 {
+                    bounds.min.z
+                } else {
+                    bounds.max.z
+                },
+            );
+            let clip = self.view_proj() * c.extend(1.0);
+            if clip.w <= self.near * 0.5 {
+                return Some((0, 0, self.width, self.height));
+            }
+            let (x, y, _) = self.project(c)?;
+            min = min.min(glam::Vec2::new(x, y));
+            max = max.max(glam::Vec2::new(x, y));
+        }
+        let x0 = (min.x - margin).floor().clamp(0.0, w);
+        let y0 = (min.y - margin).floor().clamp(0.0, h);
+        let x1 = (max.x + margin).ceil().clamp(0.0, w);
+        let y1 = (max.y + margin).ceil().clamp(0.0, h);
+        (x1 > x0 && y1 > y0).then(|| (x0 as u32, y0 as u32, (x1 - x0) as u32, (y1 - y0) as u32))
+    }
+
     /// Projects a world point to pixel coordinates (x right, y down) and depth (0..1).
     pub fn project(&self, p: Vec3) -> Option<(f32, f32, f32)> {
         let clip = self.view_proj() * p.extend(1.0);

@@ -316,7 +316,14 @@ impl ToonLighting {
             LightingVariant::Fullscreen => {
                 pass.color(&mut out, LoadOp::Clear(ClearValue::Color([0.0; 4])));
                 pass.depth_read_only(&gbuffer.depth);
+                // Only the scene's screen rectangle can hold drawn pixels: the rest of the
+                // image is never rasterised (it keeps the clear).
+                let rect = scene.view.screen_rect(&scene.bounds, 2.0);
                 pass.execute(move |ctx| {
+                    let Some((x, y, w, h)) = rect else {
+                        return Ok(());
+                    };
+                    ctx.set_scissor(x, y, w, h);
                     for (pipeline, &(_, reference)) in self.classes.iter().zip(&CLASS_STENCIL) {
                         ctx.bind_pipeline(pipeline)?;
                         ctx.set_stencil_reference(reference);

@@ -418,6 +418,28 @@ impl<'c> PassContext<'c> {
         };
     }
 
+    /// Limits the following draws of this raster pass to `x, y, width, height` (clamped to
+    /// the render area); the graph sets the whole area at the start of the pass.
+    pub fn set_scissor(&self, x: u32, y: u32, width: u32, height: u32) {
+        let Some(area) = self.extent else {
+            return;
+        };
+        let x0 = x.min(area.width);
+        let y0 = y.min(area.height);
+        let rect = vk::Rect2D {
+            offset: vk::Offset2D {
+                x: x0 as i32,
+                y: y0 as i32,
+            },
+            extent: vk::Extent2D {
+                width: width.min(area.width - x0),
+                height: height.min(area.height - y0),
+            },
+        };
+        // SAFETY: recording inside the pass's rendering; scissor is dynamic in every pipeline.
+        unsafe { self.device.raw.cmd_set_scissor(self.cmd, 0, &[rect]) };
+    }
+
     /// Dispatches enough `local`-sized workgroups to cover `width` x `height`.
     pub fn dispatch_2d(&self, width: u32, height: u32, local: [u32; 2]) {
         // SAFETY: recording with a bound compute pipeline.

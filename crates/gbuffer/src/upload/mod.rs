@@ -84,6 +84,8 @@ pub struct GpuScene {
     pub textures: GpuTextures,
     /// The view last written with [`GpuScene::set_view`].
     pub view: View,
+    /// World-space bounds of every instance.
+    pub bounds: crate::scene::Aabb,
 }
 
 fn draw_list(scene: &Scene) -> Result<(Vec<Draw>, Vec<InstanceData>)> {
@@ -240,6 +242,7 @@ impl GpuScene {
             ramp_sampler: Sampler::new(device, "ramp sampler", SamplerDesc::LINEAR_CLAMP)?,
             textures,
             view: View::default(),
+            bounds: scene.bounds,
         };
         gpu.set_view(&View::default())?;
         Ok(gpu)
