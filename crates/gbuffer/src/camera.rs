@@ -212,3 +212,37 @@ impl View {
         ))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::View;
+    use crate::scene::Aabb;
+    use glam::Vec3;
+
+    #[test]
+    fn screen_rect_holds_the_projected_box() {
+        let view = View::look_at(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, 0.8, 200, 100);
+        let bounds = Aabb {
+            min: Vec3::new(-0.5, -0.5, -0.5),
+            max: Vec3::new(0.5, 0.5, 0.5),
+        };
+        let (x, y, w, h) = view.screen_rect(&bounds, 0.0).unwrap();
+        let (cx, cy, _) = view.project(Vec3::ZERO).unwrap();
+        assert!(x as f32 <= cx && cx <= (x + w) as f32 && y as f32 <= cy && cy <= (y + h) as f32);
+        assert!(
+            w < 200 && h < 100,
+            "a small box is not the whole image: {w}x{h}"
+        );
+        let behind = Aabb {
+            min: Vec3::new(-1.0, -1.0, 4.0),
+            max: Vec3::new(1.0, 1.0, 6.0),
+        };
+        assert_eq!(view.screen_rect(&behind, 0.0), Some((0, 0, 200, 100)));
+        assert_eq!(view.screen_rect(&Aabb::EMPTY, 0.0), None);
+        let off = Aabb {
+            min: Vec3::new(50.0, 0.0, 0.0),
+            max: Vec3::new(51.0, 1.0, 1.0),
+        };
+        assert_eq!(view.screen_rect(&off, 0.0), None);
+    }
+}
