@@ -84,7 +84,9 @@ pub fn run(args: &BenchArgs, model: &Path) -> Result<Report> {
         .map(|(name, v)| Row::new(format!("gpu: {name}"), v))
         .collect();
     rows.push(Row::new("gpu: frame total", gpu_total));
+    let fps: Vec<f64> = wall.iter().map(|ms| 1000.0 / ms.max(1e-6)).collect();
     rows.push(Row::new("wall: frame (build+run+wait)", wall));
+    rows.push(Row::new("frames per second (render + readback)", fps));
     let triangles: usize = renderer
         .scene()
         .instances
