@@ -17,9 +17,9 @@ const DEG: f64 = PI / 180.0;
 /// Bottom of the bust.
 pub const BUST_BOTTOM: f64 = 1.04;
 /// Height where the shoulders start rounding towards the neck.
-const SHOULDER_Y: f64 = 1.262;
+const SHOULDER_Y: f64 = 1.275;
 /// Height of the neck hole.
-pub const NECK_HOLE_Y: f64 = 1.332;
+pub const NECK_HOLE_Y: f64 = 1.346;
 /// Radius of the neck hole.
 const NECK_HOLE_R: f64 = 0.049;
 /// Where along the torso's profile the shoulder arc starts.
@@ -193,7 +193,7 @@ pub fn collar_mesh() -> Mesh {
                 NECK_R + 0.006,
                 smoothstep(0.0, 1.0, k),
             );
-            let y = NECK_HOLE_Y + 0.024 * k;
+            let y = NECK_HOLE_Y + 0.02 * k;
             DVec3::new(r * sin(th), y, NECK_Z + r * cos(th))
         }
     };

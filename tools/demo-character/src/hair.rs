@@ -125,9 +125,9 @@ pub fn strands() -> Vec<Strand> {
     // outer ends of the brows and leaves their middles in sight. Neighbours lie at
     // alternating heights so that where they overlap one is clearly on top.
     for (k, &(root, tip, alpha, width)) in [
-        (13.0, 9.0, 87.0, 0.025),
+        (13.0, 9.0, 94.0, 0.028),
         (27.0, 25.0, 71.0, 0.025),
-        (41.0, 37.0, 89.0, 0.025),
+        (41.0, 38.0, 95.0, 0.028),
         (55.0, 53.0, 96.0, 0.025),
         (69.0, 69.0, 106.0, 0.026),
     ]

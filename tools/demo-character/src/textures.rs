@@ -334,8 +334,8 @@ pub const HAIR_TEXTURE_SIZE: u32 = 256;
 pub fn hair_color(uv: DVec2) -> Rgb {
     let streak = 0.6 * periodic_noise(uv.x, 24, 11) + 0.4 * periodic_noise(uv.x, 9, 12);
     let base = mix(
-        hex("#3f3260"),
-        hex("#5a4a80"),
+        hex("#4a3b70"),
+        hex("#65548c"),
         smoothstep(0.45, 0.95, uv.y) * 0.6,
     );
     base.map(|c| c * (0.9 + 0.16 * streak))

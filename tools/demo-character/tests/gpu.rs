@@ -191,6 +191,10 @@ fn gbuffer_of_the_demo_character() {
             }
         }
     }
+    eprintln!(
+        "face {face}, hair {hair}, body {body}; eyebrow {brow}: {visible} in sight, \
+         {covered_by_hair} under the fringe"
+    );
     assert!(brow > 40, "{brow} eyebrow pixels");
     assert!(
         visible > brow / 5,
