@@ -38,11 +38,14 @@ layout(location = 2) out vec4 o_t2;
 layout(location = 3) out vec4 o_t3;
 layout(location = 4) out vec4 o_t4;
 
+UvGradients grads;
+
 vec4 sample_slot(uvec4 ids, uint slot, sampler2D tex, vec4 fallback) {
-    return material_has(ids, slot) ? texture(tex, material_uv(draw.material, ids, slot, v_uv0, v_uv1)) : fallback;
+    return material_has(ids, slot) ? material_sample(tex, draw.material, ids, slot, v_uv0, v_uv1, grads) : fallback;
 }
 
 void main() {
+    grads = uv_gradients(v_uv0, v_uv1);
     uint mi = draw.material;
     uvec4 ids = materials[mi].ids;
     vec4 base = materials[mi].base_color * v_color * sample_slot(ids, SLOT_BASE_COLOR, t_base_color, vec4(1.0));
@@ -61,7 +64,7 @@ void main() {
     if (material_has(ids, SLOT_NORMAL)) {
         t = normalize(t - n * dot(n, t));
         vec3 b = cross(n, t) * (handedness < 0.0 ? -1.0 : 1.0);
-        vec3 tn = texture(t_normal, material_uv(mi, ids, SLOT_NORMAL, v_uv0, v_uv1)).xyz * 2.0 - 1.0;
+        vec3 tn = material_sample(t_normal, mi, ids, SLOT_NORMAL, v_uv0, v_uv1, grads).xyz * 2.0 - 1.0;
         tn.xy *= pbr.z;
         n = normalize(t * tn.x + b * tn.y + n * tn.z);
     }
@@ -89,8 +92,10 @@ void main() {
     g.face_sdf_mirrored = 0.0;
     if (material_has(ids, SLOT_FACE_SDF)) {
         vec2 uv = material_uv(mi, ids, SLOT_FACE_SDF, v_uv0, v_uv1);
-        g.face_sdf = texture(t_face_sdf, uv).r;
-        g.face_sdf_mirrored = texture(t_face_sdf, vec2(1.0 - uv.x, uv.y)).r;
+        vec2 dx, dy;
+        material_gradients(mi, ids, SLOT_FACE_SDF, grads, dx, dy);
+        g.face_sdf = textureGrad(t_face_sdf, uv, dx, dy).r;
+        g.face_sdf_mirrored = textureGrad(t_face_sdf, vec2(1.0 - uv.x, uv.y), vec2(-dx.x, dx.y), vec2(-dy.x, dy.y)).r;
     }
     g.highlight_mask = sample_slot(ids, SLOT_HIGHLIGHT_MASK, t_highlight_mask, vec4(1.0)).r;
     vec4 rim_params = materials[mi].rim_params;

@@ -22,12 +22,13 @@ layout(location = 1) in vec2 v_uv1;
 layout(location = 2) in float v_alpha;
 
 void main() {
+    UvGradients grads = uv_gradients(v_uv0, v_uv1);
     if (ALPHA_TEST) {
         uint mi = draw.material;
         uvec4 ids = materials[mi].ids;
         float alpha = materials[mi].base_color.a * v_alpha;
         if (material_has(ids, SLOT_BASE_COLOR)) {
-            alpha *= texture(t_base_color, material_uv(mi, ids, SLOT_BASE_COLOR, v_uv0, v_uv1)).a;
+            alpha *= material_sample(t_base_color, mi, ids, SLOT_BASE_COLOR, v_uv0, v_uv1, grads).a;
         }
         if (alpha < materials[mi].emissive_cutoff.w) {
             discard;

@@ -22,4 +22,39 @@ vec2 material_uv(uint material, uvec4 ids, uint slot, vec2 uv0, vec2 uv1) {
                 dot(materials[material].uv_transform[slot * 2u + 1u].xyz, h));
 }
 
+// Screen-space UV gradients of both sets, taken once in uniform control flow: texture reads
+// inside the material's branches use them (textureGrad), because implicit derivatives in
+// non-uniform control flow are undefined and give wrong mip levels along triangle edges on
+// CPU rasterisers.
+struct UvGradients {
+    vec2 dx0;
+    vec2 dy0;
+    vec2 dx1;
+    vec2 dy1;
+};
+
+UvGradients uv_gradients(vec2 uv0, vec2 uv1) {
+    return UvGradients(dFdx(uv0), dFdy(uv0), dFdx(uv1), dFdy(uv1));
+}
+
+// The gradients of `slot`'s texture coordinate: its set's, through the transform's linear part.
+void material_gradients(uint material, uvec4 ids, uint slot, UvGradients g, out vec2 dx, out vec2 dy) {
+    bool set1 = ((ids.z >> slot) & 1u) != 0u;
+    dx = set1 ? g.dx1 : g.dx0;
+    dy = set1 ? g.dy1 : g.dy0;
+    if (((ids.w >> (8u + slot)) & 1u) != 0u) {
+        vec2 r0 = materials[material].uv_transform[slot * 2u].xy;
+        vec2 r1 = materials[material].uv_transform[slot * 2u + 1u].xy;
+        dx = vec2(dot(r0, dx), dot(r1, dx));
+        dy = vec2(dot(r0, dy), dot(r1, dy));
+    }
+}
+
+// Samples `slot` of material `material` at its coordinate with explicit gradients.
+vec4 material_sample(sampler2D tex, uint material, uvec4 ids, uint slot, vec2 uv0, vec2 uv1, UvGradients g) {
+    vec2 dx, dy;
+    material_gradients(material, ids, slot, g, dx, dy);
+    return textureGrad(tex, material_uv(material, ids, slot, uv0, uv1), dx, dy);
+}
+
 #endif

@@ -195,7 +195,7 @@ impl View {
         let y0 = (min.y - margin).floor().clamp(0.0, h);
         let x1 = (max.x + margin).ceil().clamp(0.0, w);
         let y1 = (max.y + margin).ceil().clamp(0.0, h);
-        (x1 > x0 && y1 > y0).then(|| (x0 as u32, y0 as u32, (x1 - x0) as u32, (y1 - y0) as u32))
+        (x1 > x0 && y1 > y0).then_some((x0 as u32, y0 as u32, (x1 - x0) as u32, (y1 - y0) as u32))
     }
 
     /// Projects a world point to pixel coordinates (x right, y down) and depth (0..1).
