@@ -3,6 +3,7 @@
 use sumi_core::graph::{ImageHandle, RenderGraph};
 use sumi_gbuffer::base_pass::{add_base_passes, BasePipelines, GBufferTargets};
 use sumi_gbuffer::upload::GpuScene;
+use sumi_post::{add_post_passes, PostPipelines, PostSettings};
 use sumi_toon::{LightingVariant, ToonLighting};
 
 /// What one frame renders.
@@ -14,17 +15,24 @@ pub struct FrameRequest {
     pub height: u32,
     /// Lighting pass implementation.
     pub lighting: LightingVariant,
+    /// The post passes (outlines, eyebrows through hair, hair shadow, display transform).
+    /// The hair shadow follows the rig's main light unless `hair_shadow_light_fixed`.
+    pub post: PostSettings,
+    /// Keep `post.hair_shadow.light_direction` as given instead of the main light's.
+    pub hair_shadow_light_fixed: bool,
     /// Also read back the G-buffer and depth (for AOVs and the inspector).
     pub gbuffer: bool,
 }
 
 impl FrameRequest {
-    /// A beauty-only frame of `width` x `height` with the default lighting variant.
+    /// A frame of `width` x `height` with every feature on and the default lighting.
     pub fn new(width: u32, height: u32) -> FrameRequest {
         FrameRequest {
             width,
             height,
             lighting: LightingVariant::default(),
+            post: PostSettings::default(),
+            hair_shadow_light_fixed: false,
             gbuffer: false,
         }
     }
@@ -36,30 +44,51 @@ pub struct FramePasses {
     pub gbuffer: GBufferTargets,
     /// The main light's shadow map, when the rig casts one.
     pub shadow_map: Option<ImageHandle>,
-    /// The lit HDR scene colour.
+    /// The final scene-linear HDR colour (lit, then post passes).
     pub beauty: ImageHandle,
+    /// The display image (RGBA8, sRGB-encoded) when the output transform is on.
+    pub display: Option<ImageHandle>,
 }
 
-/// Adds shadow map, base passes and lighting for `request` to `graph`.
+/// The pipelines of a frame.
+pub struct FramePipelines<'a> {
+    /// Base pass and depth-only passes.
+    pub base: &'a BasePipelines,
+    /// Lighting and shadow map.
+    pub lighting: &'a ToonLighting,
+    /// Post passes.
+    pub post: &'a PostPipelines,
+}
+
+/// Adds shadow map, base passes, lighting and the post passes for `request` to `graph`.
 pub fn add_frame_passes<'a>(
     graph: &mut RenderGraph<'a>,
     scene: &'a GpuScene,
-    base: &'a BasePipelines,
-    lighting: &'a ToonLighting,
+    pipelines: FramePipelines<'a>,
     request: &FrameRequest,
 ) -> FramePasses {
-    let shadow_map = lighting.add_shadow_pass(graph, scene, base);
-    let gbuffer = add_base_passes(graph, scene, base, request.width, request.height);
-    let beauty = lighting.add_lighting_pass(
+    let lighting = pipelines.lighting;
+    let shadow_map = lighting.add_shadow_pass(graph, scene, pipelines.base);
+    let gbuffer = add_base_passes(graph, scene, pipelines.base, request.width, request.height);
+    let lit = lighting.add_lighting_pass(
         graph,
         scene,
         &gbuffer,
         shadow_map.as_ref(),
         request.lighting,
     );
+    let mut post = request.post;
+    if !request.hair_shadow_light_fixed {
+        let rig = lighting.rig();
+        if let Some(main) = rig.main_light() {
+            post.hair_shadow.light_direction = rig.lights[main].direction;
+        }
+    }
+    let images = add_post_passes(graph, pipelines.post, &gbuffer, scene, lit, &post);
     FramePasses {
         gbuffer,
         shadow_map,
-        beauty,
+        beauty: images.hdr,
+        display: images.display,
     }
 }

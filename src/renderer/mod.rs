@@ -4,7 +4,7 @@
 
 mod frame;
 
-pub use frame::{add_frame_passes, FramePasses, FrameRequest};
+pub use frame::{add_frame_passes, FramePasses, FramePipelines, FrameRequest};
 
 use anyhow::{Context, Result};
 use std::path::Path;
@@ -19,6 +19,7 @@ use sumi_gbuffer::camera::View;
 use sumi_gbuffer::inspect::{add_pixel_readback, PixelInfo};
 use sumi_gbuffer::scene::{self, Limits, Scene};
 use sumi_gbuffer::upload::GpuScene;
+use sumi_post::PostPipelines;
 use sumi_toon::{LightRig, ToonLighting};
 
 /// A scene on the GPU with everything needed to render it.
@@ -28,6 +29,7 @@ pub struct Renderer {
     gpu: GpuScene,
     base: BasePipelines,
     lighting: ToonLighting,
+    post: PostPipelines,
     executor: GraphExecutor,
 }
 
@@ -39,6 +41,9 @@ pub struct Frame {
     pub height: u32,
     /// Linear HDR RGBA, row-major from the top (alpha 0 on background).
     pub beauty: Vec<[f32; 4]>,
+    /// The display image (RGBA8, sRGB-encoded, through the output transform) when the
+    /// request's output transform is on.
+    pub display: Option<Vec<u8>>,
     /// The G-buffer, when the request asked for it.
     pub gbuffer: Option<GBufferData>,
     /// The camera of the frame.
@@ -126,6 +131,7 @@ impl Renderer {
             gpu,
             base,
             lighting,
+            post: PostPipelines::new(device).context("creating the post passes")?,
             executor: GraphExecutor::new(device)?,
         })
     }
@@ -159,8 +165,18 @@ impl Renderer {
     /// Renders one frame of `request` and reads the beauty (and the G-buffer if asked) back.
     pub fn render(&mut self, request: &FrameRequest) -> Result<Frame> {
         let mut graph = RenderGraph::new();
-        let passes = add_frame_passes(&mut graph, &self.gpu, &self.base, &self.lighting, request);
+        let passes = add_frame_passes(
+            &mut graph,
+            &self.gpu,
+            FramePipelines {
+                base: &self.base,
+                lighting: &self.lighting,
+                post: &self.post,
+            },
+            request,
+        );
         let beauty_id = graph.readback(&passes.beauty);
+        let display_id = passes.display.as_ref().map(|d| graph.readback(d));
         let gbuffer_ids = request.gbuffer.then(|| {
             let full = |aspect| ReadbackRegion {
                 aspect,
@@ -193,6 +209,7 @@ impl Renderer {
             width: request.width,
             height: request.height,
             beauty,
+            display: display_id.map(|id| out.readback(id).to_vec()),
             gbuffer,
             view: self.gpu.view,
             timings: out
@@ -212,7 +229,16 @@ impl Renderer {
         y: u32,
     ) -> Result<(PixelInfo, [f32; 4])> {
         let mut graph = RenderGraph::new();
-        let passes = add_frame_passes(&mut graph, &self.gpu, &self.base, &self.lighting, request);
+        let passes = add_frame_passes(
+            &mut graph,
+            &self.gpu,
+            FramePipelines {
+                base: &self.base,
+                lighting: &self.lighting,
+                post: &self.post,
+            },
+            request,
+        );
         let pixel = add_pixel_readback(&mut graph, &passes.gbuffer, x, y)?;
         let lit = graph.readback_region(
             &passes.beauty,
@@ -238,7 +264,16 @@ impl Renderer {
     /// values), which the graph takes from `target.before` and leaves in `target.after`.
     pub fn render_into(&mut self, request: &FrameRequest, target: &HostImage) -> Result<()> {
         let mut graph = RenderGraph::new();
-        let passes = add_frame_passes(&mut graph, &self.gpu, &self.base, &self.lighting, request);
+        let passes = add_frame_passes(
+            &mut graph,
+            &self.gpu,
+            FramePipelines {
+                base: &self.base,
+                lighting: &self.lighting,
+                post: &self.post,
+            },
+            request,
+        );
         let mut host = graph.import_image(
             "host target",
             ImportedImage {
@@ -311,7 +346,16 @@ impl Renderer {
     /// per-pass GPU times and the total. For benchmarks.
     pub fn render_timed(&mut self, request: &FrameRequest) -> Result<(Vec<(String, f64)>, f64)> {
         let mut graph = RenderGraph::new();
-        let passes = add_frame_passes(&mut graph, &self.gpu, &self.base, &self.lighting, request);
+        let passes = add_frame_passes(
+            &mut graph,
+            &self.gpu,
+            FramePipelines {
+                base: &self.base,
+                lighting: &self.lighting,
+                post: &self.post,
+            },
+            request,
+        );
         graph.readback(&passes.beauty);
         let out = self.executor.run(graph)?;
         let timings = out

@@ -60,7 +60,7 @@ pub fn run(
     let encoding = Encoding {
         float: false,
         compression,
-        exposure: 0.0,
+        output: sumi_post::OutputParams::default(),
     };
     let request = FrameRequest::new(w, h);
 

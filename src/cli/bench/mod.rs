@@ -45,6 +45,9 @@ pub struct BenchArgs {
     /// Shadow map for the main light.
     #[arg(long)]
     shadows: bool,
+    /// Without the post passes (outlines, eyebrows, hair shadow, display transform).
+    #[arg(long)]
+    no_post: bool,
     /// Lighting pass implementation.
     #[arg(long, value_enum, default_value = "fullscreen")]
     lighting: LightingArg,

@@ -47,9 +47,15 @@ pub fn run(args: &BenchArgs, model: &Path) -> Result<Report> {
         height,
     ))?;
     renderer.set_lights(&rig(args.lights, args.shadows, &bounds))?;
+    let mut post = sumi_post::PostSettings::default();
+    if args.no_post {
+        post = sumi_post::PostSettings::none();
+    }
     let request = FrameRequest {
         width,
         height,
+        post,
+        hair_shadow_light_fixed: false,
         gbuffer: false,
         lighting: match args.lighting {
             LightingArg::Fullscreen => LightingVariant::Fullscreen,

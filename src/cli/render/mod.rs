@@ -12,6 +12,7 @@ use std::path::PathBuf;
 use sumi::capture::{Aov, ExrCompression, ExrHeader};
 use sumi::{FrameRequest, Renderer};
 use sumi_core::{Device, DeviceOptions};
+use sumi_post::{PostSettings, Tonemap};
 use writer::{Encoding, WriteJob, Writer};
 
 /// Arguments of `sumi render`.
@@ -57,9 +58,70 @@ pub struct RenderArgs {
     /// Also write a PNG preview next to each EXR.
     #[arg(long)]
     preview: bool,
-    /// Exposure of the PNG display transform, in stops.
+    /// Exposure of the display transform (PNG), in stops.
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     exposure: f32,
+    /// Tone mapping of the display transform (PNG); EXR stays scene-linear.
+    #[arg(long, value_enum, default_value = "none")]
+    tonemap: TonemapArg,
+    #[command(flatten)]
+    features: FeatureArgs,
+}
+
+/// Display curve choices.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum TonemapArg {
+    /// Clamp (flat toon colours stay exact).
+    None,
+    /// ACES fitted.
+    Aces,
+    /// AgX.
+    Agx,
+}
+
+/// Per-feature switches.
+#[derive(clap::Args, Debug, Clone)]
+pub struct FeatureArgs {
+    /// No lines at all.
+    #[arg(long)]
+    no_outlines: bool,
+    /// No inner (normal-crease) lines.
+    #[arg(long)]
+    no_inner_lines: bool,
+    /// No colour lines from the lines mask.
+    #[arg(long)]
+    no_color_lines: bool,
+    /// No eyebrows through hair.
+    #[arg(long)]
+    no_eyebrows: bool,
+    /// No hair shadow on the face.
+    #[arg(long)]
+    no_hair_shadow: bool,
+    /// Outline width multiplier.
+    #[arg(long, default_value_t = 1.0)]
+    line_width: f32,
+}
+
+impl FeatureArgs {
+    /// The post settings these switches give.
+    pub fn post(&self, exposure: f32, tonemap: TonemapArg) -> PostSettings {
+        let mut post = PostSettings::default();
+        post.outline.enabled = !self.no_outlines;
+        post.outline.inner.enabled = !self.no_inner_lines;
+        post.outline.color_lines.enabled = !self.no_color_lines;
+        post.outline.outer.width_scale *= self.line_width.max(0.0);
+        post.outline.inner.width_scale *= self.line_width.max(0.0);
+        post.outline.color_lines.width_scale *= self.line_width.max(0.0);
+        post.eyebrow.enabled = !self.no_eyebrows;
+        post.hair_shadow.enabled = !self.no_hair_shadow;
+        post.output.exposure = exposure;
+        post.output.tonemap = match tonemap {
+            TonemapArg::None => Tonemap::None,
+            TonemapArg::Aces => Tonemap::AcesFitted,
+            TonemapArg::Agx => Tonemap::AgX,
+        };
+        post
+    }
 }
 
 fn check_output(args: &RenderArgs) -> Result<()> {
@@ -118,14 +180,16 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     };
     aovs.sort();
     aovs.dedup();
+    let post = args.features.post(args.exposure, args.tonemap);
     let request = FrameRequest {
         gbuffer: !aovs.is_empty(),
+        post,
         ..FrameRequest::new(w * n, h * n)
     };
     let encoding = Encoding {
         float: args.float,
         compression: args.compression,
-        exposure: args.exposure,
+        output: post.output,
     };
     let progress = (count > 1 && std::io::stderr().is_terminal()).then(|| {
         let bar = indicatif::ProgressBar::new(count as u64);

@@ -6,10 +6,11 @@ use std::path::PathBuf;
 use std::sync::mpsc::{sync_channel, SyncSender};
 use std::thread::JoinHandle;
 use sumi::capture::{
-    display_rgba8, downsample, layers, write_exr_layers, write_png, Aov, ExrCompression, ExrHeader,
-    Layer,
+    downsample, layers, write_exr_layers, write_png, Aov, ExrCompression, ExrHeader, Layer,
 };
 use sumi::Frame;
+use sumi_post::output::display_bytes;
+use sumi_post::OutputParams;
 
 /// One file to write: a rendered frame, turned into layers on the writer thread.
 pub struct WriteJob {
@@ -34,8 +35,9 @@ pub struct Encoding {
     pub float: bool,
     /// EXR compression.
     pub compression: ExrCompression,
-    /// Exposure of the PNG display transform, in stops.
-    pub exposure: f32,
+    /// The display transform of PNG files made on the CPU (supersampled frames; else the
+    /// GPU's display image is written).
+    pub output: OutputParams,
 }
 
 /// A writer thread and the queue feeding it (two frames deep).
@@ -72,13 +74,15 @@ fn write(job: &WriteJob, encoding: Encoding) -> Result<()> {
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("png"));
     let png = |path: &std::path::Path| {
+        if let (1, Some(display)) = (n, job.frame.display.as_ref()) {
+            return write_png(path, width, height, display);
+        }
         let pixels = layers.first().map(beauty_pixels).unwrap_or_default();
-        write_png(
-            path,
-            width,
-            height,
-            &display_rgba8(&pixels, encoding.exposure),
-        )
+        let bytes: Vec<u8> = pixels
+            .iter()
+            .flat_map(|p| display_bytes(glam::Vec4::from(*p), &encoding.output))
+            .collect();
+        write_png(path, width, height, &bytes)
     };
     if is_png {
         return png(&job.path);
