@@ -13,7 +13,7 @@ use sumi_gbuffer::camera::View;
 use sumi_gbuffer::scene::{ImageData, Scene, TextureRef, ToonModel};
 use sumi_post::gpu_types::{KIND_INNER, KIND_LINES, KIND_OUTER};
 use sumi_post::outline::{edge_constants, line_reach, widest_line};
-use sumi_post::twin::outline::{coverage, edges, word_kind, word_material};
+use sumi_post::twin::outline::{coverage, edges, side_kind, word_material};
 use sumi_post::PostSettings;
 use sumi_toon::LightRig;
 
@@ -332,15 +332,19 @@ fn flat_shaded_cube_keeps_a_closed_outer_outline() {
         &settings,
     );
     let edges = frame.edges.as_ref().expect("edge image");
-    let inner = edges
-        .iter()
-        .flatten()
-        .filter(|&&w| word_kind(w) == KIND_INNER)
-        .count();
+    let inner = count_kind(edges, KIND_INNER);
     // Three visible creases from the silhouette to the near corner, ~100 px each.
     eprintln!("{inner} inner-line segments");
     assert!(inner > 200, "{inner} inner-line segments on the creases");
     common::assert_clean(&device);
+}
+
+/// Segments of `kind` in an edge image.
+fn count_kind(edges: &[[u32; 2]], kind: u32) -> usize {
+    edges
+        .iter()
+        .map(|e| (0..4).filter(|&side| side_kind(e[0], side) == kind).count())
+        .sum()
 }
 
 /// A lines mask: 1 in a vertical band over the middle third, 0 elsewhere.
@@ -422,10 +426,10 @@ fn edges_and_line_coverage_match_the_rust_twin() {
     settings.outline.enabled = true;
     let frame = render_post(&device, &scene, &view, &rig(), &settings);
     let inputs = frame.inputs();
-    let constants = edge_constants(Some(&settings.outline), None);
+    let constants = edge_constants(Some(&settings.outline), None, &frame.frame.proj);
     let twin = edges(&inputs, &constants);
     let gpu = frame.edges.as_ref().expect("edge image");
-    let kinds = |k: u32| gpu.iter().flatten().filter(|&&w| word_kind(w) == k).count();
+    let kinds = |k: u32| count_kind(gpu, k);
     assert!(
         kinds(KIND_OUTER) > 500,
         "outer segments {}",
@@ -454,7 +458,7 @@ fn edges_and_line_coverage_match_the_rust_twin() {
         gpu.len()
     );
 
-    // The composite against the twin's coverage of the GPU's own segments.
+    // The line pass against the twin's coverage of the GPU's own segments.
     let reach = line_reach(
         widest_line(&frame.materials, Some(&settings.outline), None),
         frame.height,
@@ -465,12 +469,11 @@ fn edges_and_line_coverage_match_the_rust_twin() {
         for x in 0..frame.width as i32 {
             let i = frame.index(x as u32, y as u32);
             let lit = frame.lit[i];
-            let want = match coverage(gpu, frame.width, frame.height, reach, x, y) {
+            let want = match coverage(gpu, frame.width, frame.height, reach, 0.0, x, y) {
                 Some((c, word)) => {
-                    let line = Vec3::from_slice(
-                        &frame.materials[word_material(word) as usize].outline[..3],
-                    );
-                    lit.truncate().lerp(line, c).extend(lit.w.max(c))
+                    let m = &frame.materials[word_material(word) as usize];
+                    let line = Vec3::from_slice(&m.outline[..3]);
+                    lit.truncate().lerp(line, c).extend(c + lit.w * (1.0 - c))
                 }
                 None => lit,
             };
@@ -483,10 +486,10 @@ fn edges_and_line_coverage_match_the_rust_twin() {
             }
         }
     }
-    eprintln!("composite: {bad} pixels off the twin, worst {worst:?}");
+    eprintln!("line pass: {bad} pixels off the twin, worst {worst:?}");
     assert!(
         bad * 1000 <= frame.post.len(),
-        "{bad} pixels differ from the twin's composite (worst {} at {})",
+        "{bad} pixels differ from the twin line pass (worst {} at {})",
         worst.0,
         worst.1
     );

@@ -1,12 +1,26 @@
 #version 460
-// Edge pass: finds the line segments of the G-buffer. Every pixel p tests the pair (p, p+x)
-// and the pair (p, p+y) and writes one word per pair (x: right, y: down): the owner's
-// material index (bits 0..15), the line width in 1/WIDTH_UNITS pixels at the output
-// resolution (16..23) and the kind (24..26, 0 = no segment). The owner of a pair is its
-// nearer pixel. See docs/post.md; Rust twin: crates/post/src/twin/outline.rs.
+// Edge pass: finds the line segments of the G-buffer. It runs on toon pixels only (stencil
+// test on the TOON bit; no other material can own a line) and tests the pair each pixel
+// forms with each of its four neighbours. A pair's segment is stored once, by its owner:
+// the nearer pixel (the left / upper one on a tie, the drawn one against the background),
+// or for the eyebrow outline the covered-eyebrow pixel. Outputs (32-bit words in RGBA8
+// UNORM targets, both cleared to 0):
+//   o_segments: owner material (bits 0..15), the kind of the left, right, up and down
+//               segment (3 bits each from bit 16; 0 = none), covered-eyebrow flag (bit 28);
+//   o_widths:   width of an outer, inner and colour line of this pixel, in 1/WIDTH_UNITS
+//               pixels at the output resolution (8 bits each).
+// Depth tests run on q = A d + B (push constants), which is 1 / linear depth for a
+// perspective projection and the linear depth for an orthographic one: q is affine in the
+// device depth d, so planes stay planes, and a relative depth difference |z1 - z2| /
+// min(z1, z2) is |q1 - q2| / min(q1, q2) in both cases, compared without a division.
+// See docs/post.md; Rust twin: crates/post/src/twin/outline.rs.
 #include "gbuffer.glsl"
 #include "scene_types.glsl"
 #include "post_types.glsl"
+
+// Whether the line kinds and the covered eyebrows are looked for (pipeline variants).
+layout(constant_id = 0) const bool LINES = true;
+layout(constant_id = 1) const bool EYEBROW = true;
 
 layout(binding = 0) uniform sampler2D u_depth;
 layout(binding = 1) uniform sampler2D u_normal;
@@ -25,133 +39,141 @@ layout(push_constant) uniform Push {
 
 #include "post_common.glsl"
 
-layout(location = 0) out uvec2 o_edges;
+layout(location = 0) out vec4 o_segments;
+layout(location = 1) out vec4 o_widths;
 
+// Left, right, up, down.
+const ivec2 DIRECTIONS[4] = ivec2[4](ivec2(-1, 0), ivec2(1, 0), ivec2(0, -1), ivec2(0, 1));
+
+// What a pair test needs of one pixel.
 struct Px {
     float d;
-    float z;
+    float q;
     bool bg;
     uint id;
     uint flags;
-    uint material;
     vec3 n;
     float lines;
-    bool brow;
-    bool hidden_brow;
 };
 
-Px fetch_px(ivec2 p) {
+Px px_at(ivec2 p, float d) {
     Px x;
-    x.d = texelFetch(u_depth, p, 0).r;
-    x.bg = x.d >= 1.0;
-    x.z = x.bg ? 3.0e38 : linear_depth(x.d);
-    GBufferFields f = gbuffer_unpack(vec4(0.0), texelFetch(u_normal, p, 0),
-                                     texelFetch(u_surface, p, 0), vec4(0.0),
-                                     texelFetch(u_masks, p, 0));
+    x.d = d;
+    x.bg = d >= 1.0;
+    x.q = pc.depth.x * d + pc.depth.y;
+    GBufferFields f = gbuffer_unpack(vec4(0.0), texelFetch(u_normal, p, 0), vec4(0.0),
+                                     vec4(0.0), texelFetch(u_masks, p, 0));
     x.id = x.bg ? 0u : f.outline_id;
     x.flags = x.bg ? 0u : f.flags;
-    x.material = f.material_index;
     x.n = oct_decode(vec2(f.normal_oct_x, f.normal_oct_y));
     x.lines = x.bg ? 0.0 : f.lines_mask;
-    x.brow = false;
-    x.hidden_brow = false;
-    if ((pc.flags.x & EDGE_EYEBROW) != 0u) {
-        float dc = texelFetch(u_custom_depth, p, 0).r;
-        x.brow = dc < 1.0;
-        x.hidden_brow = x.brow && !x.bg && abs(linear_depth(dc) - x.z) >= pc.thresholds.w;
-    }
     return x;
 }
 
-// Relative error of the depth `d_pred` extrapolated from one side against the linear depth
-// `z` found on the other side; negative when the extrapolation is unusable.
-float side_error(float d_near, float d_far, float z) {
-    if (d_far >= 1.0) {
-        return -1.0;
-    }
+// Whether `q_other` is not explained by the plane through a side's two pixels (device
+// depths `d_near` next to the pair, `d_far` one further): true when the extrapolation is
+// unusable.
+bool side_fails(float d_near, float d_far, float q_other) {
     float d_pred = 2.0 * d_near - d_far;
-    if (d_pred <= 0.0 || d_pred >= 1.0) {
-        return -1.0;
+    if (d_far >= 1.0 || d_pred <= 0.0 || d_pred >= 1.0) {
+        return true;
     }
-    float zp = linear_depth(d_pred);
-    return abs(zp - z) / max(min(zp, z), 1e-6);
+    float q_pred = pc.depth.x * d_pred + pc.depth.y;
+    return abs(q_pred - q_other) > pc.thresholds.x * min(q_pred, q_other);
 }
 
-// Whether a depth discontinuity separates a and b. `da_out` is the depth one pixel beyond a
-// (away from b), `db_out` one pixel beyond b. With the slope correction, each side's plane
-// (extrapolated from its two pixels in device depth, which is affine in screen space on a
-// plane) predicts the other side's depth; the pair is continuous when either prediction
-// holds, so planes at any angle give no line.
-bool depth_edge(Px a, Px b, float da_out, float db_out) {
-    float t = pc.thresholds.x;
-    float plain = abs(a.z - b.z) / max(min(a.z, b.z), 1e-6);
-    if (pc.flags.y == 0u) {
-        return plain > t;
-    }
-    float eb = side_error(a.d, da_out, b.z);
-    float ea = side_error(b.d, db_out, a.z);
-    if (eb < 0.0 && ea < 0.0) {
-        return plain > t;
-    }
-    float e = min(eb < 0.0 ? 3.0e38 : eb, ea < 0.0 ? 3.0e38 : ea);
-    return e > t;
+// Whether a depth discontinuity separates a and b (a the left / upper pixel): their linear
+// depths differ by more than the threshold (relative to the nearer), and, with the slope
+// correction, neither side's plane explains the other side (each side's plane extrapolated
+// from its two pixels; `a_out` is the depth one pixel beyond a, away from b, `b_out` one
+// beyond b), so planes at any angle give no line.
+bool depth_edge(Px a, Px b, float a_out, float b_out) {
+    bool plain = abs(a.q - b.q) > pc.thresholds.x * min(a.q, b.q);
+    bool corrected = pc.flags.y == 0u
+        || (side_fails(a.d, a_out, b.q) && side_fails(b.d, b_out, a.q));
+    return plain && corrected;
 }
 
-uint segment_word(uint kind, float width, uint material) {
-    uint w = uint(clamp(round(width * float(WIDTH_UNITS)), 0.0, 255.0));
-    if (w == 0u) {
-        return 0u;
-    }
-    return (material & 65535u) | (w << 16u) | (kind << 24u);
-}
-
-uint segment(Px a, Px b, float da_out, float db_out) {
-    if (a.bg && b.bg) {
-        return 0u;
-    }
-    float scale = frame.params.z;
-    if ((pc.flags.x & EDGE_EYEBROW) != 0u && a.hidden_brow != b.hidden_brow
-        && !(a.brow && b.brow)) {
-        return segment_word(KIND_EYEBROW, pc.widths.w * scale, 0u);
-    }
-    bool a_owns = a.z <= b.z;
-    uint material = a_owns ? a.material : b.material;
-    uint flags = a_owns ? a.flags : b.flags;
+// The kind of line (KIND_*, 0 = none) the pair (a, b) draws, a being the left / upper
+// pixel and the owner having `flags`.
+uint pair_kind(Px a, Px b, float a_out, float b_out, uint flags) {
     bool outlined = (flags & GBUFFER_FLAG_OUTLINE) != 0u;
-    float width = materials[material].outline.w * scale;
     if (outlined && (pc.flags.x & EDGE_OUTER) != 0u
-        && (a.bg != b.bg || a.id != b.id || depth_edge(a, b, da_out, db_out))) {
-        return segment_word(KIND_OUTER, width * pc.widths.x, material);
+        && (a.bg != b.bg || a.id != b.id || depth_edge(a, b, a_out, b_out))) {
+        return KIND_OUTER;
     }
     if ((pc.flags.x & EDGE_LINES) != 0u && abs(a.lines - b.lines) > pc.thresholds.z) {
-        return segment_word(KIND_LINES, width * pc.widths.z, material);
+        return KIND_LINES;
     }
     if (outlined && (pc.flags.x & EDGE_INNER) != 0u && !a.bg && !b.bg
         && dot(a.n, b.n) < pc.thresholds.y) {
-        return segment_word(KIND_INNER, width * pc.widths.y, material);
+        return KIND_INNER;
     }
     return 0u;
 }
 
-float depth_at(ivec2 p, ivec2 size) {
-    if (any(lessThan(p, ivec2(0))) || any(greaterThanEqual(p, size))) {
-        return 1.0;
-    }
-    return texelFetch(u_depth, p, 0).r;
+uint width_code(float width) {
+    return uint(clamp(round(width * float(WIDTH_UNITS)), 0.0, 255.0));
 }
 
 void main() {
     ivec2 p = ivec2(gl_FragCoord.xy);
     ivec2 size = ivec2(frame.viewport.xy);
-    Px c = fetch_px(p);
-    uvec2 words = uvec2(0u);
-    if (p.x + 1 < size.x) {
-        Px r = fetch_px(p + ivec2(1, 0));
-        words.x = segment(c, r, depth_at(p - ivec2(1, 0), size), depth_at(p + ivec2(2, 0), size));
+    float d = texelFetch(u_depth, p, 0).r;
+    Px me = px_at(p, d);
+    // The neighbours' depths (1 = background outside the image) and those two pixels away.
+    float near_d[4];
+    float far_d[4];
+    for (int k = 0; k < 4; k++) {
+        ivec2 q = p + DIRECTIONS[k];
+        ivec2 r = p + 2 * DIRECTIONS[k];
+        bool q_in = all(greaterThanEqual(q, ivec2(0))) && all(lessThan(q, size));
+        bool r_in = all(greaterThanEqual(r, ivec2(0))) && all(lessThan(r, size));
+        near_d[k] = q_in ? texelFetch(u_depth, clamp(q, ivec2(0), size - 1), 0).r : 2.0;
+        far_d[k] = r_in ? texelFetch(u_depth, clamp(r, ivec2(0), size - 1), 0).r : 1.0;
     }
-    if (p.y + 1 < size.y) {
-        Px b = fetch_px(p + ivec2(0, 1));
-        words.y = segment(c, b, depth_at(p - ivec2(0, 1), size), depth_at(p + ivec2(0, 2), size));
+    bool hidden_brow = false;
+    if (EYEBROW) {
+        float dc = texelFetch(u_custom_depth, p, 0).r;
+        hidden_brow = dc < 1.0 && abs(linear_depth(dc) - linear_depth(d)) >= pc.thresholds.w;
     }
-    o_edges = words;
+    uint kinds = 0u;
+    for (int k = 0; k < 4; k++) {
+        ivec2 q = clamp(p + DIRECTIONS[k], ivec2(0), size - 1);
+        // 2.0: outside the image, no pair.
+        float dq = near_d[k];
+        uint kind = 0u;
+        if (LINES) {
+            // This pixel owns the pair when it is nearer (or drawn against the background),
+            // and on a tie when it is the left / upper one (odd k: the neighbour is right /
+            // down).
+            bool first = (k & 1) == 1;
+            bool owns = dq >= 1.0 || d < dq || (d == dq && first);
+            Px other = px_at(q, min(dq, 1.0));
+            // The depth beyond this pixel (away from the neighbour) is the opposite
+            // neighbour's; beyond the neighbour, the one two pixels away.
+            float beyond_me = min(near_d[k ^ 1], 1.0);
+            uint found = first ? pair_kind(me, other, beyond_me, far_d[k], me.flags)
+                               : pair_kind(other, me, far_d[k], beyond_me, me.flags);
+            kind = owns ? found : 0u;
+        }
+        if (EYEBROW && hidden_brow && texelFetch(u_custom_depth, q, 0).r >= 1.0) {
+            // The covered eyebrow's edge (the other side is no eyebrow).
+            kind = KIND_EYEBROW;
+        }
+        kind = dq > 1.0 ? 0u : kind;
+        kinds |= kind << (16u + 3u * uint(k));
+    }
+    uint segments = 0u;
+    uint widths = 0u;
+    if (kinds != 0u || hidden_brow) {
+        uint material = gbuffer_unpack(vec4(0.0), vec4(0.0), texelFetch(u_surface, p, 0),
+                                       vec4(0.0), vec4(0.0)).material_index;
+        segments = (material & 65535u) | kinds | (hidden_brow ? 1u << 28u : 0u);
+        float w = materials[material].outline.w * frame.params.z;
+        widths = width_code(w * pc.widths.x) | (width_code(w * pc.widths.y) << 8u)
+            | (width_code(w * pc.widths.z) << 16u);
+    }
+    o_segments = unpackUnorm4x8(segments);
+    o_widths = unpackUnorm4x8(widths);
 }

@@ -34,13 +34,14 @@ pub struct PostFrame {
     pub depth: Vec<f32>,
     pub custom_depth: Vec<f32>,
     pub hair_depth: Vec<f32>,
+    pub stencil: Vec<u8>,
     /// The lit HDR image (input of the post passes).
     pub lit: Vec<Vec4>,
     /// The post-processed HDR image.
     pub post: Vec<Vec4>,
     /// The display image, when the output transform ran.
     pub display: Option<Vec<[u8; 4]>>,
-    /// The edge image (fused chain with lines only).
+    /// The edge pass's segment and width words per pixel (fused chain only).
     pub edges: Option<Vec<[u32; 2]>>,
     pub timings: Vec<(String, f64)>,
 }
@@ -120,6 +121,13 @@ impl<'d> PostRig<'d> {
                     .map(|t| graph.readback(t))
                     .collect::<Vec<_>>(),
                 graph.readback_region(&gbuffer.depth, depth_region),
+                graph.readback_region(
+                    &gbuffer.depth,
+                    ReadbackRegion {
+                        aspect: vk::ImageAspectFlags::STENCIL,
+                        ..depth_region
+                    },
+                ),
                 graph.readback(&gbuffer.custom_depth),
                 graph.readback(&gbuffer.hair_depth),
                 graph.readback(&lit),
@@ -139,7 +147,7 @@ impl<'d> PostRig<'d> {
             .edges
             .as_ref()
             .filter(|_| read)
-            .map(|e| graph.readback(e));
+            .map(|e| (graph.readback(&e.segments), graph.readback(&e.widths)));
         let frame = self.executor.run(graph).expect("frame");
         let timings = frame
             .timings()
@@ -154,16 +162,18 @@ impl<'d> PostRig<'d> {
                 .map(|c| [c[0], c[1], c[2], c[3]])
                 .collect()
         });
-        let edges = edges_id.map(|id| {
-            frame
-                .readback(id)
-                .chunks_exact(8)
-                .map(|c| {
-                    [
-                        u32::from_le_bytes([c[0], c[1], c[2], c[3]]),
-                        u32::from_le_bytes([c[4], c[5], c[6], c[7]]),
-                    ]
-                })
+        let edges = edges_id.map(|(segments, widths)| {
+            let words = |id| {
+                frame
+                    .readback(id)
+                    .chunks_exact(4)
+                    .map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+                    .collect::<Vec<_>>()
+            };
+            words(segments)
+                .into_iter()
+                .zip(words(widths))
+                .map(|(s, w)| [s, w])
                 .collect()
         });
         let mut out = PostFrame {
@@ -175,13 +185,14 @@ impl<'d> PostRig<'d> {
             depth: Vec::new(),
             custom_depth: Vec::new(),
             hair_depth: Vec::new(),
+            stencil: Vec::new(),
             lit: Vec::new(),
             post,
             display,
             edges,
             timings,
         };
-        if let Some((targets, depth, custom, hair, lit)) = reads {
+        if let Some((targets, depth, stencil, custom, hair, lit)) = reads {
             let targets: Vec<&[u8]> = targets.iter().map(|&id| frame.readback(id)).collect();
             out.gbuffer = (0..(w * h) as usize)
                 .map(|i| {
@@ -193,6 +204,7 @@ impl<'d> PostRig<'d> {
                 })
                 .collect();
             out.depth = floats(frame.readback(depth));
+            out.stencil = frame.readback(stencil).to_vec();
             out.custom_depth = floats(frame.readback(custom));
             out.hair_depth = floats(frame.readback(hair));
             out.lit = halves(frame.readback(lit));
@@ -224,6 +236,7 @@ impl PostFrame {
             depth: &self.depth,
             custom_depth: Some(&self.custom_depth),
             hair_depth: Some(&self.hair_depth),
+            stencil: Some(&self.stencil),
         }
     }
 
@@ -233,8 +246,7 @@ impl PostFrame {
     }
 
     /// The line coverage at pixel `i` recovered from the lit and post images for lines of
-    /// colour `line` (the post pass computes `mix(lit, line, coverage)`, alpha
-    /// `max(lit.a, coverage)`).
+    /// colour `line` (the line pass computes `mix(lit, line, coverage)`).
     pub fn coverage(&self, i: usize, line: glam::Vec3) -> f32 {
         let (lit, post) = (self.lit[i], self.post[i]);
         let diff = line - lit.truncate();

@@ -1,46 +1,71 @@
 //! Eyebrows through hair (SPEC 7): where an eyebrow is in the custom depth and the scene
-//! depth there is nearer by at least the threshold (hair in front), the eyebrow colour is
-//! drawn with an opacity, and the outline of the covered eyebrow by the line drawing.
+//! depth there differs by at least the threshold (hair in front), the eyebrow colour is
+//! drawn with an opacity, and the covered eyebrow gets its outline.
 
-use crate::composite::{add_composite_pass, Features};
-use crate::outline::{add_edge_pass, line_reach, widest_line};
+use crate::lines::{add_line_pass, LineInputs};
+use crate::outline::{add_named_edge_pass, add_tile_pass, line_reach, widest_line};
 use crate::pipelines::PostPipelines;
 use crate::settings::EyebrowParams;
 use sumi_core::graph::{ImageHandle, RenderGraph};
 use sumi_gbuffer::base_pass::GBufferTargets;
 use sumi_gbuffer::upload::GpuScene;
 
-/// Name of the pass [`add_eyebrow_pass`] adds.
+/// Name of the line pass [`add_eyebrow_pass`] adds.
 pub const EYEBROW_PASS: &str = "eyebrows through hair";
+/// Name of the edge pass [`add_eyebrow_pass`] adds.
+pub const EYEBROW_EDGE_PASS: &str = "eyebrow edges";
+/// Name of the line-tile pass [`add_eyebrow_pass`] adds.
+pub const EYEBROW_TILE_PASS: &str = "eyebrow line tiles";
 
-/// Adds the eyebrow pass on its own (with an edge pass for the eyebrow outline when
-/// `params.outline`). Returns the new HDR image, or `input` when `params.enabled` is false.
+/// Adds the eyebrow passes on their own (an edge pass finding the covered eyebrows and
+/// their edges, a line-tile pass, a line pass in place over `hdr`). Returns `hdr` (written
+/// when `params.enabled`).
 pub fn add_eyebrow_pass<'a>(
     graph: &mut RenderGraph<'a>,
     pipelines: &'a PostPipelines,
     gbuffer: &GBufferTargets,
     scene: &'a GpuScene,
-    input: ImageHandle,
+    mut hdr: ImageHandle,
     params: &EyebrowParams,
 ) -> ImageHandle {
     if !params.enabled {
-        return input;
+        return hdr;
     }
     let reach = line_reach(widest_line(&[], None, Some(params)), gbuffer.height);
-    let edges =
-        (reach > 0).then(|| add_edge_pass(graph, pipelines, gbuffer, scene, None, Some(params)));
-    let features = Features {
-        lines: edges.as_ref().map(|e| (e, reach, 1.0)),
-        eyebrow: Some(*params),
-        hair_shadow: None,
-    };
-    add_composite_pass(
+    let edges = add_named_edge_pass(
         graph,
         pipelines,
         gbuffer,
         scene,
-        &input,
-        &features,
+        None,
+        Some(params),
+        EYEBROW_EDGE_PASS,
+    );
+    let (w, h) = (gbuffer.width, gbuffer.height);
+    let tiles = add_tile_pass(
+        graph,
+        pipelines,
+        &edges.segments,
+        reach,
+        w,
+        h,
+        EYEBROW_TILE_PASS,
+    );
+    let inputs = LineInputs {
+        edges: &edges,
+        tiles: &tiles,
+        reach,
+        outline: None,
+        eyebrow: Some(params),
+    };
+    add_line_pass(
+        graph,
+        pipelines,
+        gbuffer,
+        scene,
+        &mut hdr,
+        &inputs,
         EYEBROW_PASS,
-    )
+    );
+    hdr
 }

@@ -8,28 +8,46 @@ gpu_struct! {
     EdgeConstants {
         /// Enabled segment kinds (`EDGE_*` bits), depth slope correction (0/1), unused, unused.
         flags: uvec4,
-        /// Width multipliers of the material width for outer, inner and colour lines; eyebrow outline width in pixels at 1080p.
+        /// Width multipliers of the material width for outer, inner and colour lines; unused.
         widths: vec4,
         /// Relative depth threshold, cosine of the inner-line crease angle, colour-line mask threshold, eyebrow depth threshold (world units).
         thresholds: vec4,
+        /// A, B of q = A d + B (1 / linear depth for a perspective projection, linear depth for an orthographic one), unused, unused.
+        depth: vec4,
     }
 }
 
 gpu_struct! {
-    /// Push constants of the composite pass (`glsl/post/composite.frag`).
-    CompositeConstants {
-        /// Enabled features (`FEATURE_*` bits), line search reach in pixels, unused, unused.
+    /// Push constants of the line pass (`glsl/post/tile_quads.vert` + `lines.frag`).
+    LineConstants {
+        /// Enabled features (`FEATURE_*` bits), line search reach in pixels, unused, tiles per row.
         flags: uvec4,
-        /// Unit direction towards the main light (xyz, world), hair-shadow offset (w, world units).
-        light: vec4,
-        /// Hair-shadow multiply colour (rgb), softness radius (w, world units).
-        shadow: vec4,
-        /// Eyebrow colour (rgb, linear), eyebrow opacity (w).
+        /// Render width, render height, eyebrow outline width (pixels at the output resolution), line opacity.
+        size: vec4,
+        /// Covered-eyebrow colour (rgb, linear), its opacity (w).
         brow: vec4,
-        /// Eyebrow outline colour (rgb, linear), eyebrow depth threshold (w, world units).
+        /// Eyebrow outline colour (rgb, linear), unused (w).
         brow_line: vec4,
-        /// Hair-shadow depth tolerance (world units), line opacity, unused, unused.
+    }
+}
+
+gpu_struct! {
+    /// Push constants of the hair-shadow pass (`glsl/post/hair_shadow.frag`).
+    HairShadowConstants {
+        /// Unit direction towards the main light (xyz, world), look-up offset (w, world units).
+        light: vec4,
+        /// Multiply colour (rgb), softness radius (w, world units).
+        shadow: vec4,
+        /// Depth tolerance (world units), unused, unused, unused.
         misc: vec4,
+    }
+}
+
+gpu_struct! {
+    /// Push constants of the line-tile pass (`glsl/post/line_tiles.frag`).
+    TileConstants {
+        /// Line search reach in pixels, render width, render height, unused.
+        params: uvec4,
     }
 }
 
@@ -52,7 +70,7 @@ pub const EDGE_LINES: u32 = 4;
 /// Edge kind bit: the outline of eyebrows seen through hair.
 pub const EDGE_EYEBROW: u32 = 8;
 
-/// Segment kind codes stored in the edge image (bits 24..27 of a segment word).
+/// Segment kind codes stored in the edge image (3 bits per direction).
 pub const KIND_OUTER: u32 = 1;
 /// Inner line segment.
 pub const KIND_INNER: u32 = 2;
@@ -63,12 +81,16 @@ pub const KIND_EYEBROW: u32 = 4;
 /// Segment widths are stored in units of 1/`WIDTH_UNITS` pixel (8 bits).
 pub const WIDTH_UNITS: u32 = 8;
 
-/// Composite feature bit: draw the lines of the edge image.
+/// Side of the square tiles of the line-tile image, in pixels: a tile is 1 when a segment
+/// lies within the line search reach of one of its pixels.
+pub const TILE_SIZE: u32 = 8;
+
+/// Line-pass feature bit: draw the lines of the edge image.
 pub const FEATURE_LINES: u32 = 1;
-/// Composite feature bit: eyebrows through hair.
+/// Line-pass feature bit: the colour of covered eyebrows.
 pub const FEATURE_EYEBROW: u32 = 2;
-/// Composite feature bit: hair shadow on the face.
-pub const FEATURE_HAIR_SHADOW: u32 = 4;
+/// Bit of a segment word set on covered-eyebrow pixels.
+pub const SEGMENT_HIDDEN_BROW: u32 = 1 << 28;
 
 /// Display curve: clamp only.
 pub const TONEMAP_NONE: u32 = 0;
@@ -88,9 +110,9 @@ pub const GLSL_CONSTANTS: [(&str, u32); 15] = [
     ("KIND_LINES", KIND_LINES),
     ("KIND_EYEBROW", KIND_EYEBROW),
     ("WIDTH_UNITS", WIDTH_UNITS),
+    ("TILE_SIZE", TILE_SIZE),
     ("FEATURE_LINES", FEATURE_LINES),
     ("FEATURE_EYEBROW", FEATURE_EYEBROW),
-    ("FEATURE_HAIR_SHADOW", FEATURE_HAIR_SHADOW),
     ("TONEMAP_NONE", TONEMAP_NONE),
     ("TONEMAP_ACES_FITTED", TONEMAP_ACES_FITTED),
     ("TONEMAP_AGX", TONEMAP_AGX),

@@ -4,18 +4,32 @@
 //! radius; hair found there that is not more than `depth_tolerance` behind the pixel
 //! shadows it (multiply colour, by the fraction of the disc's taps that hit).
 
-use crate::composite::{add_composite_pass, Features};
-use crate::pipelines::PostPipelines;
+use crate::gpu_types::HairShadowConstants;
+use crate::pipelines::{PostPipelines, HAIR_SHADOW_CLASSES, HDR_FORMAT};
 use crate::settings::HairShadowParams;
-use sumi_core::graph::{ImageHandle, RenderGraph};
+use crate::shaders::hair_shadow_frag as b;
+use sumi_core::graph::{ImageHandle, LoadOp, PassKind, RenderGraph, TransientImage};
+use sumi_core::vk;
+use sumi_core::DescriptorKind;
 use sumi_gbuffer::base_pass::GBufferTargets;
 use sumi_gbuffer::upload::GpuScene;
 
-/// Name of the pass [`add_hair_shadow_pass`] adds.
+/// Name of the hair-shadow pass.
 pub const HAIR_SHADOW_PASS: &str = "hair shadow";
 
-/// Adds the hair-shadow pass on its own. Returns the new HDR image, or `input` when
-/// `params.enabled` is false.
+/// The hair-shadow pass's push constants for `params`.
+pub fn hair_shadow_constants(params: &HairShadowParams) -> HairShadowConstants {
+    let towards = -params.light_direction.normalize_or_zero();
+    HairShadowConstants {
+        light: towards.extend(params.offset).to_array(),
+        shadow: params.color.extend(params.softness.max(0.0)).to_array(),
+        misc: [params.depth_tolerance, 0.0, 0.0, 0.0],
+    }
+}
+
+/// Adds the hair-shadow pass: `input` with the hair shadow into a new [`HDR_FORMAT`]
+/// image (a multiply cannot blend in place). Returns `input` when `params.enabled` is
+/// false.
 pub fn add_hair_shadow_pass<'a>(
     graph: &mut RenderGraph<'a>,
     pipelines: &'a PostPipelines,
@@ -27,17 +41,42 @@ pub fn add_hair_shadow_pass<'a>(
     if !params.enabled {
         return input;
     }
-    let features = Features {
-        hair_shadow: Some(*params),
-        ..Features::default()
-    };
-    add_composite_pass(
-        graph,
-        pipelines,
-        gbuffer,
-        scene,
-        &input,
-        &features,
-        HAIR_SHADOW_PASS,
-    )
+    let constants = hair_shadow_constants(params);
+    let mut out = graph.create_image(
+        "hair-shadowed colour (HDR)",
+        TransientImage {
+            format: HDR_FORMAT,
+            width: gbuffer.width,
+            height: gbuffer.height,
+        },
+    );
+    let nearest = pipelines.nearest.raw;
+    let mut pass = graph.add_pass(HAIR_SHADOW_PASS, PassKind::Raster);
+    pass.bind_sampled_with(b::U_INPUT, &input, nearest)
+        .bind_sampled_with(b::U_DEPTH, &gbuffer.depth, nearest)
+        .bind_sampled_with(b::U_NORMAL, &gbuffer.targets[1], nearest)
+        .bind_sampled_with(b::U_MASKS, &gbuffer.targets[4], nearest)
+        .bind_sampled_with(b::U_HAIR_DEPTH, &gbuffer.hair_depth, nearest)
+        .bind_static_buffer(
+            b::FRAME,
+            DescriptorKind::UniformBuffer,
+            scene.frame.raw,
+            0,
+            vk::WHOLE_SIZE,
+        )
+        .color(&mut out, LoadOp::DontCare)
+        .depth_read_only(&gbuffer.depth);
+    let classes = &pipelines.hair_shadow;
+    pass.execute(move |ctx| {
+        // One draw per stencil class: together they cover every pixel once, and only toon
+        // pixels that are not hair run the look-up.
+        for (pipeline, &(_, reference, _)) in classes.iter().zip(&HAIR_SHADOW_CLASSES) {
+            ctx.bind_pipeline(pipeline)?;
+            ctx.set_stencil_reference(reference);
+            ctx.push_constants(pipeline, constants.as_bytes())?;
+            ctx.draw(3);
+        }
+        Ok(())
+    });
+    out
 }

@@ -6,18 +6,18 @@
 //! Each feature is a free function that adds its pass(es) to a render graph
 //! ([`outline::add_outline_pass`], [`eyebrow::add_eyebrow_pass`],
 //! [`hair_shadow::add_hair_shadow_pass`], [`output::add_output_transform_pass`]);
-//! [`add_post_passes`] chains them all in the fewest passes (an edge pass, one composite,
-//! the display pass). Every formula has a Rust twin ([`twin`], [`output`]). See
+//! [`add_post_passes`] chains them all in the fewest passes (hair shadow, an edge pass, a
+//! line-tile pass, one line pass drawn in place, the display pass). Every formula has a Rust twin ([`twin`], [`output`]). See
 //! `docs/post.md`.
 #![warn(missing_docs)]
 
 #[macro_use]
 extern crate sumi_core;
 
-pub mod composite;
 pub mod eyebrow;
 pub mod gpu_types;
 pub mod hair_shadow;
+pub mod lines;
 pub mod outline;
 pub mod output;
 pub mod pipelines;
@@ -29,34 +29,36 @@ pub mod shaders {
     include!(concat!(env!("OUT_DIR"), "/shaders.rs"));
 }
 
-pub use pipelines::{PostPipelines, DISPLAY_FORMAT, EDGE_FORMAT, HDR_FORMAT};
+pub use pipelines::{PostPipelines, DISPLAY_FORMAT, EDGE_FORMAT, HDR_FORMAT, WIDTH_FORMAT};
 pub use settings::{
     EyebrowParams, HairShadowParams, LineKind, OutlineParams, OutputParams, PostSettings, Tonemap,
 };
 
-use composite::{add_composite_pass, Features};
-use outline::{add_edge_pass, line_reach, widest_line};
+use lines::{add_line_pass, LineInputs};
+use outline::{add_edge_pass, add_tile_pass, line_reach, widest_line, Edges};
 use sumi_core::graph::{ImageHandle, RenderGraph};
 use sumi_gbuffer::base_pass::GBufferTargets;
 use sumi_gbuffer::upload::GpuScene;
 
-/// Name of the single composite pass of [`add_post_passes`].
-pub const COMPOSITE_PASS: &str = "post composite";
+/// Name of the line pass of [`add_post_passes`].
+pub const LINE_PASS: &str = "post lines";
 
 /// The images the post chain produced.
 pub struct PostImages {
-    /// The final scene-linear HDR image (for EXR): the input itself when no HDR pass ran.
+    /// The final scene-linear HDR image (for EXR): the input itself (written in place by
+    /// the line pass) or the hair shadow's output.
     pub hdr: ImageHandle,
     /// The display image ([`DISPLAY_FORMAT`], sRGB-encoded) when the output transform is on.
     pub display: Option<ImageHandle>,
-    /// The edge segments ([`EDGE_FORMAT`]) when lines were drawn (for debugging and AOVs).
-    pub edges: Option<ImageHandle>,
+    /// The edge pass's images when it ran (for debugging and AOVs).
+    pub edges: Option<Edges>,
 }
 
-/// Adds every enabled post pass of `settings` after the lighting pass, fused: one edge pass
-/// (lines and the eyebrow outline), one composite pass (hair shadow, then eyebrows through
-/// hair, then lines) and the display pass. `hdr` is the lit scene-linear image (read back
-/// or bind it before handing it over if it is needed later).
+/// Adds every enabled post pass of `settings` after the lighting pass, in the fewest
+/// passes: the hair shadow (into a new image), then one edge pass (lines, covered eyebrows
+/// and their outline), its line-tile pass and one line pass drawing the eyebrows and lines
+/// in place, then the display pass. `hdr` is the lit scene-linear image (read it back or
+/// bind it before handing it over if it is needed unchanged later).
 pub fn add_post_passes<'a>(
     graph: &mut RenderGraph<'a>,
     pipelines: &'a PostPipelines,
@@ -67,32 +69,43 @@ pub fn add_post_passes<'a>(
 ) -> PostImages {
     let outline = Some(&settings.outline).filter(|o| o.enabled);
     let eyebrow = Some(&settings.eyebrow).filter(|e| e.enabled);
-    let hair_shadow = Some(&settings.hair_shadow).filter(|h| h.enabled);
+    let mut hdr = hair_shadow::add_hair_shadow_pass(
+        graph,
+        pipelines,
+        gbuffer,
+        scene,
+        hdr,
+        &settings.hair_shadow,
+    );
     let reach = line_reach(
         widest_line(&scene.material_params, outline, eyebrow),
         gbuffer.height,
     );
-    let edges =
-        (reach > 0).then(|| add_edge_pass(graph, pipelines, gbuffer, scene, outline, eyebrow));
-    let opacity = outline.map_or(1.0, |o| o.opacity);
-    let features = Features {
-        lines: edges.as_ref().map(|e| (e, reach, opacity)),
-        eyebrow: eyebrow.copied(),
-        hair_shadow: hair_shadow.copied(),
-    };
-    let hdr = if features.lines.is_some() || eyebrow.is_some() || hair_shadow.is_some() {
-        add_composite_pass(
+    let mut edges = None;
+    if reach > 0 || eyebrow.is_some() {
+        let found = add_edge_pass(graph, pipelines, gbuffer, scene, outline, eyebrow);
+        let (w, h) = (gbuffer.width, gbuffer.height);
+        let tiles = add_tile_pass(
             graph,
             pipelines,
-            gbuffer,
-            scene,
-            &hdr,
-            &features,
-            COMPOSITE_PASS,
-        )
-    } else {
-        hdr
-    };
+            &found.segments,
+            reach,
+            w,
+            h,
+            outline::TILE_PASS,
+        );
+        let inputs = LineInputs {
+            edges: &found,
+            tiles: &tiles,
+            reach,
+            outline,
+            eyebrow,
+        };
+        add_line_pass(
+            graph, pipelines, gbuffer, scene, &mut hdr, &inputs, LINE_PASS,
+        );
+        edges = Some(found);
+    }
     let display = output::add_output_transform_pass(
         graph,
         pipelines,
@@ -111,11 +124,11 @@ pub fn add_post_passes<'a>(
 /// The same chain as [`add_post_passes`] with one pass (or edge pass + composite) per
 /// feature, in the same order (hair shadow, eyebrows, outlines, output transform), so that
 /// each feature's GPU time can be read from the frame's timings by pass name
-/// ([`hair_shadow::HAIR_SHADOW_PASS`], [`eyebrow::EYEBROW_PASS`], [`outline::EDGE_PASS`] +
-/// [`outline::OUTLINE_PASS`], [`output::OUTPUT_PASS`]). The result equals the fused chain's
-/// up to the half-float rounding of the images in between, except where the eyebrow outline
-/// and other lines overlap (drawn one over the other instead of the nearer one winning).
-/// `edges` is `None`.
+/// ([`hair_shadow::HAIR_SHADOW_PASS`]; [`eyebrow::EYEBROW_EDGE_PASS`],
+/// [`eyebrow::EYEBROW_TILE_PASS`], [`eyebrow::EYEBROW_PASS`]; [`outline::EDGE_PASS`],
+/// [`outline::TILE_PASS`], [`outline::OUTLINE_PASS`]; [`output::OUTPUT_PASS`]). The result
+/// equals the fused chain's up to rounding, except where the eyebrow outline and other lines
+/// overlap (drawn one over the other instead of the nearer one winning). `edges` is `None`.
 pub fn add_separate_passes<'a>(
     graph: &mut RenderGraph<'a>,
     pipelines: &'a PostPipelines,

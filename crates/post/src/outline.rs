@@ -1,31 +1,63 @@
-//! Outlines (SPEC 8): the edge pass that finds line segments in the G-buffer, and the
-//! outline pass (edge pass + composite drawing the lines with anti-aliased coverage).
+//! Outlines (SPEC 8): the edge pass that finds line segments in the G-buffer, the line-tile
+//! pass that marks where lines can be, and the outline pass (edges + tiles + the line pass
+//! drawing anti-aliased lines in place over the HDR image).
 
-use crate::composite::{add_composite_pass, Features};
-use crate::gpu_types::{EdgeConstants, EDGE_EYEBROW, EDGE_INNER, EDGE_LINES, EDGE_OUTER};
-use crate::pipelines::{PostPipelines, EDGE_FORMAT};
+use crate::gpu_types::{EdgeConstants, TileConstants, TILE_SIZE};
+use crate::gpu_types::{EDGE_EYEBROW, EDGE_INNER, EDGE_LINES, EDGE_OUTER};
+use crate::lines::{add_line_pass, LineInputs};
+use crate::pipelines::{PostPipelines, EDGE_FORMAT, TILE_FORMAT, WIDTH_FORMAT};
 use crate::settings::{EyebrowParams, OutlineParams};
-use crate::shaders::edges_frag as b;
-use sumi_core::graph::{ImageHandle, LoadOp, PassKind, RenderGraph, TransientImage};
+use crate::shaders::{edges_frag as b, line_tiles_frag as t};
+use sumi_core::graph::{ClearValue, ImageHandle, LoadOp, PassKind, RenderGraph, TransientImage};
 use sumi_core::vk;
 use sumi_core::DescriptorKind;
 use sumi_gbuffer::base_pass::GBufferTargets;
 use sumi_gbuffer::encoding::FLAG_OUTLINE;
-use sumi_gbuffer::gpu_types::MaterialParams;
+use sumi_gbuffer::gpu_types::{MaterialParams, STENCIL_TOON};
 use sumi_gbuffer::upload::GpuScene;
 
 /// Name of the edge pass.
 pub const EDGE_PASS: &str = "post edges";
-/// Name of the composite pass [`add_outline_pass`] adds.
+/// Name of the line-tile pass.
+pub const TILE_PASS: &str = "post line tiles";
+/// Name of the line pass [`add_outline_pass`] adds.
 pub const OUTLINE_PASS: &str = "outlines";
 
-/// The edge pass's push constants for these settings (`None` = that part off).
+/// The edge pass's outputs.
+pub struct Edges {
+    /// Per pixel: its material, the kinds of the segments it owns on its four sides, the
+    /// covered-eyebrow flag ([`EDGE_FORMAT`]).
+    pub segments: ImageHandle,
+    /// Per pixel: the widths of its outer, inner and colour lines ([`WIDTH_FORMAT`]).
+    pub widths: ImageHandle,
+}
+
+/// The affine map q = A d + B from device depth d to the quantity the edge pass compares:
+/// 1 / linear depth for a perspective projection, the linear depth for an orthographic one
+/// (`proj` as `FrameUniforms::proj`, column-major).
+pub fn depth_mapping(proj: &[[f32; 4]; 4]) -> [f32; 2] {
+    // View-space z = (P[3][2] - d P[3][3]) / (d P[2][3] - P[2][2]), linear depth = -z.
+    let (p22, p23, p32, p33) = (proj[2][2], proj[2][3], proj[3][2], proj[3][3]);
+    if p23.abs() > 1e-12 && p32.abs() > 1e-30 && p33 == 0.0 {
+        // 1 / linear depth = (P[2][2] - d P[2][3]) / P[3][2].
+        [-p23 / p32, p22 / p32]
+    } else {
+        // Linear depth = (P[3][2] - d P[3][3]) / P[2][2] (P[2][3] = 0).
+        [-p33 / p22, p32 / p22]
+    }
+}
+
+/// The edge pass's push constants for these settings (`None` = that part off) and the
+/// projection `proj` of the frame.
 pub fn edge_constants(
     outline: Option<&OutlineParams>,
     eyebrow: Option<&EyebrowParams>,
+    proj: &[[f32; 4]; 4],
 ) -> EdgeConstants {
     let mut kinds = 0;
     let mut c = EdgeConstants::default();
+    let [a, b] = depth_mapping(proj);
+    c.depth = [a, b, 0.0, 0.0];
     if let Some(o) = outline.filter(|o| o.enabled) {
         for (kind, bit) in [
             (o.outer, EDGE_OUTER),
@@ -44,9 +76,8 @@ pub fn edge_constants(
         c.thresholds[2] = o.lines_mask_threshold;
         c.flags[1] = u32::from(o.depth_slope_correction);
     }
-    if let Some(e) = eyebrow.filter(|e| e.enabled && e.outline) {
+    if let Some(e) = eyebrow.filter(|e| e.enabled) {
         kinds |= EDGE_EYEBROW;
-        c.widths[3] = e.outline_width;
         c.thresholds[3] = e.threshold;
     }
     c.flags[0] = kinds;
@@ -82,7 +113,7 @@ pub fn widest_line(
     widest
 }
 
-/// How far (in pixels, at a render `height`) the composite looks for segments: the widest
+/// How far (in pixels, at a render `height`) the line pass looks for segments: the widest
 /// line's half width plus one pixel, 0 when no line can be drawn.
 pub fn line_reach(widest_at_1080: f32, height: u32) -> u32 {
     let width = (widest_at_1080 * height as f32 / 1080.0).min(31.875);
@@ -93,8 +124,8 @@ pub fn line_reach(widest_at_1080: f32, height: u32) -> u32 {
 }
 
 /// Adds the edge pass: the G-buffer's line segments (outer, inner and colour lines of
-/// `outline`, the outline of eyebrows seen through hair for `eyebrow`) into a new
-/// [`EDGE_FORMAT`] image.
+/// `outline`; the covered eyebrows and their outline for `eyebrow`). It runs on toon pixels
+/// only (stencil), the other pixels keep the clear value 0.
 pub fn add_edge_pass<'a>(
     graph: &mut RenderGraph<'a>,
     pipelines: &'a PostPipelines,
@@ -102,18 +133,43 @@ pub fn add_edge_pass<'a>(
     scene: &'a GpuScene,
     outline: Option<&OutlineParams>,
     eyebrow: Option<&EyebrowParams>,
-) -> ImageHandle {
-    let constants = edge_constants(outline, eyebrow);
-    let mut out = graph.create_image(
-        "post edge segments",
-        TransientImage {
-            format: EDGE_FORMAT,
-            width: gbuffer.width,
-            height: gbuffer.height,
-        },
-    );
+) -> Edges {
+    add_named_edge_pass(
+        graph, pipelines, gbuffer, scene, outline, eyebrow, EDGE_PASS,
+    )
+}
+
+pub(crate) fn add_named_edge_pass<'a>(
+    graph: &mut RenderGraph<'a>,
+    pipelines: &'a PostPipelines,
+    gbuffer: &GBufferTargets,
+    scene: &'a GpuScene,
+    outline: Option<&OutlineParams>,
+    eyebrow: Option<&EyebrowParams>,
+    name: &str,
+) -> Edges {
+    let constants = edge_constants(outline, eyebrow, &scene.view.proj.to_cols_array_2d());
+    let lines = constants.flags[0] & (EDGE_OUTER | EDGE_INNER | EDGE_LINES) != 0;
+    let eyebrows = constants.flags[0] & EDGE_EYEBROW != 0;
+    let pipeline = match (lines, eyebrows) {
+        (true, false) => &pipelines.edges[0],
+        (true, true) => &pipelines.edges[1],
+        _ => &pipelines.edges[2],
+    };
+    let image = |graph: &mut RenderGraph<'a>, label: &str, format| {
+        graph.create_image(
+            label,
+            TransientImage {
+                format,
+                width: gbuffer.width,
+                height: gbuffer.height,
+            },
+        )
+    };
+    let mut segments = image(graph, "post edge segments", EDGE_FORMAT);
+    let mut widths = image(graph, "post edge widths", WIDTH_FORMAT);
     let nearest = pipelines.nearest.raw;
-    let mut pass = graph.add_pass(EDGE_PASS, PassKind::Raster);
+    let mut pass = graph.add_pass(name, PassKind::Raster);
     pass.bind_sampled_with(b::U_DEPTH, &gbuffer.depth, nearest)
         .bind_sampled_with(b::U_NORMAL, &gbuffer.targets[1], nearest)
         .bind_sampled_with(b::U_SURFACE, &gbuffer.targets[2], nearest)
@@ -137,8 +193,46 @@ pub fn add_edge_pass<'a>(
         0,
         vk::WHOLE_SIZE,
     )
-    .color(&mut out, LoadOp::DontCare);
-    let pipeline = &pipelines.edges;
+    .color(&mut segments, LoadOp::Clear(ClearValue::Color([0.0; 4])))
+    .color(&mut widths, LoadOp::Clear(ClearValue::Color([0.0; 4])))
+    .depth_read_only(&gbuffer.depth);
+    pass.execute(move |ctx| {
+        ctx.bind_pipeline(pipeline)?;
+        ctx.set_stencil_reference(STENCIL_TOON);
+        ctx.push_constants(pipeline, constants.as_bytes())?;
+        ctx.draw(3);
+        Ok(())
+    });
+    Edges { segments, widths }
+}
+
+/// Adds the line-tile pass: one texel per [`TILE_SIZE`]-pixel tile of the render, 1 where a
+/// segment (or a covered-eyebrow pixel) of `segments` lies within `reach` of one of its
+/// pixels. Returns the [`TILE_FORMAT`] image.
+pub fn add_tile_pass<'a>(
+    graph: &mut RenderGraph<'a>,
+    pipelines: &'a PostPipelines,
+    segments: &ImageHandle,
+    reach: u32,
+    width: u32,
+    height: u32,
+    name: &str,
+) -> ImageHandle {
+    let constants = TileConstants {
+        params: [reach, width, height, 0],
+    };
+    let mut out = graph.create_image(
+        "post line tiles",
+        TransientImage {
+            format: TILE_FORMAT,
+            width: width.div_ceil(TILE_SIZE),
+            height: height.div_ceil(TILE_SIZE),
+        },
+    );
+    let mut pass = graph.add_pass(name, PassKind::Raster);
+    pass.bind_sampled_with(t::U_SEGMENTS, segments, pipelines.nearest.raw)
+        .color(&mut out, LoadOp::DontCare);
+    let pipeline = &pipelines.tiles;
     pass.execute(move |ctx| {
         ctx.bind_pipeline(pipeline)?;
         ctx.push_constants(pipeline, constants.as_bytes())?;
@@ -148,34 +242,40 @@ pub fn add_edge_pass<'a>(
     out
 }
 
-/// Adds the outline pass on its own: an edge pass and a composite that draws its lines
-/// over `input`. Returns the new HDR image, or `input` itself when `params.enabled` is
-/// false or no material can draw a line.
+/// Adds the outline pass on its own: an edge pass, a line-tile pass and the line pass,
+/// which draws the lines in place over `hdr`. Returns `hdr` (written when `params.enabled`
+/// and some material can draw a line).
 pub fn add_outline_pass<'a>(
     graph: &mut RenderGraph<'a>,
     pipelines: &'a PostPipelines,
     gbuffer: &GBufferTargets,
     scene: &'a GpuScene,
-    input: ImageHandle,
+    mut hdr: ImageHandle,
     params: &OutlineParams,
 ) -> ImageHandle {
     let widest = widest_line(&scene.material_params, Some(params), None);
     let reach = line_reach(widest, gbuffer.height);
     if !params.enabled || reach == 0 {
-        return input;
+        return hdr;
     }
     let edges = add_edge_pass(graph, pipelines, gbuffer, scene, Some(params), None);
-    let features = Features {
-        lines: Some((&edges, reach, params.opacity)),
-        ..Features::default()
+    let (w, h) = (gbuffer.width, gbuffer.height);
+    let tiles = add_tile_pass(graph, pipelines, &edges.segments, reach, w, h, TILE_PASS);
+    let inputs = LineInputs {
+        edges: &edges,
+        tiles: &tiles,
+        reach,
+        outline: Some(params),
+        eyebrow: None,
     };
-    add_composite_pass(
+    add_line_pass(
         graph,
         pipelines,
         gbuffer,
         scene,
-        &input,
-        &features,
+        &mut hdr,
+        &inputs,
         OUTLINE_PASS,
-    )
+    );
+    hdr
 }

@@ -1,48 +1,100 @@
 //! The post pipelines, created once per device.
 
-use crate::shaders::{self, composite_frag as c, display_frag as d, edges_frag as e};
+use crate::shaders::{self, display_frag as d, edges_frag as e, hair_shadow_frag as h};
+use crate::shaders::{line_tiles_frag as t, lines_frag as l, tile_quads_vert as q};
 use sumi_core::vk;
 use sumi_core::{BindingDecl, DescriptorKind, Device, GraphicsPipelineDesc, Image, ImageDesc};
-use sumi_core::{Pipeline, Result, Sampler, SamplerDesc};
+use sumi_core::{Pipeline, Result, Sampler, SamplerDesc, ShaderSource};
+use sumi_gbuffer::base_pass::DEPTH_FORMAT;
+use sumi_gbuffer::gpu_types::{STENCIL_HAIR, STENCIL_TOON};
 
-/// Format of the edge image: one 32-bit segment word per pixel pair (x: right, y: down).
-pub const EDGE_FORMAT: vk::Format = vk::Format::R32G32_UINT;
-/// Format of the post-processed scene-linear image (same as the lighting pass's).
+/// Format of the edge pass's segment image: per pixel a 32-bit word (its material and the
+/// kinds of the segments it owns on its four sides, see `glsl/post/edges.frag`), stored in
+/// UNORM channels (`unpackUnorm4x8` / `packUnorm4x8` round-trip exactly): integer colour
+/// targets are several times slower to write on lavapipe.
+pub const EDGE_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
+/// Format of the edge pass's width image: per pixel the widths of its three kinds of line
+/// (a 32-bit word in UNORM channels, as [`EDGE_FORMAT`]).
+pub const WIDTH_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
+/// Format of the line-tile image (one texel per `TILE_SIZE` x `TILE_SIZE` tile, 1 = lines).
+pub const TILE_FORMAT: vk::Format = vk::Format::R8_UNORM;
+/// Format of the HDR images the post passes write (the lighting pass's format).
 pub const HDR_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
 /// Format of the display image: sRGB-encoded values in UNORM channels (write the bytes to
 /// a PNG as they are).
 pub const DISPLAY_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
 
-fn sampled(bindings: &[u32]) -> impl Iterator<Item = BindingDecl> + '_ {
-    bindings
+fn decls(sampled: &[u32], buffers: &[(u32, DescriptorKind)]) -> Vec<BindingDecl> {
+    sampled
         .iter()
         .map(|&b| BindingDecl::new(b, DescriptorKind::CombinedImageSampler))
+        .chain(buffers.iter().map(|&(b, kind)| BindingDecl::new(b, kind)))
+        .collect()
 }
 
-fn graphics(
-    device: &Device,
-    name: &str,
-    fragment: &sumi_core::ShaderSource,
-    decls: &[BindingDecl],
-    format: vk::Format,
-) -> Result<Pipeline> {
-    let mut desc =
-        GraphicsPipelineDesc::new(name, &sumi_core::shaders::FULLSCREEN_VERT, Some(fragment));
-    desc.bindings = decls;
-    desc.color_formats = std::slice::from_ref(&format);
-    desc.blend = &[false];
+/// How a pipeline is built.
+struct Spec<'a> {
+    name: &'a str,
+    vertex: Option<&'a ShaderSource>,
+    fragment: &'a ShaderSource,
+    decls: &'a [BindingDecl],
+    formats: &'a [vk::Format],
+    blend: bool,
+    /// Stencil compare mask against the scene depth-stencil (read-only), if tested.
+    stencil_mask: Option<u32>,
+    specialization: &'a [(u32, u32)],
+}
+
+/// A full-screen-triangle pipeline (or `vertex`'s geometry) with one colour target per
+/// format.
+fn graphics(device: &Device, spec: &Spec<'_>) -> Result<Pipeline> {
+    let vertex = spec.vertex.unwrap_or(&sumi_core::shaders::FULLSCREEN_VERT);
+    let mut desc = GraphicsPipelineDesc::new(spec.name, vertex, Some(spec.fragment));
+    let blends = vec![spec.blend; spec.formats.len()];
+    desc.bindings = spec.decls;
+    desc.color_formats = spec.formats;
+    desc.blend = &blends;
+    desc.specialization = spec.specialization;
+    if let Some(mask) = spec.stencil_mask {
+        // Only pixels whose stencil matches run the shader; the rest are rejected first.
+        desc.depth_format = Some(DEPTH_FORMAT);
+        desc.stencil = Some(vk::StencilOpState {
+            fail_op: vk::StencilOp::KEEP,
+            pass_op: vk::StencilOp::KEEP,
+            depth_fail_op: vk::StencilOp::KEEP,
+            compare_op: vk::CompareOp::EQUAL,
+            compare_mask: mask,
+            write_mask: 0,
+            reference: 0,
+        });
+    }
     Pipeline::graphics(device, &desc)
 }
 
-/// The three post pipelines (edge detection, composite, display transform), the sampler
-/// they read with and the 1x1 stand-ins bound for inputs a disabled feature does not need.
+/// Stencil classes of the hair-shadow pass: (compare mask, reference, receives). Toon
+/// pixels that are not hair can receive the shadow; hair and non-toon pixels are copied.
+pub(crate) const HAIR_SHADOW_CLASSES: [(u32, u32, bool); 3] = [
+    (STENCIL_TOON | STENCIL_HAIR, STENCIL_TOON, true),
+    (
+        STENCIL_TOON | STENCIL_HAIR,
+        STENCIL_TOON | STENCIL_HAIR,
+        false,
+    ),
+    (STENCIL_TOON, 0, false),
+];
+
+/// The post pipelines (edge detection, line tiles, lines, hair shadow, display transform),
+/// the sampler they read with and a 1x1 stand-in for a custom depth the edge pass does not
+/// need.
 pub struct PostPipelines {
-    pub(crate) edges: Pipeline,
-    pub(crate) composite: Pipeline,
+    /// Edge pass variants: lines only, lines and eyebrows, eyebrows only.
+    pub(crate) edges: [Pipeline; 3],
+    pub(crate) tiles: Pipeline,
+    pub(crate) lines: Pipeline,
+    /// One per [`HAIR_SHADOW_CLASSES`] entry.
+    pub(crate) hair_shadow: Vec<Pipeline>,
     pub(crate) display: Pipeline,
     pub(crate) nearest: Sampler,
-    /// 1x1 edge image without segments.
-    pub(crate) no_edges: Image,
     /// 1x1 depth of 1.0 (nothing there).
     pub(crate) no_depth: Image,
 }
@@ -50,40 +102,111 @@ pub struct PostPipelines {
 impl PostPipelines {
     /// Creates the pipelines (once per device).
     pub fn new(device: &Device) -> Result<PostPipelines> {
-        let mut edge_decls: Vec<BindingDecl> = sampled(&[
-            e::U_DEPTH,
-            e::U_NORMAL,
-            e::U_SURFACE,
-            e::U_MASKS,
-            e::U_CUSTOM_DEPTH,
-        ])
-        .collect();
-        edge_decls.push(BindingDecl::new(e::FRAME, DescriptorKind::UniformBuffer));
-        edge_decls.push(BindingDecl::new(
-            e::MATERIALS,
-            DescriptorKind::StorageBuffer,
-        ));
-        let mut composite_decls: Vec<BindingDecl> = sampled(&[
-            c::U_INPUT,
-            c::U_EDGES,
-            c::U_DEPTH,
-            c::U_NORMAL,
-            c::U_MASKS,
-            c::U_HAIR_DEPTH,
-            c::U_CUSTOM_DEPTH,
-        ])
-        .collect();
-        composite_decls.push(BindingDecl::new(c::FRAME, DescriptorKind::UniformBuffer));
-        composite_decls.push(BindingDecl::new(
-            c::MATERIALS,
-            DescriptorKind::StorageBuffer,
-        ));
-        let display_decls: Vec<BindingDecl> = sampled(&[d::U_INPUT]).collect();
-        let no_edges = Image::with_data(
+        let ub = DescriptorKind::UniformBuffer;
+        let sb = DescriptorKind::StorageBuffer;
+        let edge_decls = decls(
+            &[
+                e::U_DEPTH,
+                e::U_NORMAL,
+                e::U_SURFACE,
+                e::U_MASKS,
+                e::U_CUSTOM_DEPTH,
+            ],
+            &[(e::FRAME, ub), (e::MATERIALS, sb)],
+        );
+        let edge = |name: &str, lines: bool, eyebrow: bool| {
+            graphics(
+                device,
+                &Spec {
+                    name,
+                    vertex: None,
+                    fragment: &shaders::EDGES_FRAG,
+                    decls: &edge_decls,
+                    formats: &[EDGE_FORMAT, WIDTH_FORMAT],
+                    blend: false,
+                    stencil_mask: Some(STENCIL_TOON),
+                    specialization: &[(0, u32::from(lines)), (1, u32::from(eyebrow))],
+                },
+            )
+        };
+        let edges = [
+            edge("post edges (lines)", true, false)?,
+            edge("post edges (lines, eyebrows)", true, true)?,
+            edge("post edges (eyebrows)", false, true)?,
+        ];
+        let tiles = graphics(
             device,
-            "post: no edges",
-            ImageDesc::new(EDGE_FORMAT, 1, 1, vk::ImageUsageFlags::SAMPLED),
-            &[0u8; 8],
+            &Spec {
+                name: "post line tiles",
+                vertex: None,
+                fragment: &shaders::LINE_TILES_FRAG,
+                decls: &decls(&[t::U_SEGMENTS], &[]),
+                formats: &[TILE_FORMAT],
+                blend: false,
+                stencil_mask: None,
+                specialization: &[],
+            },
+        )?;
+        let lines = graphics(
+            device,
+            &Spec {
+                name: "post lines",
+                vertex: Some(&shaders::TILE_QUADS_VERT),
+                fragment: &shaders::LINES_FRAG,
+                decls: &decls(
+                    &[q::U_TILES, l::U_SEGMENTS, l::U_WIDTHS],
+                    &[(l::MATERIALS, sb)],
+                ),
+                formats: &[HDR_FORMAT],
+                blend: true,
+                stencil_mask: None,
+                specialization: &[],
+            },
+        )?;
+        let hair_decls = decls(
+            &[
+                h::U_INPUT,
+                h::U_DEPTH,
+                h::U_NORMAL,
+                h::U_MASKS,
+                h::U_HAIR_DEPTH,
+            ],
+            &[(h::FRAME, ub)],
+        );
+        let hair_shadow = HAIR_SHADOW_CLASSES
+            .iter()
+            .map(|&(mask, _, receives)| {
+                graphics(
+                    device,
+                    &Spec {
+                        name: if receives {
+                            "hair shadow"
+                        } else {
+                            "hair shadow (copy)"
+                        },
+                        vertex: None,
+                        fragment: &shaders::HAIR_SHADOW_FRAG,
+                        decls: &hair_decls,
+                        formats: &[HDR_FORMAT],
+                        blend: false,
+                        stencil_mask: Some(mask),
+                        specialization: &[(0, u32::from(receives))],
+                    },
+                )
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let display = graphics(
+            device,
+            &Spec {
+                name: "output transform",
+                vertex: None,
+                fragment: &shaders::DISPLAY_FRAG,
+                decls: &decls(&[d::U_INPUT], &[]),
+                formats: &[DISPLAY_FORMAT],
+                blend: false,
+                stencil_mask: None,
+                specialization: &[],
+            },
         )?;
         let no_depth = Image::with_data(
             device,
@@ -92,29 +215,12 @@ impl PostPipelines {
             &1.0f32.to_le_bytes(),
         )?;
         Ok(PostPipelines {
-            edges: graphics(
-                device,
-                "post edges",
-                &shaders::EDGES_FRAG,
-                &edge_decls,
-                EDGE_FORMAT,
-            )?,
-            composite: graphics(
-                device,
-                "post composite",
-                &shaders::COMPOSITE_FRAG,
-                &composite_decls,
-                HDR_FORMAT,
-            )?,
-            display: graphics(
-                device,
-                "output transform",
-                &shaders::DISPLAY_FRAG,
-                &display_decls,
-                DISPLAY_FORMAT,
-            )?,
+            edges,
+            tiles,
+            lines,
+            hair_shadow,
+            display,
             nearest: Sampler::new(device, "post nearest", SamplerDesc::NEAREST_CLAMP)?,
-            no_edges,
             no_depth,
         })
     }

@@ -1,7 +1,9 @@
-//! Twins of `eyebrow()` and `hair_shadow()` of `glsl/post/composite.frag`.
+//! Twins of the hair-shadow pass (`glsl/post/hair_shadow.frag`) and of the covered-eyebrow
+//! test and colour (`glsl/post/edges.frag`, `glsl/post/lines.frag`).
 
 use super::{linear_depth, pixels_per_unit, world_position, FrameInputs};
-use crate::gpu_types::CompositeConstants;
+use crate::gpu_types::HairShadowConstants;
+use crate::settings::EyebrowParams;
 use glam::{Mat4, Vec2, Vec3};
 use sumi_gbuffer::encoding::{ShadingModel, FLAG_RECEIVES_HAIR_SHADOW};
 
@@ -21,7 +23,7 @@ pub const SHADOW_TAPS: [[f32; 2]; 8] = [
 
 /// The fraction (0..1) of the hair-shadow taps that find casting hair for pixel (x, y),
 /// or `None` where the pixel does not receive the hair shadow.
-pub fn hair_shadow_amount(f: &FrameInputs, c: &CompositeConstants, x: i32, y: i32) -> Option<f32> {
+pub fn hair_shadow_amount(f: &FrameInputs, c: &HairShadowConstants, x: i32, y: i32) -> Option<f32> {
     let i = f.index(x, y);
     let d = f.depth[i];
     if d >= 1.0 {
@@ -63,7 +65,7 @@ pub fn hair_shadow_amount(f: &FrameInputs, c: &CompositeConstants, x: i32, y: i3
 }
 
 /// The hair-shadowed colour of pixel (x, y) (as `hair_shadow()`).
-pub fn hair_shadow(f: &FrameInputs, c: &CompositeConstants, x: i32, y: i32, color: Vec3) -> Vec3 {
+pub fn hair_shadow(f: &FrameInputs, c: &HairShadowConstants, x: i32, y: i32, color: Vec3) -> Vec3 {
     match hair_shadow_amount(f, c, x, y) {
         Some(amount) => {
             let shadow = Vec3::new(c.shadow[0], c.shadow[1], c.shadow[2]);
@@ -74,23 +76,23 @@ pub fn hair_shadow(f: &FrameInputs, c: &CompositeConstants, x: i32, y: i32, colo
 }
 
 /// Whether pixel (x, y) is an eyebrow covered by something nearer by at least the
-/// threshold (as `eyebrow()`).
-pub fn eyebrow_covered(f: &FrameInputs, c: &CompositeConstants, x: i32, y: i32) -> bool {
+/// `threshold` (as the edge pass decides it).
+pub fn eyebrow_covered(f: &FrameInputs, threshold: f32, x: i32, y: i32) -> bool {
     let i = f.index(x, y);
     let Some(dc) = f.custom_depth.map(|cd| cd[i]) else {
         return false;
     };
-    if dc >= 1.0 {
+    if dc >= 1.0 || f.depth[i] >= 1.0 {
         return false;
     }
-    let difference = (linear_depth(f.frame, f.depth[i]) - linear_depth(f.frame, dc)).abs();
-    difference >= c.brow_line[3]
+    let difference = (linear_depth(f.frame, dc) - linear_depth(f.frame, f.depth[i])).abs();
+    difference >= threshold
 }
 
-/// The colour of pixel (x, y) after the eyebrow pass (as `eyebrow()`).
-pub fn eyebrow(f: &FrameInputs, c: &CompositeConstants, x: i32, y: i32, color: Vec3) -> Vec3 {
-    if eyebrow_covered(f, c, x, y) {
-        color.lerp(Vec3::new(c.brow[0], c.brow[1], c.brow[2]), c.brow[3])
+/// The colour of pixel (x, y) after the covered-eyebrow colour (before any line).
+pub fn eyebrow(f: &FrameInputs, params: &EyebrowParams, x: i32, y: i32, color: Vec3) -> Vec3 {
+    if params.enabled && eyebrow_covered(f, params.threshold, x, y) {
+        color.lerp(params.color, params.opacity.clamp(0.0, 1.0))
     } else {
         color
     }

@@ -30,6 +30,8 @@ pub struct FrameInputs<'a> {
     pub custom_depth: Option<&'a [f32]>,
     /// Hair depth per pixel (1 = none), if read back.
     pub hair_depth: Option<&'a [f32]>,
+    /// Stencil per pixel (`STENCIL_*` bits), if read back.
+    pub stencil: Option<&'a [u8]>,
 }
 
 impl FrameInputs<'_> {

@@ -1,0 +1,96 @@
+//! The line pass: drawn in place over the HDR image with alpha blending, on the tiles the
+//! line-tile pass marked, it paints the covered eyebrows' colour and the anti-aliased lines
+//! of the edge pass's segments.
+
+use crate::gpu_types::{LineConstants, FEATURE_EYEBROW, FEATURE_LINES, TILE_SIZE};
+use crate::outline::Edges;
+use crate::pipelines::PostPipelines;
+use crate::settings::{EyebrowParams, OutlineParams};
+use crate::shaders::{lines_frag as b, tile_quads_vert as v};
+use sumi_core::graph::{Access, ImageHandle, LoadOp, PassKind, RenderGraph};
+use sumi_core::vk;
+use sumi_core::DescriptorKind;
+use sumi_gbuffer::base_pass::GBufferTargets;
+use sumi_gbuffer::upload::GpuScene;
+
+/// What one line pass draws.
+pub(crate) struct LineInputs<'h> {
+    pub edges: &'h Edges,
+    pub tiles: &'h ImageHandle,
+    /// Search reach in pixels (0 = no lines, eyebrow colour only).
+    pub reach: u32,
+    /// The lines of the outline settings, if on.
+    pub outline: Option<&'h OutlineParams>,
+    /// The covered eyebrows' colour (and outline when `outline` is set), if on.
+    pub eyebrow: Option<&'h EyebrowParams>,
+}
+
+/// The line pass's push constants for a `width` x `height` render.
+pub fn line_constants(
+    width: u32,
+    height: u32,
+    reach: u32,
+    outline: Option<&OutlineParams>,
+    eyebrow: Option<&EyebrowParams>,
+) -> LineConstants {
+    let outline = outline.filter(|o| o.enabled);
+    let eyebrow = eyebrow.filter(|e| e.enabled);
+    let mut c = LineConstants::default();
+    let mut features = 0;
+    if reach > 0 {
+        features |= FEATURE_LINES;
+    }
+    c.size = [
+        width as f32,
+        height as f32,
+        0.0,
+        outline.map_or(1.0, |o| o.opacity.clamp(0.0, 1.0)),
+    ];
+    if let Some(e) = eyebrow {
+        features |= FEATURE_EYEBROW;
+        c.brow = e.color.extend(e.opacity.clamp(0.0, 1.0)).to_array();
+        c.brow_line = e.outline_color.extend(0.0).to_array();
+        if e.outline {
+            c.size[2] = e.outline_width * height as f32 / 1080.0;
+        }
+    }
+    c.flags = [features, reach, 0, width.div_ceil(TILE_SIZE)];
+    c
+}
+
+/// Adds the line pass over `hdr` (in place).
+pub(crate) fn add_line_pass<'a>(
+    graph: &mut RenderGraph<'a>,
+    pipelines: &'a PostPipelines,
+    gbuffer: &GBufferTargets,
+    scene: &'a GpuScene,
+    hdr: &mut ImageHandle,
+    inputs: &LineInputs<'_>,
+    name: &str,
+) {
+    let (width, height) = (gbuffer.width, gbuffer.height);
+    let constants = line_constants(width, height, inputs.reach, inputs.outline, inputs.eyebrow);
+    let tiles = width.div_ceil(TILE_SIZE) * height.div_ceil(TILE_SIZE);
+    let nearest = pipelines.nearest.raw;
+    let mut pass = graph.add_pass(name, PassKind::Raster);
+    // The tile image is read by the vertex shader (it culls the tiles without lines).
+    pass.read(inputs.tiles, Access::SampledVertex)
+        .bind_sampled_with(v::U_TILES, inputs.tiles, nearest)
+        .bind_sampled_with(b::U_SEGMENTS, &inputs.edges.segments, nearest)
+        .bind_sampled_with(b::U_WIDTHS, &inputs.edges.widths, nearest)
+        .bind_static_buffer(
+            b::MATERIALS,
+            DescriptorKind::StorageBuffer,
+            scene.materials.raw,
+            0,
+            vk::WHOLE_SIZE,
+        )
+        .color(hdr, LoadOp::Load);
+    let pipeline = &pipelines.lines;
+    pass.execute(move |ctx| {
+        ctx.bind_pipeline(pipeline)?;
+        ctx.push_constants(pipeline, constants.as_bytes())?;
+        ctx.draw(tiles * 6);
+        Ok(())
+    });
+}
