@@ -6,6 +6,9 @@
 #include "post_types.glsl"
 #include "post_tonemap.glsl"
 
+// The tone-mapping curve (TONEMAP_*): one pipeline per curve.
+layout(constant_id = 0) const uint TONEMAP = TONEMAP_NONE;
+
 layout(binding = 0) uniform sampler2D u_input;
 layout(push_constant) uniform Push {
     DisplayConstants pc;
@@ -15,6 +18,6 @@ layout(location = 0) out vec4 o_color;
 
 void main() {
     vec4 hdr = texelFetch(u_input, ivec2(gl_FragCoord.xy), 0);
-    vec3 linear = tonemap(max(hdr.rgb, vec3(0.0)) * pc.params.x, pc.mode.x);
+    vec3 linear = tonemap(max(hdr.rgb, vec3(0.0)) * pc.params.x, TONEMAP);
     o_color = vec4(srgb_encode(clamp(linear, 0.0, 1.0)), clamp(hdr.a, 0.0, 1.0));
 }

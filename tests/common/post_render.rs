@@ -18,7 +18,7 @@ use sumi_toon::{LightRig, LightingVariant, ToonLighting};
 /// How the post passes are added.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Chain {
-    /// `add_post_passes`: edge pass, one composite, display.
+    /// `add_post_passes`: hair shadow, edge pass, line tiles, one line pass, display.
     Fused,
     /// `add_separate_passes`: one pass per feature.
     Separate,

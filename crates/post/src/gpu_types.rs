@@ -54,7 +54,7 @@ gpu_struct! {
 gpu_struct! {
     /// Push constants of the display (output transform) pass (`glsl/post/display.frag`).
     DisplayConstants {
-        /// Tone-mapping curve (`TONEMAP_*`), unused, unused, unused.
+        /// Tone-mapping curve (`TONEMAP_*`, informative: each curve is its own pipeline), unused, unused, unused.
         mode: uvec4,
         /// Exposure multiplier (2^EV), unused, unused, unused.
         params: vec4,

@@ -121,7 +121,7 @@ pub fn add_post_passes<'a>(
     }
 }
 
-/// The same chain as [`add_post_passes`] with one pass (or edge pass + composite) per
+/// The same chain as [`add_post_passes`] with its own passes for each
 /// feature, in the same order (hair shadow, eyebrows, outlines, output transform), so that
 /// each feature's GPU time can be read from the frame's timings by pass name
 /// ([`hair_shadow::HAIR_SHADOW_PASS`]; [`eyebrow::EYEBROW_EDGE_PASS`],

@@ -50,7 +50,7 @@ pub fn add_output_transform_pass<'a>(
     let mut pass = graph.add_pass(OUTPUT_PASS, PassKind::Raster);
     pass.bind_sampled_with(b::U_INPUT, input, pipelines.nearest.raw)
         .color(&mut out, LoadOp::DontCare);
-    let pipeline = &pipelines.display;
+    let pipeline = &pipelines.display[constants.mode[0] as usize];
     pass.execute(move |ctx| {
         ctx.bind_pipeline(pipeline)?;
         ctx.push_constants(pipeline, constants.as_bytes())?;

@@ -1,5 +1,6 @@
 //! The post pipelines, created once per device.
 
+use crate::gpu_types::{TONEMAP_ACES_FITTED, TONEMAP_AGX, TONEMAP_NONE};
 use crate::shaders::{self, display_frag as d, edges_frag as e, hair_shadow_frag as h};
 use crate::shaders::{line_tiles_frag as t, lines_frag as l, tile_quads_vert as q};
 use sumi_core::vk;
@@ -93,7 +94,8 @@ pub struct PostPipelines {
     pub(crate) lines: Pipeline,
     /// One per [`HAIR_SHADOW_CLASSES`] entry.
     pub(crate) hair_shadow: Vec<Pipeline>,
-    pub(crate) display: Pipeline,
+    /// Display pass variants, indexed by `TONEMAP_*`.
+    pub(crate) display: [Pipeline; 3],
     pub(crate) nearest: Sampler,
     /// 1x1 depth of 1.0 (nothing there).
     pub(crate) no_depth: Image,
@@ -195,19 +197,27 @@ impl PostPipelines {
                 )
             })
             .collect::<Result<Vec<_>>>()?;
-        let display = graphics(
-            device,
-            &Spec {
-                name: "output transform",
-                vertex: None,
-                fragment: &shaders::DISPLAY_FRAG,
-                decls: &decls(&[d::U_INPUT], &[]),
-                formats: &[DISPLAY_FORMAT],
-                blend: false,
-                stencil_mask: None,
-                specialization: &[],
-            },
-        )?;
+        let display_decls = decls(&[d::U_INPUT], &[]);
+        let display_variant = |name: &str, curve: u32| {
+            graphics(
+                device,
+                &Spec {
+                    name,
+                    vertex: None,
+                    fragment: &shaders::DISPLAY_FRAG,
+                    decls: &display_decls,
+                    formats: &[DISPLAY_FORMAT],
+                    blend: false,
+                    stencil_mask: None,
+                    specialization: &[(0, curve)],
+                },
+            )
+        };
+        let display = [
+            display_variant("output transform (no curve)", TONEMAP_NONE)?,
+            display_variant("output transform (ACES fitted)", TONEMAP_ACES_FITTED)?,
+            display_variant("output transform (AgX)", TONEMAP_AGX)?,
+        ];
         let no_depth = Image::with_data(
             device,
             "post: no depth",

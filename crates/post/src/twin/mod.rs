@@ -7,6 +7,8 @@
 
 pub mod character;
 pub mod outline;
+#[cfg(test)]
+mod tests;
 
 use glam::{Mat4, Vec3, Vec4};
 use sumi_gbuffer::gpu_types::{FrameUniforms, MaterialParams};
