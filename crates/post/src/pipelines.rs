@@ -11,8 +11,8 @@ use sumi_gbuffer::gpu_types::{STENCIL_HAIR, STENCIL_TOON};
 
 /// Format of the edge pass's segment image: per pixel a 32-bit word (its material and the
 /// kinds of the segments it owns on its four sides, see `glsl/post/edges.frag`), stored in
-/// UNORM channels (`unpackUnorm4x8` / `packUnorm4x8` round-trip exactly): integer colour
-/// targets are several times slower to write on lavapipe.
+/// UNORM channels (`unpackUnorm4x8` / `packUnorm4x8` round-trip exactly), which
+/// `textureGather` reads as plain channels.
 pub const EDGE_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
 /// Format of the edge pass's width image: per pixel the widths of its three kinds of line
 /// (a 32-bit word in UNORM channels, as [`EDGE_FORMAT`]).
