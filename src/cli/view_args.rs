@@ -58,6 +58,10 @@ pub struct LightArgs {
     /// Rim light only on the main light's lit side.
     #[arg(long)]
     pub rim_lit_side: bool,
+    /// Turn every light around the vertical axis by this many degrees (positive moves
+    /// lights from the model's left towards its right, seen from the front).
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub light_yaw: f32,
 }
 
 /// The yaw, in degrees, that puts a camera in front of the model (0 for +Z, 180 for -Z).
@@ -145,6 +149,11 @@ impl LightArgs {
                 ..LightRig::default()
             },
         };
+        let spin = Quat::from_rotation_y(self.light_yaw.to_radians());
+        for l in &mut rig.lights {
+            l.direction = spin * l.direction;
+            l.position = spin * l.position;
+        }
         if let Some(a) = self.ambient {
             rig.ambient = Vec3::splat(a.max(0.0));
         }

@@ -3,6 +3,7 @@
 
 pub mod gbuffer;
 pub mod glb;
+pub mod golden;
 pub mod lit;
 pub mod post_render;
 pub mod post_scenes;

@@ -29,7 +29,7 @@ pub fn hair_shadow_constants(params: &HairShadowParams) -> HairShadowConstants {
 
 /// Adds the hair-shadow pass: `input` with the hair shadow into a new [`HDR_FORMAT`]
 /// image (a multiply cannot blend in place). Returns `input` when `params.enabled` is
-/// false.
+/// false or the scene has no material that receives or none that casts the hair shadow.
 pub fn add_hair_shadow_pass<'a>(
     graph: &mut RenderGraph<'a>,
     pipelines: &'a PostPipelines,
@@ -38,7 +38,17 @@ pub fn add_hair_shadow_pass<'a>(
     input: ImageHandle,
     params: &HairShadowParams,
 ) -> ImageHandle {
-    if !params.enabled {
+    // Nothing to shadow without a receiving (face) material and a casting (hair) material.
+    let has = |flag: u8| {
+        scene
+            .material_params
+            .iter()
+            .any(|m| (m.ids[0] >> 4) & u32::from(flag) != 0)
+    };
+    if !params.enabled
+        || !has(sumi_gbuffer::encoding::FLAG_RECEIVES_HAIR_SHADOW)
+        || !has(sumi_gbuffer::encoding::FLAG_CASTS_HAIR_SHADOW)
+    {
         return input;
     }
     let constants = hair_shadow_constants(params);

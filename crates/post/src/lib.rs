@@ -68,7 +68,12 @@ pub fn add_post_passes<'a>(
     settings: &PostSettings,
 ) -> PostImages {
     let outline = Some(&settings.outline).filter(|o| o.enabled);
-    let eyebrow = Some(&settings.eyebrow).filter(|e| e.enabled);
+    // Eyebrows through hair need eyebrow materials in the scene.
+    let has_eyebrows = scene
+        .material_params
+        .iter()
+        .any(|m| (m.ids[0] >> 4) & u32::from(sumi_gbuffer::encoding::FLAG_EYEBROW) != 0);
+    let eyebrow = Some(&settings.eyebrow).filter(|e| e.enabled && has_eyebrows);
     let mut hdr = hair_shadow::add_hair_shadow_pass(
         graph,
         pipelines,

@@ -12,7 +12,7 @@ use sumi_core::graph::{ClearValue, ImageHandle, LoadOp, PassKind, RenderGraph, T
 use sumi_core::vk;
 use sumi_core::DescriptorKind;
 use sumi_gbuffer::base_pass::GBufferTargets;
-use sumi_gbuffer::encoding::FLAG_OUTLINE;
+use sumi_gbuffer::encoding::{FLAG_EYEBROW, FLAG_OUTLINE};
 use sumi_gbuffer::gpu_types::{MaterialParams, STENCIL_TOON};
 use sumi_gbuffer::upload::GpuScene;
 
@@ -102,16 +102,23 @@ pub fn widest_line(
                     }
                 }
             }
-            if o.color_lines.enabled {
+            let has_lines_mask = m.ids[1] & (1 << LINES_MASK_SLOT) != 0;
+            if o.color_lines.enabled && has_lines_mask {
                 widest = widest.max(width * o.color_lines.width_scale);
             }
         }
     }
-    if let Some(e) = eyebrow.filter(|e| e.enabled && e.outline) {
+    let has_eyebrows = materials
+        .iter()
+        .any(|m| (m.ids[0] >> 4) & u32::from(FLAG_EYEBROW) != 0);
+    if let Some(e) = eyebrow.filter(|e| e.enabled && e.outline && has_eyebrows) {
         widest = widest.max(e.outline_width);
     }
     widest
 }
+
+/// Texture slot of the extra-lines mask (`sumi_gbuffer::gpu_types::TEXTURE_SLOTS`).
+const LINES_MASK_SLOT: usize = 8;
 
 /// How far (in pixels, at a render `height`) the line pass looks for segments: the widest
 /// line's half width plus one pixel, 0 when no line can be drawn.
