@@ -55,7 +55,7 @@ fn sumi_renders_into_an_image_the_host_owns() {
         .unwrap();
     let frame = renderer.render(&FrameRequest::new(w, h)).unwrap();
     let mut lit = 0;
-    for (i, p) in frame.beauty.iter().enumerate() {
+    for (i, p) in frame.beauty().iter().enumerate() {
         for c in 0..3 {
             let want = (srgb_encode(p[c].clamp(0.0, 1.0)) * 255.0).round();
             let got = f32::from(pixels[i * 4 + c]);

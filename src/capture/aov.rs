@@ -75,21 +75,39 @@ pub fn linear_depth(frame: &Frame, gbuffer: &GBufferData) -> Vec<f32> {
 
 /// The layers of `aovs` for `frame` (which must carry its G-buffer), beauty first.
 pub fn layers(frame: &Frame, aovs: &[Aov]) -> Vec<Layer> {
-    let channel = |f: &dyn Fn(usize) -> f32| (0..frame.beauty.len()).map(f).collect::<Vec<f32>>();
+    let [r, g, b, a] = frame.beauty_planes();
+    let mut out = aov_layers(frame, aovs);
+    let rgba = [("R", r), ("G", g), ("B", b), ("A", a)];
+    out[0].channels.splice(0..0, rgba);
+    out
+}
+
+/// The beauty's channels as the GPU wrote them (half floats), deinterleaved: R, G, B, A.
+pub fn beauty_halves(frame: &Frame) -> [Vec<half::f16>; 4] {
+    let n = frame.pixel_count();
+    let mut planes = [(); 4].map(|_| Vec::with_capacity(n));
+    for p in frame.beauty_rgba16f.chunks_exact(8) {
+        for (c, plane) in planes.iter_mut().enumerate() {
+            plane.push(half::f16::from_le_bytes([p[c * 2], p[c * 2 + 1]]));
+        }
+    }
+    planes
+}
+
+/// The layers of [`layers`] without the beauty's R, G, B, A (the main layer first, holding
+/// `Z` when asked for), for writers that take the beauty as half floats directly.
+pub fn aov_layers(frame: &Frame, aovs: &[Aov]) -> Vec<Layer> {
+    let pixels = frame.pixel_count();
+    let channel = |f: &dyn Fn(usize) -> f32| (0..pixels).map(f).collect::<Vec<f32>>();
     let mut main = Layer {
         name: "",
-        channels: ["R", "G", "B", "A"]
-            .into_iter()
-            .enumerate()
-            .map(|(c, name)| (name, channel(&|i| frame.beauty[i][c])))
-            .collect(),
+        channels: Vec::new(),
     };
     let mut out = Vec::new();
     let Some(g) = frame.gbuffer.as_ref() else {
         return vec![main];
     };
-    let decoded: Vec<sumi_gbuffer::GBuffer> =
-        (0..frame.beauty.len()).map(|i| g.decode(i)).collect();
+    let decoded: Vec<sumi_gbuffer::GBuffer> = (0..pixels).map(|i| g.decode(i)).collect();
     let background = |i: usize| g.depth[i] >= 1.0;
     let masked = |i: usize, v: f32| if background(i) { 0.0 } else { v };
     for aov in aovs {

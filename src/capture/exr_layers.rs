@@ -63,14 +63,44 @@ pub fn write_exr_layers(
     compression: ExrCompression,
     header: &ExrHeader,
 ) -> Result<()> {
+    write_exr_with_halves(
+        path,
+        width,
+        height,
+        None,
+        layers,
+        float,
+        compression,
+        header,
+    )
+}
+
+/// Like [`write_exr_layers`], with the beauty's `R, G, B, A` given as half floats (as the GPU
+/// wrote them: no conversion) ahead of `layers`.
+#[allow(clippy::too_many_arguments)]
+pub fn write_exr_with_halves(
+    path: &Path,
+    width: u32,
+    height: u32,
+    rgba: Option<[Vec<f16>; 4]>,
+    layers: &[Layer],
+    float: bool,
+    compression: ExrCompression,
+    header: &ExrHeader,
+) -> Result<()> {
     let size = (width as usize, height as usize);
     let encoding = Encoding {
         compression: compression.exr(),
         ..Encoding::SMALL_LOSSLESS
     };
-    let channels: SmallVec<[AnyChannel<FlatSamples>; 4]> = layers
-        .iter()
-        .flat_map(|layer| {
+    let halves = rgba.into_iter().flat_map(|planes| {
+        ["R", "G", "B", "A"]
+            .into_iter()
+            .zip(planes)
+            .map(|(name, plane)| AnyChannel::new(name, FlatSamples::F16(plane)))
+    });
+    let channels: SmallVec<[AnyChannel<FlatSamples>; 4]> = halves
+        .chain(layers.iter().flat_map(|layer| {
             layer.channels.iter().map(move |(name, values)| {
                 let full = if layer.name.is_empty() {
                     (*name).to_string()
@@ -86,7 +116,7 @@ pub fn write_exr_layers(
                 };
                 AnyChannel::new(full.as_str(), samples)
             })
-        })
+        }))
         .collect();
     let attributes = LayerAttributes {
         world_to_camera: Some(header.world_to_camera),

@@ -6,8 +6,8 @@
 mod aov;
 mod exr_layers;
 
-pub use aov::{downsample, layers, linear_depth, Aov, Layer};
-pub use exr_layers::{write_exr_layers, ExrCompression, ExrHeader};
+pub use aov::{aov_layers, beauty_halves, downsample, layers, linear_depth, Aov, Layer};
+pub use exr_layers::{write_exr_layers, write_exr_with_halves, ExrCompression, ExrHeader};
 
 use anyhow::{bail, Context, Result};
 use std::path::{Path, PathBuf};

@@ -39,8 +39,10 @@ pub struct Frame {
     pub width: u32,
     /// Height.
     pub height: u32,
-    /// Linear HDR RGBA, row-major from the top (alpha 0 on background).
-    pub beauty: Vec<[f32; 4]>,
+    /// Linear HDR RGBA as the GPU wrote it: `R16G16B16A16_SFLOAT` bytes, row-major from the
+    /// top (alpha 0 on background). [`Frame::beauty`] decodes it; capture decodes it on the
+    /// writer thread, so the render loop does not pay for the conversion.
+    pub beauty_rgba16f: Vec<u8>,
     /// The display image (RGBA8, sRGB-encoded, through the output transform) when the
     /// request's output transform is on.
     pub display: Option<Vec<u8>>,
@@ -50,6 +52,35 @@ pub struct Frame {
     pub view: View,
     /// GPU time of each pass, in execution order.
     pub timings: Vec<(String, f64)>,
+}
+
+impl Frame {
+    /// The beauty decoded to linear `f32` RGBA.
+    pub fn beauty(&self) -> Vec<[f32; 4]> {
+        rgba16f_to_f32(&self.beauty_rgba16f)
+    }
+
+    /// The beauty's channels decoded to linear `f32` planes (R, G, B, A).
+    pub fn beauty_planes(&self) -> [Vec<f32>; 4] {
+        use half::slice::HalfFloatSliceExt;
+        let n = self.beauty_rgba16f.len() / 8;
+        let mut halves = [(); 4].map(|_| Vec::with_capacity(n));
+        for p in self.beauty_rgba16f.chunks_exact(8) {
+            for (c, plane) in halves.iter_mut().enumerate() {
+                plane.push(half::f16::from_le_bytes([p[c * 2], p[c * 2 + 1]]));
+            }
+        }
+        halves.map(|h| {
+            let mut f = vec![0f32; h.len()];
+            h.convert_to_f32_slice(&mut f);
+            f
+        })
+    }
+
+    /// Number of pixels.
+    pub fn pixel_count(&self) -> usize {
+        self.beauty_rgba16f.len() / 8
+    }
 }
 
 /// An image the host owns, as [`Renderer::render_into`] writes it.
@@ -196,7 +227,7 @@ impl Renderer {
             (targets, depth, stencil)
         });
         let out = self.executor.run(graph)?;
-        let beauty = rgba16f_to_f32(out.readback(beauty_id));
+        let beauty_rgba16f = out.readback(beauty_id).to_vec();
         let gbuffer = gbuffer_ids.map(|(targets, depth, stencil)| GBufferData {
             targets: targets
                 .iter()
@@ -208,7 +239,7 @@ impl Renderer {
         Ok(Frame {
             width: request.width,
             height: request.height,
-            beauty,
+            beauty_rgba16f,
             display: display_id.map(|id| out.readback(id).to_vec()),
             gbuffer,
             view: self.gpu.view,

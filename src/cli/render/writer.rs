@@ -6,7 +6,8 @@ use std::path::PathBuf;
 use std::sync::mpsc::{sync_channel, SyncSender};
 use std::thread::JoinHandle;
 use sumi::capture::{
-    downsample, layers, write_exr_layers, write_png, Aov, ExrCompression, ExrHeader, Layer,
+    aov_layers, beauty_halves, downsample, layers, write_exr_layers, write_exr_with_halves,
+    write_png, Aov, ExrCompression, ExrHeader, Layer,
 };
 use sumi::Frame;
 use sumi_post::output::display_bytes;
@@ -63,12 +64,6 @@ fn beauty_pixels(layer: &Layer) -> Vec<[f32; 4]> {
 fn write(job: &WriteJob, encoding: Encoding) -> Result<()> {
     let n = job.supersample.max(1);
     let (width, height) = (job.frame.width / n, job.frame.height / n);
-    let layers = downsample(
-        &layers(&job.frame, &job.aovs),
-        job.frame.width,
-        job.frame.height,
-        n,
-    );
     let is_png = job
         .path
         .extension()
@@ -77,7 +72,13 @@ fn write(job: &WriteJob, encoding: Encoding) -> Result<()> {
         if let (1, Some(display)) = (n, job.frame.display.as_ref()) {
             return write_png(path, width, height, display);
         }
-        let pixels = layers.first().map(beauty_pixels).unwrap_or_default();
+        let full = downsample(
+            &layers(&job.frame, &[]),
+            job.frame.width,
+            job.frame.height,
+            n,
+        );
+        let pixels = full.first().map(beauty_pixels).unwrap_or_default();
         let bytes: Vec<u8> = pixels
             .iter()
             .flat_map(|p| display_bytes(glam::Vec4::from(*p), &encoding.output))
@@ -87,15 +88,30 @@ fn write(job: &WriteJob, encoding: Encoding) -> Result<()> {
     if is_png {
         return png(&job.path);
     }
-    write_exr_layers(
-        &job.path,
-        width,
-        height,
-        &layers,
-        encoding.float,
-        encoding.compression,
-        &job.header,
-    )?;
+    if n == 1 && !encoding.float {
+        // The beauty goes to the file as the half floats the GPU wrote.
+        write_exr_with_halves(
+            &job.path,
+            width,
+            height,
+            Some(beauty_halves(&job.frame)),
+            &aov_layers(&job.frame, &job.aovs),
+            false,
+            encoding.compression,
+            &job.header,
+        )?;
+    } else {
+        let full = layers(&job.frame, &job.aovs);
+        write_exr_layers(
+            &job.path,
+            width,
+            height,
+            &downsample(&full, job.frame.width, job.frame.height, n),
+            encoding.float,
+            encoding.compression,
+            &job.header,
+        )?;
+    }
     if job.preview {
         png(&job.path.with_extension("png"))?;
     }
