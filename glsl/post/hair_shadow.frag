@@ -1,8 +1,7 @@
 #version 460
-// Hair shadow on the face: the HDR image -> a new HDR image where receiving pixels (the
-// RECEIVES_HAIR_SHADOW flag, never hair; drawn by the pipeline of the stencil class of toon
-// pixels that are not hair, the other classes only copy) are multiplied by mix(1, shadow colour, the
-// fraction of look-up taps that find hair). The look-up disc is centred on the screen
+// Hair shadow on the face: multiplies the HDR image in place (multiply blending; the stencil
+// admits toon pixels that are not hair) by mix(1, shadow colour, the fraction of look-up
+// taps that find hair) on receiving pixels (the RECEIVES_HAIR_SHADOW flag, never hair). The look-up disc is centred on the screen
 // position of the pixel's world point moved `offset` towards the main light, radius
 // `softness` (world units, at least half a pixel); hair counts when it is not more than
 // `depth_tolerance` behind the pixel. See docs/post.md; Rust twin:
@@ -11,10 +10,6 @@
 #include "scene_types.glsl"
 #include "post_types.glsl"
 
-// Whether this pipeline's pixels can receive the shadow (else they are copied).
-layout(constant_id = 0) const bool RECEIVES = true;
-
-layout(binding = 0) uniform sampler2D u_input;
 layout(binding = 1) uniform sampler2D u_depth;
 layout(binding = 2) uniform sampler2D u_normal;
 layout(binding = 3) uniform sampler2D u_masks;
@@ -77,10 +72,5 @@ float shadow_amount(ivec2 p) {
 }
 
 void main() {
-    ivec2 p = ivec2(gl_FragCoord.xy);
-    vec4 color = texelFetch(u_input, p, 0);
-    if (RECEIVES) {
-        color.rgb *= mix(vec3(1.0), pc.shadow.rgb, shadow_amount(p));
-    }
-    o_color = color;
+    o_color = vec4(mix(vec3(1.0), pc.shadow.rgb, shadow_amount(ivec2(gl_FragCoord.xy))), 1.0);
 }

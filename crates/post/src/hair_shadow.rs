@@ -5,10 +5,10 @@
 //! shadows it (multiply colour, by the fraction of the disc's taps that hit).
 
 use crate::gpu_types::HairShadowConstants;
-use crate::pipelines::{PostPipelines, HAIR_SHADOW_CLASSES, HDR_FORMAT};
+use crate::pipelines::{PostPipelines, HAIR_SHADOW_STENCIL};
 use crate::settings::HairShadowParams;
 use crate::shaders::hair_shadow_frag as b;
-use sumi_core::graph::{ImageHandle, LoadOp, PassKind, RenderGraph, TransientImage};
+use sumi_core::graph::{ImageHandle, LoadOp, PassKind, RenderGraph};
 use sumi_core::vk;
 use sumi_core::DescriptorKind;
 use sumi_gbuffer::base_pass::GBufferTargets;
@@ -27,8 +27,8 @@ pub fn hair_shadow_constants(params: &HairShadowParams) -> HairShadowConstants {
     }
 }
 
-/// Adds the hair-shadow pass: `input` with the hair shadow into a new [`HDR_FORMAT`]
-/// image (a multiply cannot blend in place). Returns `input` when `params.enabled` is
+/// Adds the hair-shadow pass: multiplies `input` in place (multiply blending, only toon
+/// pixels that are not hair, only inside the scene's screen rectangle) and returns it. Returns `input` when `params.enabled` is
 /// false or the scene has no material that receives or none that casts the hair shadow.
 pub fn add_hair_shadow_pass<'a>(
     graph: &mut RenderGraph<'a>,
@@ -52,18 +52,10 @@ pub fn add_hair_shadow_pass<'a>(
         return input;
     }
     let constants = hair_shadow_constants(params);
-    let mut out = graph.create_image(
-        "hair-shadowed colour (HDR)",
-        TransientImage {
-            format: HDR_FORMAT,
-            width: gbuffer.width,
-            height: gbuffer.height,
-        },
-    );
+    let mut out = input;
     let nearest = pipelines.nearest.raw;
     let mut pass = graph.add_pass(HAIR_SHADOW_PASS, PassKind::Raster);
-    pass.bind_sampled_with(b::U_INPUT, &input, nearest)
-        .bind_sampled_with(b::U_DEPTH, &gbuffer.depth, nearest)
+    pass.bind_sampled_with(b::U_DEPTH, &gbuffer.depth, nearest)
         .bind_sampled_with(b::U_NORMAL, &gbuffer.targets[1], nearest)
         .bind_sampled_with(b::U_MASKS, &gbuffer.targets[4], nearest)
         .bind_sampled_with(b::U_HAIR_DEPTH, &gbuffer.hair_depth, nearest)
@@ -74,18 +66,19 @@ pub fn add_hair_shadow_pass<'a>(
             0,
             vk::WHOLE_SIZE,
         )
-        .color(&mut out, LoadOp::DontCare)
+        .color(&mut out, LoadOp::Load)
         .depth_read_only(&gbuffer.depth);
-    let classes = &pipelines.hair_shadow;
+    let pipeline = &pipelines.hair_shadow;
+    let rect = scene.view.screen_rect(&scene.bounds, 2.0);
     pass.execute(move |ctx| {
-        // One draw per stencil class: together they cover every pixel once, and only toon
-        // pixels that are not hair run the look-up.
-        for (pipeline, &(_, reference, _)) in classes.iter().zip(&HAIR_SHADOW_CLASSES) {
-            ctx.bind_pipeline(pipeline)?;
-            ctx.set_stencil_reference(reference);
-            ctx.push_constants(pipeline, constants.as_bytes())?;
-            ctx.draw(3);
-        }
+        let Some((x, y, w, h)) = rect else {
+            return Ok(());
+        };
+        ctx.set_scissor(x, y, w, h);
+        ctx.bind_pipeline(pipeline)?;
+        ctx.set_stencil_reference(HAIR_SHADOW_STENCIL.1);
+        ctx.push_constants(pipeline, constants.as_bytes())?;
+        ctx.draw(3);
         Ok(())
     });
     out

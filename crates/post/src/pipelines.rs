@@ -41,6 +41,8 @@ struct Spec<'a> {
     decls: &'a [BindingDecl],
     formats: &'a [vk::Format],
     blend: bool,
+    /// Multiply blending instead of alpha blending (when `blend`).
+    multiply: bool,
     /// Stencil compare mask against the scene depth-stencil (read-only), if tested.
     stencil_mask: Option<u32>,
     specialization: &'a [(u32, u32)],
@@ -55,6 +57,9 @@ fn graphics(device: &Device, spec: &Spec<'_>) -> Result<Pipeline> {
     desc.bindings = spec.decls;
     desc.color_formats = spec.formats;
     desc.blend = &blends;
+    if spec.multiply {
+        desc.blend_mode = sumi_core::BlendMode::Multiply;
+    }
     desc.specialization = spec.specialization;
     if let Some(mask) = spec.stencil_mask {
         // Only pixels whose stencil matches run the shader; the rest are rejected first.
@@ -72,17 +77,9 @@ fn graphics(device: &Device, spec: &Spec<'_>) -> Result<Pipeline> {
     Pipeline::graphics(device, &desc)
 }
 
-/// Stencil classes of the hair-shadow pass: (compare mask, reference, receives). Toon
-/// pixels that are not hair can receive the shadow; hair and non-toon pixels are copied.
-pub(crate) const HAIR_SHADOW_CLASSES: [(u32, u32, bool); 3] = [
-    (STENCIL_TOON | STENCIL_HAIR, STENCIL_TOON, true),
-    (
-        STENCIL_TOON | STENCIL_HAIR,
-        STENCIL_TOON | STENCIL_HAIR,
-        false,
-    ),
-    (STENCIL_TOON, 0, false),
-];
+/// Stencil test of the hair-shadow pass: (compare mask, reference). Only toon pixels that
+/// are not hair run it; it multiplies the HDR image in place.
+pub(crate) const HAIR_SHADOW_STENCIL: (u32, u32) = (STENCIL_TOON | STENCIL_HAIR, STENCIL_TOON);
 
 /// The post pipelines (edge detection, line tiles, lines, hair shadow, display transform),
 /// the sampler they read with and a 1x1 stand-in for a custom depth the edge pass does not
@@ -92,8 +89,8 @@ pub struct PostPipelines {
     pub(crate) edges: [Pipeline; 3],
     pub(crate) tiles: Pipeline,
     pub(crate) lines: Pipeline,
-    /// One per [`HAIR_SHADOW_CLASSES`] entry.
-    pub(crate) hair_shadow: Vec<Pipeline>,
+    /// The hair-shadow pass (multiply blend, stencil [`HAIR_SHADOW_STENCIL`]).
+    pub(crate) hair_shadow: Pipeline,
     /// Display pass variants, indexed by `TONEMAP_*`.
     pub(crate) display: [Pipeline; 3],
     pub(crate) nearest: Sampler,
@@ -126,6 +123,7 @@ impl PostPipelines {
                     decls: &edge_decls,
                     formats: &[EDGE_FORMAT, WIDTH_FORMAT],
                     blend: false,
+                    multiply: false,
                     stencil_mask: Some(STENCIL_TOON),
                     specialization: &[(0, u32::from(lines)), (1, u32::from(eyebrow))],
                 },
@@ -145,6 +143,7 @@ impl PostPipelines {
                 decls: &decls(&[t::U_SEGMENTS], &[]),
                 formats: &[TILE_FORMAT],
                 blend: false,
+                multiply: false,
                 stencil_mask: None,
                 specialization: &[],
             },
@@ -161,42 +160,29 @@ impl PostPipelines {
                 ),
                 formats: &[HDR_FORMAT],
                 blend: true,
+                multiply: false,
                 stencil_mask: None,
                 specialization: &[],
             },
         )?;
         let hair_decls = decls(
-            &[
-                h::U_INPUT,
-                h::U_DEPTH,
-                h::U_NORMAL,
-                h::U_MASKS,
-                h::U_HAIR_DEPTH,
-            ],
+            &[h::U_DEPTH, h::U_NORMAL, h::U_MASKS, h::U_HAIR_DEPTH],
             &[(h::FRAME, ub)],
         );
-        let hair_shadow = HAIR_SHADOW_CLASSES
-            .iter()
-            .map(|&(mask, _, receives)| {
-                graphics(
-                    device,
-                    &Spec {
-                        name: if receives {
-                            "hair shadow"
-                        } else {
-                            "hair shadow (copy)"
-                        },
-                        vertex: None,
-                        fragment: &shaders::HAIR_SHADOW_FRAG,
-                        decls: &hair_decls,
-                        formats: &[HDR_FORMAT],
-                        blend: false,
-                        stencil_mask: Some(mask),
-                        specialization: &[(0, u32::from(receives))],
-                    },
-                )
-            })
-            .collect::<Result<Vec<_>>>()?;
+        let hair_shadow = graphics(
+            device,
+            &Spec {
+                name: "hair shadow",
+                vertex: None,
+                fragment: &shaders::HAIR_SHADOW_FRAG,
+                decls: &hair_decls,
+                formats: &[HDR_FORMAT],
+                blend: true,
+                multiply: true,
+                stencil_mask: Some(HAIR_SHADOW_STENCIL.0),
+                specialization: &[],
+            },
+        )?;
         let display_decls = decls(&[d::U_INPUT], &[]);
         let display_variant = |name: &str, curve: u32| {
             graphics(
@@ -208,6 +194,7 @@ impl PostPipelines {
                     decls: &display_decls,
                     formats: &[DISPLAY_FORMAT],
                     blend: false,
+                    multiply: false,
                     stencil_mask: None,
                     specialization: &[(0, curve)],
                 },

@@ -11,6 +11,16 @@ use crate::shader::{ShaderSource, ShaderStage};
 use ash::vk;
 use std::sync::Arc;
 
+/// How a blended colour attachment combines the shader's output with what is there.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum BlendMode {
+    /// `src * src_alpha + dst * (1 - src_alpha)`; alpha `src + dst * (1 - src_alpha)`.
+    #[default]
+    Alpha,
+    /// `src * dst` (colour), alpha kept: multiplies the image in place.
+    Multiply,
+}
+
 /// Depth test and write state.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct DepthState {
@@ -48,9 +58,10 @@ pub struct GraphicsPipelineDesc<'a> {
     pub vertex_attributes: &'a [vk::VertexInputAttributeDescription],
     /// Colour attachment formats, in location order.
     pub color_formats: &'a [vk::Format],
-    /// Per colour attachment: alpha blending (`src_alpha`, `1 - src_alpha`) on or off.
-    /// Missing entries mean off.
+    /// Per colour attachment: blending on or off. Missing entries mean off.
     pub blend: &'a [bool],
+    /// How the attachments with blending on combine.
+    pub blend_mode: BlendMode,
     /// Depth(/stencil) attachment format.
     pub depth_format: Option<vk::Format>,
     /// Depth test/write; `None` disables both.
@@ -83,6 +94,7 @@ impl<'a> GraphicsPipelineDesc<'a> {
             vertex_attributes: &[],
             color_formats: &[],
             blend: &[],
+            blend_mode: BlendMode::Alpha,
             depth_format: None,
             depth: None,
             stencil: None,
@@ -231,13 +243,27 @@ impl Pipeline {
         let attachments: Vec<_> = (0..desc.color_formats.len())
             .map(|i| {
                 let blend = desc.blend.get(i).copied().unwrap_or(false);
+                let (src, dst, src_alpha, dst_alpha) = match desc.blend_mode {
+                    BlendMode::Alpha => (
+                        vk::BlendFactor::SRC_ALPHA,
+                        vk::BlendFactor::ONE_MINUS_SRC_ALPHA,
+                        vk::BlendFactor::ONE,
+                        vk::BlendFactor::ONE_MINUS_SRC_ALPHA,
+                    ),
+                    BlendMode::Multiply => (
+                        vk::BlendFactor::DST_COLOR,
+                        vk::BlendFactor::ZERO,
+                        vk::BlendFactor::ZERO,
+                        vk::BlendFactor::ONE,
+                    ),
+                };
                 vk::PipelineColorBlendAttachmentState::default()
                     .blend_enable(blend)
-                    .src_color_blend_factor(vk::BlendFactor::SRC_ALPHA)
-                    .dst_color_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
+                    .src_color_blend_factor(src)
+                    .dst_color_blend_factor(dst)
                     .color_blend_op(vk::BlendOp::ADD)
-                    .src_alpha_blend_factor(vk::BlendFactor::ONE)
-                    .dst_alpha_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
+                    .src_alpha_blend_factor(src_alpha)
+                    .dst_alpha_blend_factor(dst_alpha)
                     .alpha_blend_op(vk::BlendOp::ADD)
                     .color_write_mask(vk::ColorComponentFlags::RGBA)
             })
