@@ -133,6 +133,7 @@ pub fn write_exr_with_halves(
     write_atomically(path, |tmp| {
         image
             .write()
+            .non_parallel()
             .to_file(tmp)
             .with_context(|| format!("{}: cannot write OpenEXR", path.display()))
     })
