@@ -26,11 +26,29 @@ use sumi_toon::{LightRig, ToonLighting};
 pub struct Renderer {
     device: Device,
     scene: Scene,
+    state: GpuState,
+    executor: GraphExecutor,
+}
+
+/// The uploaded scene and the pipelines of its passes (apart from the executor, so a graph
+/// can borrow them while the executor runs it).
+struct GpuState {
     gpu: GpuScene,
     base: BasePipelines,
     lighting: ToonLighting,
     post: PostPipelines,
-    executor: GraphExecutor,
+}
+
+impl GpuState {
+    /// Adds the frame's passes to `graph`.
+    fn passes<'a>(&'a self, graph: &mut RenderGraph<'a>, request: &FrameRequest) -> FramePasses {
+        let pipelines = FramePipelines {
+            base: &self.base,
+            lighting: &self.lighting,
+            post: &self.post,
+        };
+        add_frame_passes(graph, &self.gpu, pipelines, request)
+    }
 }
 
 /// The outputs of one rendered frame.
@@ -159,10 +177,12 @@ impl Renderer {
         Ok(Renderer {
             device: device.clone(),
             scene,
-            gpu,
-            base,
-            lighting,
-            post: PostPipelines::new(device).context("creating the post passes")?,
+            state: GpuState {
+                gpu,
+                base,
+                lighting,
+                post: PostPipelines::new(device).context("creating the post passes")?,
+            },
             executor: GraphExecutor::new(device)?,
         })
     }
@@ -185,27 +205,18 @@ impl Renderer {
 
     /// Sets the camera of the next frames.
     pub fn set_view(&mut self, view: &View) -> Result<()> {
-        Ok(self.gpu.set_view(view)?)
+        Ok(self.state.gpu.set_view(view)?)
     }
 
     /// Sets the lights of the next frames (the shadow map is fitted to the scene bounds).
     pub fn set_lights(&mut self, rig: &LightRig) -> Result<()> {
-        Ok(self.lighting.set_lights(rig, &self.scene.bounds)?)
+        Ok(self.state.lighting.set_lights(rig, &self.scene.bounds)?)
     }
 
     /// Renders one frame of `request` and reads the beauty (and the G-buffer if asked) back.
     pub fn render(&mut self, request: &FrameRequest) -> Result<Frame> {
         let mut graph = RenderGraph::new();
-        let passes = add_frame_passes(
-            &mut graph,
-            &self.gpu,
-            FramePipelines {
-                base: &self.base,
-                lighting: &self.lighting,
-                post: &self.post,
-            },
-            request,
-        );
+        let passes = self.state.passes(&mut graph, request);
         let beauty_id = graph.readback(&passes.beauty);
         let display_id = passes.display.as_ref().map(|d| graph.readback(d));
         let gbuffer_ids = request.gbuffer.then(|| {
@@ -242,7 +253,7 @@ impl Renderer {
             beauty_rgba16f,
             display: display_id.map(|id| out.readback(id).to_vec()),
             gbuffer,
-            view: self.gpu.view,
+            view: self.state.gpu.view,
             timings: out
                 .timings()
                 .iter()
@@ -260,16 +271,7 @@ impl Renderer {
         y: u32,
     ) -> Result<(PixelInfo, [f32; 4])> {
         let mut graph = RenderGraph::new();
-        let passes = add_frame_passes(
-            &mut graph,
-            &self.gpu,
-            FramePipelines {
-                base: &self.base,
-                lighting: &self.lighting,
-                post: &self.post,
-            },
-            request,
-        );
+        let passes = self.state.passes(&mut graph, request);
         let pixel = add_pixel_readback(&mut graph, &passes.gbuffer, x, y)?;
         let lit = graph.readback_region(
             &passes.beauty,
@@ -280,7 +282,7 @@ impl Renderer {
             },
         );
         let out = self.executor.run(graph)?;
-        let info = pixel.decode(&out, &self.gpu);
+        let info = pixel.decode(&out, &self.state.gpu);
         let bytes = out.readback(lit);
         let h = |i: usize| {
             bytes
@@ -295,16 +297,7 @@ impl Renderer {
     /// values), which the graph takes from `target.before` and leaves in `target.after`.
     pub fn render_into(&mut self, request: &FrameRequest, target: &HostImage) -> Result<()> {
         let mut graph = RenderGraph::new();
-        let passes = add_frame_passes(
-            &mut graph,
-            &self.gpu,
-            FramePipelines {
-                base: &self.base,
-                lighting: &self.lighting,
-                post: &self.post,
-            },
-            request,
-        );
+        let passes = self.state.passes(&mut graph, request);
         let mut host = graph.import_image(
             "host target",
             ImportedImage {
@@ -370,23 +363,14 @@ impl Renderer {
 
     /// The material names, by material index.
     pub fn material_names(&self) -> &[String] {
-        &self.gpu.material_names
+        &self.state.gpu.material_names
     }
 
     /// Runs one frame of `request` (the beauty read back but not converted); returns the
     /// per-pass GPU times and the total. For benchmarks.
     pub fn render_timed(&mut self, request: &FrameRequest) -> Result<(Vec<(String, f64)>, f64)> {
         let mut graph = RenderGraph::new();
-        let passes = add_frame_passes(
-            &mut graph,
-            &self.gpu,
-            FramePipelines {
-                base: &self.base,
-                lighting: &self.lighting,
-                post: &self.post,
-            },
-            request,
-        );
+        let passes = self.state.passes(&mut graph, request);
         graph.readback(&passes.beauty);
         let out = self.executor.run(graph)?;
         let timings = out
