@@ -143,65 +143,8 @@ impl Image {
 
     /// Creates a sampled image holding `data` (tightly packed mip 0), left in
     /// `SHADER_READ_ONLY_OPTIMAL` for fragment and compute shaders.
-    pub fn with_data(
-        device: &Device,
-        name: &str,
-        mut desc: ImageDesc,
-        data: &[u8],
-    ) -> Result<Image> {
-        let expected = desc.byte_size()?;
-        if data.len() as u64 != expected {
-            return Err(CoreError::Invalid(format!(
-                "image {name:?}: {} bytes of data for {expected} expected",
-                data.len()
-            )));
-        }
-        desc.mip_levels = 1;
-        desc.usage |= vk::ImageUsageFlags::TRANSFER_DST | vk::ImageUsageFlags::SAMPLED;
-        let image = Image::new(device, name, desc)?;
-        let staging = Buffer::staging(device, &format!("{name} (staging)"), data)?;
-        let aspect = format::primary_aspect(desc.format);
-        device.one_shot(|cmd| {
-            image.barrier(
-                cmd,
-                (
-                    vk::PipelineStageFlags2::NONE,
-                    vk::AccessFlags2::NONE,
-                    vk::ImageLayout::UNDEFINED,
-                ),
-                (
-                    vk::PipelineStageFlags2::COPY,
-                    vk::AccessFlags2::TRANSFER_WRITE,
-                    vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                ),
-            );
-            let region = copy_region(&desc, aspect);
-            // SAFETY: the staging buffer holds the whole mip 0.
-            unsafe {
-                device.raw.cmd_copy_buffer_to_image(
-                    cmd,
-                    staging.raw,
-                    image.raw,
-                    vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                    &[region],
-                )
-            };
-            image.barrier(
-                cmd,
-                (
-                    vk::PipelineStageFlags2::COPY,
-                    vk::AccessFlags2::TRANSFER_WRITE,
-                    vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                ),
-                (
-                    vk::PipelineStageFlags2::FRAGMENT_SHADER
-                        | vk::PipelineStageFlags2::COMPUTE_SHADER,
-                    vk::AccessFlags2::SHADER_SAMPLED_READ,
-                    vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-                ),
-            );
-        })?;
-        Ok(image)
+    pub fn with_data(device: &Device, name: &str, desc: ImageDesc, data: &[u8]) -> Result<Image> {
+        crate::mipmap::upload(device, name, desc, data, 1)
     }
 
     /// Reads mip 0 back to the host (one-shot submit), the image being in `layout` and last

@@ -3,6 +3,7 @@
 use crate::buffer::Buffer;
 use crate::device::Device;
 use crate::error::{CoreError, Result};
+use crate::format;
 use crate::image::{copy_region, Image, ImageDesc};
 use ash::vk;
 
@@ -47,7 +48,7 @@ fn mip_barrier(
         .new_layout(dst.2)
         .image(image.raw)
         .subresource_range(vk::ImageSubresourceRange {
-            aspect_mask: vk::ImageAspectFlags::COLOR,
+            aspect_mask: format::primary_aspect(image.desc.format),
             base_mip_level: mip,
             level_count: 1,
             base_array_layer: 0,
@@ -66,86 +67,101 @@ impl Image {
     pub fn with_mipmapped_data(
         device: &Device,
         name: &str,
-        mut desc: ImageDesc,
+        desc: ImageDesc,
         data: &[u8],
     ) -> Result<Image> {
-        let expected = desc.byte_size()?;
-        if data.len() as u64 != expected {
-            return Err(CoreError::Invalid(format!(
-                "image {name:?}: {} bytes of data for {expected} expected",
-                data.len()
-            )));
-        }
-        desc.mip_levels = mip_count(desc.width, desc.height);
-        desc.usage |= vk::ImageUsageFlags::TRANSFER_DST
-            | vk::ImageUsageFlags::TRANSFER_SRC
-            | vk::ImageUsageFlags::SAMPLED;
-        let image = Image::new(device, name, desc)?;
-        let staging = Buffer::staging(device, &format!("{name} (staging)"), data)?;
-        let undefined = (
-            vk::PipelineStageFlags2::NONE,
-            vk::AccessFlags2::NONE,
-            vk::ImageLayout::UNDEFINED,
-        );
-        device.one_shot(|cmd| {
-            image.barrier(cmd, undefined, TRANSFER_DST);
-            let barrier = |b: &[vk::ImageMemoryBarrier2<'_>]| {
-                let dep = vk::DependencyInfo::default().image_memory_barriers(b);
-                // SAFETY: recording; the barriers name this image's mips.
-                unsafe { device.raw.cmd_pipeline_barrier2(cmd, &dep) };
+        upload(device, name, desc, data, mip_count(desc.width, desc.height))
+    }
+}
+
+/// Creates a sampled image from `data` (tightly packed mip 0) with `mip_levels` mips, the
+/// ones past 0 made by linear blits, left in `SHADER_READ_ONLY_OPTIMAL` for fragment and
+/// compute shaders. [`Image::with_data`] is the one-mip case.
+pub(crate) fn upload(
+    device: &Device,
+    name: &str,
+    mut desc: ImageDesc,
+    data: &[u8],
+    mip_levels: u32,
+) -> Result<Image> {
+    let expected = desc.byte_size()?;
+    if data.len() as u64 != expected {
+        return Err(CoreError::Invalid(format!(
+            "image {name:?}: {} bytes of data for {expected} expected",
+            data.len()
+        )));
+    }
+    desc.mip_levels = mip_levels.max(1);
+    desc.usage |= vk::ImageUsageFlags::TRANSFER_DST | vk::ImageUsageFlags::SAMPLED;
+    if desc.mip_levels > 1 {
+        desc.usage |= vk::ImageUsageFlags::TRANSFER_SRC;
+    }
+    let aspect = format::primary_aspect(desc.format);
+    let image = Image::new(device, name, desc)?;
+    let staging = Buffer::staging(device, &format!("{name} (staging)"), data)?;
+    let undefined = (
+        vk::PipelineStageFlags2::NONE,
+        vk::AccessFlags2::NONE,
+        vk::ImageLayout::UNDEFINED,
+    );
+    device.one_shot(|cmd| {
+        image.barrier(cmd, undefined, TRANSFER_DST);
+        let barrier = |b: &[vk::ImageMemoryBarrier2<'_>]| {
+            let dep = vk::DependencyInfo::default().image_memory_barriers(b);
+            // SAFETY: recording; the barriers name this image's mips.
+            unsafe { device.raw.cmd_pipeline_barrier2(cmd, &dep) };
+        };
+        // SAFETY: the staging buffer holds the whole mip 0.
+        unsafe {
+            device.raw.cmd_copy_buffer_to_image(
+                cmd,
+                staging.raw,
+                image.raw,
+                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                &[copy_region(&desc, aspect)],
+            )
+        };
+        for mip in 1..desc.mip_levels {
+            barrier(&[mip_barrier(&image, mip - 1, TRANSFER_DST, TRANSFER_SRC)]);
+            let layers = |m: u32| vk::ImageSubresourceLayers {
+                aspect_mask: aspect,
+                mip_level: m,
+                base_array_layer: 0,
+                layer_count: 1,
             };
-            // SAFETY: the staging buffer holds the whole mip 0.
+            let corner = |m: u32| vk::Offset3D {
+                x: mip_extent(desc.width, m),
+                y: mip_extent(desc.height, m),
+                z: 1,
+            };
+            let blit = vk::ImageBlit {
+                src_subresource: layers(mip - 1),
+                src_offsets: [vk::Offset3D::default(), corner(mip - 1)],
+                dst_subresource: layers(mip),
+                dst_offsets: [vk::Offset3D::default(), corner(mip)],
+            };
+            // SAFETY: mip - 1 is TRANSFER_SRC, mip is TRANSFER_DST.
             unsafe {
-                device.raw.cmd_copy_buffer_to_image(
+                device.raw.cmd_blit_image(
                     cmd,
-                    staging.raw,
+                    image.raw,
+                    vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
                     image.raw,
                     vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                    &[copy_region(&desc, vk::ImageAspectFlags::COLOR)],
+                    &[blit],
+                    vk::Filter::LINEAR,
                 )
             };
-            for mip in 1..desc.mip_levels {
-                barrier(&[mip_barrier(&image, mip - 1, TRANSFER_DST, TRANSFER_SRC)]);
-                let layers = |m: u32| vk::ImageSubresourceLayers {
-                    aspect_mask: vk::ImageAspectFlags::COLOR,
-                    mip_level: m,
-                    base_array_layer: 0,
-                    layer_count: 1,
-                };
-                let corner = |m: u32| vk::Offset3D {
-                    x: mip_extent(desc.width, m),
-                    y: mip_extent(desc.height, m),
-                    z: 1,
-                };
-                let blit = vk::ImageBlit {
-                    src_subresource: layers(mip - 1),
-                    src_offsets: [vk::Offset3D::default(), corner(mip - 1)],
-                    dst_subresource: layers(mip),
-                    dst_offsets: [vk::Offset3D::default(), corner(mip)],
-                };
-                // SAFETY: mip - 1 is TRANSFER_SRC, mip is TRANSFER_DST.
-                unsafe {
-                    device.raw.cmd_blit_image(
-                        cmd,
-                        image.raw,
-                        vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                        image.raw,
-                        vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                        &[blit],
-                        vk::Filter::LINEAR,
-                    )
-                };
-                barrier(&[mip_barrier(&image, mip - 1, TRANSFER_SRC, SHADER_READ)]);
-            }
-            barrier(&[mip_barrier(
-                &image,
-                desc.mip_levels - 1,
-                TRANSFER_DST,
-                SHADER_READ,
-            )]);
-        })?;
-        Ok(image)
-    }
+            barrier(&[mip_barrier(&image, mip - 1, TRANSFER_SRC, SHADER_READ)]);
+        }
+        barrier(&[mip_barrier(
+            &image,
+            desc.mip_levels - 1,
+            TRANSFER_DST,
+            SHADER_READ,
+        )]);
+    })?;
+    Ok(image)
 }
 
 #[cfg(test)]

@@ -39,12 +39,7 @@ pub fn add_hair_shadow_pass<'a>(
     params: &HairShadowParams,
 ) -> ImageHandle {
     // Nothing to shadow without a receiving (face) material and a casting (hair) material.
-    let has = |flag: u8| {
-        scene
-            .material_params
-            .iter()
-            .any(|m| (m.ids[0] >> 4) & u32::from(flag) != 0)
-    };
+    let has = |flag: u8| scene.any_material_has_flag(flag);
     if !params.enabled
         || !has(sumi_gbuffer::encoding::FLAG_RECEIVES_HAIR_SHADOW)
         || !has(sumi_gbuffer::encoding::FLAG_CASTS_HAIR_SHADOW)

@@ -69,10 +69,7 @@ pub fn add_post_passes<'a>(
 ) -> PostImages {
     let outline = Some(&settings.outline).filter(|o| o.enabled);
     // Eyebrows through hair need eyebrow materials in the scene.
-    let has_eyebrows = scene
-        .material_params
-        .iter()
-        .any(|m| (m.ids[0] >> 4) & u32::from(sumi_gbuffer::encoding::FLAG_EYEBROW) != 0);
+    let has_eyebrows = scene.any_material_has_flag(sumi_gbuffer::encoding::FLAG_EYEBROW);
     let eyebrow = Some(&settings.eyebrow).filter(|e| e.enabled && has_eyebrows);
     let mut hdr = hair_shadow::add_hair_shadow_pass(
         graph,

@@ -248,6 +248,14 @@ impl GpuScene {
         Ok(gpu)
     }
 
+    /// Whether any material of the scene writes the G-buffer flag `flag`
+    /// (`encoding::FLAG_*`): passes that only matter for such materials skip otherwise.
+    pub fn any_material_has_flag(&self, flag: u8) -> bool {
+        self.material_params
+            .iter()
+            .any(|m| (m.ids[0] >> 4) & u32::from(flag) != 0)
+    }
+
     /// Writes the frame uniforms for `view`. Call between frames (sumi keeps one frame in
     /// flight, and the graph executor waits for it).
     pub fn set_view(&mut self, view: &View) -> Result<()> {
