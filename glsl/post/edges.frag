@@ -3,12 +3,12 @@
 // test on the TOON bit; no other material can own a line) and tests the pair each pixel
 // forms with each of its four neighbours. A pair's segment is stored once, by its owner:
 // the nearer pixel (the left / upper one on a tie, the drawn one against the background),
-// or for the eyebrow outline the covered-eyebrow pixel. Outputs (32-bit words in RGBA8
-// UNORM targets, both cleared to 0):
-//   o_segments: owner material (bits 0..15), the kind of the left, right, up and down
-//               segment (3 bits each from bit 16; 0 = none), covered-eyebrow flag (bit 28);
-//   o_widths:   width of an outer, inner and colour line of this pixel, in 1/WIDTH_UNITS
-//               pixels at the output resolution (8 bits each).
+// or for the eyebrow outline the covered-eyebrow pixel. Output: two 32-bit words per pixel
+// (an R32G32_UINT target cleared to 0):
+//   x, the segment word: owner material (bits 0..15), the kind of the left, right, up and
+//      down segment (3 bits each from bit 16; 0 = none), covered-eyebrow flag (bit 28);
+//   y, the width word: width of an outer, inner and colour line of this pixel, in
+//      1/WIDTH_UNITS pixels at the output resolution (8 bits each).
 // Depth tests run on q = A d + B (push constants), which is 1 / linear depth for a
 // perspective projection and the linear depth for an orthographic one: q is affine in the
 // device depth d, so planes stay planes, and a relative depth difference |z1 - z2| /
@@ -39,8 +39,7 @@ layout(push_constant) uniform Push {
 
 #include "post_common.glsl"
 
-layout(location = 0) out vec4 o_segments;
-layout(location = 1) out vec4 o_widths;
+layout(location = 0) out uvec2 o_segments;
 
 // Left, right, up, down.
 const ivec2 DIRECTIONS[4] = ivec2[4](ivec2(-1, 0), ivec2(1, 0), ivec2(0, -1), ivec2(0, 1));
@@ -174,6 +173,5 @@ void main() {
         widths = width_code(w * pc.widths.x) | (width_code(w * pc.widths.y) << 8u)
             | (width_code(w * pc.widths.z) << 16u);
     }
-    o_segments = unpackUnorm4x8(segments);
-    o_widths = unpackUnorm4x8(widths);
+    o_segments = uvec2(segments, widths);
 }

@@ -4,7 +4,7 @@
 // the tile's pixels. The line pass draws only those tiles.
 #include "post_types.glsl"
 
-layout(binding = 0) uniform sampler2D u_segments;
+layout(binding = 0) uniform usampler2D u_segments;
 layout(push_constant) uniform Push {
     TileConstants pc;
 };
@@ -19,17 +19,16 @@ void main() {
     // The line pass's window for pixel p is [p - reach, p + reach].
     ivec2 lo = tile * side - reach;
     ivec2 hi = tile * side + side - 1 + reach;
-    // The segment kinds and the covered-eyebrow flag are bits 16..28 of a segment word: its
-    // blue and alpha channels. textureGather at the corner between four texels reads one
-    // channel of all four (clamped at the image border, which can only add tiles).
-    float found = 0.0;
-    for (int y = lo.y; y <= hi.y && found == 0.0; y += 2) {
+    // The segment kinds and the covered-eyebrow flag are bits 16..28 of a segment word (the
+    // x channel). textureGather at the corner between four texels reads the words of all
+    // four (clamped at the image border, which can only add tiles).
+    uint found = 0u;
+    for (int y = lo.y; y <= hi.y && found == 0u; y += 2) {
         for (int x = lo.x; x <= hi.x; x += 2) {
             vec2 uv = (vec2(x, y) + 1.0) / size;
-            vec4 b = textureGather(u_segments, uv, 2);
-            vec4 a = textureGather(u_segments, uv, 3);
-            found = max(found, max(max(max(b.x, b.y), max(b.z, b.w)), max(max(a.x, a.y), max(a.z, a.w))));
+            uvec4 words = textureGather(u_segments, uv, 0);
+            found |= (words.x | words.y | words.z | words.w) & 0x1FFF0000u;
         }
     }
-    o_tile = found > 0.0 ? 1.0 : 0.0;
+    o_tile = found != 0u ? 1.0 : 0.0;
 }

@@ -147,7 +147,7 @@ impl<'d> PostRig<'d> {
             .edges
             .as_ref()
             .filter(|_| read)
-            .map(|e| (graph.readback(&e.segments), graph.readback(&e.widths)));
+            .map(|e| graph.readback(&e.segments));
         let frame = self.executor.run(graph).expect("frame");
         let timings = frame
             .timings()
@@ -162,18 +162,14 @@ impl<'d> PostRig<'d> {
                 .map(|c| [c[0], c[1], c[2], c[3]])
                 .collect()
         });
-        let edges = edges_id.map(|(segments, widths)| {
-            let words = |id| {
-                frame
-                    .readback(id)
-                    .chunks_exact(4)
-                    .map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]]))
-                    .collect::<Vec<_>>()
-            };
-            words(segments)
-                .into_iter()
-                .zip(words(widths))
-                .map(|(s, w)| [s, w])
+        let edges = edges_id.map(|id| {
+            frame
+                .readback(id)
+                .chunks_exact(8)
+                .map(|c| {
+                    let word = |i: usize| u32::from_le_bytes([c[i], c[i + 1], c[i + 2], c[i + 3]]);
+                    [word(0), word(4)]
+                })
                 .collect()
         });
         let mut out = PostFrame {

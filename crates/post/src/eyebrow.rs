@@ -3,7 +3,7 @@
 //! drawn with an opacity, and the covered eyebrow gets its outline.
 
 use crate::lines::{add_line_pass, LineInputs};
-use crate::outline::{add_named_edge_pass, add_tile_pass, line_reach, widest_line};
+use crate::outline::{add_named_edge_pass, add_tile_pass, line_reach, scene_rect, widest_line};
 use crate::pipelines::PostPipelines;
 use crate::settings::EyebrowParams;
 use sumi_core::graph::{ImageHandle, RenderGraph};
@@ -41,14 +41,14 @@ pub fn add_eyebrow_pass<'a>(
         Some(params),
         EYEBROW_EDGE_PASS,
     );
-    let (w, h) = (gbuffer.width, gbuffer.height);
+    let size = (gbuffer.width, gbuffer.height);
     let tiles = add_tile_pass(
         graph,
         pipelines,
         &edges.segments,
         reach,
-        w,
-        h,
+        size,
+        scene_rect(scene),
         EYEBROW_TILE_PASS,
     );
     let inputs = LineInputs {

@@ -29,7 +29,7 @@ pub mod shaders {
     include!(concat!(env!("OUT_DIR"), "/shaders.rs"));
 }
 
-pub use pipelines::{PostPipelines, DISPLAY_FORMAT, EDGE_FORMAT, HDR_FORMAT, WIDTH_FORMAT};
+pub use pipelines::{PostPipelines, DISPLAY_FORMAT, EDGE_FORMAT, HDR_FORMAT};
 pub use settings::{
     EyebrowParams, HairShadowParams, LineKind, OutlineParams, OutputParams, PostSettings, Tonemap,
 };
@@ -86,14 +86,14 @@ pub fn add_post_passes<'a>(
     let mut edges = None;
     if reach > 0 || eyebrow.is_some() {
         let found = add_edge_pass(graph, pipelines, gbuffer, scene, outline, eyebrow);
-        let (w, h) = (gbuffer.width, gbuffer.height);
+        let size = (gbuffer.width, gbuffer.height);
         let tiles = add_tile_pass(
             graph,
             pipelines,
             &found.segments,
             reach,
-            w,
-            h,
+            size,
+            outline::scene_rect(scene),
             outline::TILE_PASS,
         );
         let inputs = LineInputs {

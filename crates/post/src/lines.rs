@@ -4,7 +4,7 @@
 
 use crate::gpu_types::{LineConstants, FEATURE_EYEBROW, FEATURE_LINES, TILE_SIZE};
 use crate::outline::Edges;
-use crate::pipelines::PostPipelines;
+use crate::pipelines::{PostPipelines, UNROLLED_REACH};
 use crate::settings::{EyebrowParams, OutlineParams};
 use crate::shaders::{lines_frag as b, tile_quads_vert as v};
 use sumi_core::graph::{Access, ImageHandle, LoadOp, PassKind, RenderGraph};
@@ -77,7 +77,6 @@ pub(crate) fn add_line_pass<'a>(
     pass.read(inputs.tiles, Access::SampledVertex)
         .bind_sampled_with(v::U_TILES, inputs.tiles, nearest)
         .bind_sampled_with(b::U_SEGMENTS, &inputs.edges.segments, nearest)
-        .bind_sampled_with(b::U_WIDTHS, &inputs.edges.widths, nearest)
         .bind_static_buffer(
             b::MATERIALS,
             DescriptorKind::StorageBuffer,
@@ -86,7 +85,13 @@ pub(crate) fn add_line_pass<'a>(
             vk::WHOLE_SIZE,
         )
         .color(hdr, LoadOp::Load);
-    let pipeline = &pipelines.lines;
+    // The variant with this reach built in, if there is one (same output, faster).
+    let variant = if inputs.reach <= UNROLLED_REACH {
+        inputs.reach as usize
+    } else {
+        0
+    };
+    let pipeline = &pipelines.lines[variant];
     pass.execute(move |ctx| {
         ctx.bind_pipeline(pipeline)?;
         ctx.push_constants(pipeline, constants.as_bytes())?;

@@ -5,7 +5,7 @@
 use crate::gpu_types::{EdgeConstants, TileConstants, TILE_SIZE};
 use crate::gpu_types::{EDGE_EYEBROW, EDGE_INNER, EDGE_LINES, EDGE_OUTER};
 use crate::lines::{add_line_pass, LineInputs};
-use crate::pipelines::{PostPipelines, EDGE_FORMAT, TILE_FORMAT, WIDTH_FORMAT};
+use crate::pipelines::{PostPipelines, EDGE_FORMAT, TILE_FORMAT};
 use crate::settings::{EyebrowParams, OutlineParams};
 use crate::shaders::{edges_frag as b, line_tiles_frag as t};
 use sumi_core::graph::{ClearValue, ImageHandle, LoadOp, PassKind, RenderGraph, TransientImage};
@@ -25,11 +25,10 @@ pub const OUTLINE_PASS: &str = "outlines";
 
 /// The edge pass's outputs.
 pub struct Edges {
-    /// Per pixel: its material, the kinds of the segments it owns on its four sides, the
-    /// covered-eyebrow flag ([`EDGE_FORMAT`]).
+    /// Per pixel: its segment word (its material, the kinds of the segments it owns on its
+    /// four sides, the covered-eyebrow flag) and its width word (the widths of its outer,
+    /// inner and colour lines), [`EDGE_FORMAT`].
     pub segments: ImageHandle,
-    /// Per pixel: the widths of its outer, inner and colour lines ([`WIDTH_FORMAT`]).
-    pub widths: ImageHandle,
 }
 
 /// The affine map q = A d + B from device depth d to the quantity the edge pass compares:
@@ -174,7 +173,6 @@ pub(crate) fn add_named_edge_pass<'a>(
         )
     };
     let mut segments = image(graph, "post edge segments", EDGE_FORMAT);
-    let mut widths = image(graph, "post edge widths", WIDTH_FORMAT);
     let nearest = pipelines.nearest.raw;
     let mut pass = graph.add_pass(name, PassKind::Raster);
     pass.bind_sampled_with(b::U_DEPTH, &gbuffer.depth, nearest)
@@ -201,30 +199,55 @@ pub(crate) fn add_named_edge_pass<'a>(
         vk::WHOLE_SIZE,
     )
     .color(&mut segments, LoadOp::Clear(ClearValue::Color([0.0; 4])))
-    .color(&mut widths, LoadOp::Clear(ClearValue::Color([0.0; 4])))
     .depth_read_only(&gbuffer.depth);
+    // Only the scene's pixels can own a segment (toon stencil); the rest keep the clear.
+    let rect = scene_rect(scene);
     pass.execute(move |ctx| {
+        let Some((x, y, w, h)) = rect else {
+            return Ok(());
+        };
+        ctx.set_scissor(x, y, w, h);
         ctx.bind_pipeline(pipeline)?;
         ctx.set_stencil_reference(STENCIL_TOON);
         ctx.push_constants(pipeline, constants.as_bytes())?;
         ctx.draw(3);
         Ok(())
     });
-    Edges { segments, widths }
+    Edges { segments }
 }
 
-/// Adds the line-tile pass: one texel per [`TILE_SIZE`]-pixel tile of the render, 1 where a
-/// segment (or a covered-eyebrow pixel) of `segments` lies within `reach` of one of its
-/// pixels. Returns the [`TILE_FORMAT`] image.
+/// The screen rectangle (x, y, width, height) of the scene's pixels, with a margin of two
+/// pixels; `None` when nothing can be drawn.
+pub fn scene_rect(scene: &GpuScene) -> Option<(u32, u32, u32, u32)> {
+    scene.view.screen_rect(&scene.bounds, 2.0)
+}
+
+/// The tiles (x, y, width, height in tiles) whose line window can reach into the pixel
+/// rectangle `rect`: `rect` grown by `reach` pixels, in whole [`TILE_SIZE`] tiles.
+pub fn tile_rect(rect: (u32, u32, u32, u32), reach: u32) -> (u32, u32, u32, u32) {
+    let (x, y, w, h) = rect;
+    let x0 = x.saturating_sub(reach) / TILE_SIZE;
+    let y0 = y.saturating_sub(reach) / TILE_SIZE;
+    let x1 = (x + w + reach).div_ceil(TILE_SIZE);
+    let y1 = (y + h + reach).div_ceil(TILE_SIZE);
+    (x0, y0, x1 - x0, y1 - y0)
+}
+
+/// Adds the line-tile pass: one texel per [`TILE_SIZE`]-pixel tile of a `size` render, 1
+/// where a segment (or a covered-eyebrow pixel) of `segments` lies within `reach` of one of
+/// its pixels. Segments lie only inside the pixel rectangle `rect` (`None`: nowhere), so
+/// only the tiles that can reach it run the shader; the rest stay 0. Returns the
+/// [`TILE_FORMAT`] image.
 pub fn add_tile_pass<'a>(
     graph: &mut RenderGraph<'a>,
     pipelines: &'a PostPipelines,
     segments: &ImageHandle,
     reach: u32,
-    width: u32,
-    height: u32,
+    size: (u32, u32),
+    rect: Option<(u32, u32, u32, u32)>,
     name: &str,
 ) -> ImageHandle {
+    let (width, height) = size;
     let constants = TileConstants {
         params: [reach, width, height, 0],
     };
@@ -238,9 +261,14 @@ pub fn add_tile_pass<'a>(
     );
     let mut pass = graph.add_pass(name, PassKind::Raster);
     pass.bind_sampled_with(t::U_SEGMENTS, segments, pipelines.nearest.raw)
-        .color(&mut out, LoadOp::DontCare);
+        .color(&mut out, LoadOp::Clear(ClearValue::Color([0.0; 4])));
     let pipeline = &pipelines.tiles;
+    let tiles = rect.map(|r| tile_rect(r, reach));
     pass.execute(move |ctx| {
+        let Some((x, y, w, h)) = tiles else {
+            return Ok(());
+        };
+        ctx.set_scissor(x, y, w, h);
         ctx.bind_pipeline(pipeline)?;
         ctx.push_constants(pipeline, constants.as_bytes())?;
         ctx.draw(3);
@@ -266,8 +294,17 @@ pub fn add_outline_pass<'a>(
         return hdr;
     }
     let edges = add_edge_pass(graph, pipelines, gbuffer, scene, Some(params), None);
-    let (w, h) = (gbuffer.width, gbuffer.height);
-    let tiles = add_tile_pass(graph, pipelines, &edges.segments, reach, w, h, TILE_PASS);
+    let size = (gbuffer.width, gbuffer.height);
+    let rect = scene_rect(scene);
+    let tiles = add_tile_pass(
+        graph,
+        pipelines,
+        &edges.segments,
+        reach,
+        size,
+        rect,
+        TILE_PASS,
+    );
     let inputs = LineInputs {
         edges: &edges,
         tiles: &tiles,
