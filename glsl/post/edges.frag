@@ -152,8 +152,7 @@ void main() {
             // The depth beyond this pixel (away from the neighbour) is the opposite
             // neighbour's; beyond the neighbour, the one two pixels away.
             float beyond_me = min(near_d[k ^ 1], 1.0);
-            uint found = first ? pair_kind(me, other, beyond_me, far_d[k], me.flags)
-                               : pair_kind(other, me, far_d[k], beyond_me, me.flags);
+            uint found = pair_kind(me, other, beyond_me, far_d[k], me.flags);
             kind = owns ? found : 0u;
         }
         if (EYEBROW && hidden_brow && texelFetch(u_custom_depth, q, 0).r >= 1.0) {

@@ -20,7 +20,8 @@ gpu_struct! {
 gpu_struct! {
     /// Push constants of the line pass (`glsl/post/tile_quads.vert` + `lines.frag`).
     LineConstants {
-        /// Enabled features (`FEATURE_*` bits), line search reach in pixels, unused, tiles per row.
+        /// Enabled features (`FEATURE_*` bits), line search reach in pixels, the first drawn tile
+        /// (x | y << 16), drawn tiles per row.
         flags: uvec4,
         /// Render width, render height, eyebrow outline width (pixels at the output resolution), line opacity.
         size: vec4,

@@ -3,7 +3,7 @@
 //! of the edge pass's segments.
 
 use crate::gpu_types::{LineConstants, FEATURE_EYEBROW, FEATURE_LINES, TILE_SIZE};
-use crate::outline::Edges;
+use crate::outline::{scene_rect, tile_rect, Edges};
 use crate::pipelines::{PostPipelines, UNROLLED_REACH};
 use crate::settings::{EyebrowParams, OutlineParams};
 use crate::shaders::{lines_frag as b, tile_quads_vert as v};
@@ -54,6 +54,7 @@ pub fn line_constants(
             c.size[2] = e.outline_width * height as f32 / 1080.0;
         }
     }
+    // The whole image's tiles; add_line_pass narrows this to the scene's tiles.
     c.flags = [features, reach, 0, width.div_ceil(TILE_SIZE)];
     c
 }
@@ -69,8 +70,15 @@ pub(crate) fn add_line_pass<'a>(
     name: &str,
 ) {
     let (width, height) = (gbuffer.width, gbuffer.height);
-    let constants = line_constants(width, height, inputs.reach, inputs.outline, inputs.eyebrow);
-    let tiles = width.div_ceil(TILE_SIZE) * height.div_ceil(TILE_SIZE);
+    let mut constants = line_constants(width, height, inputs.reach, inputs.outline, inputs.eyebrow);
+    // Only the tiles that can reach the scene's pixels are drawn (the others hold no line).
+    let Some((x0, y0, tiles_x, tiles_y)) = scene_rect(scene).map(|r| tile_rect(r, inputs.reach))
+    else {
+        return;
+    };
+    constants.flags[2] = x0 | (y0 << 16);
+    constants.flags[3] = tiles_x;
+    let tiles = tiles_x * tiles_y;
     let nearest = pipelines.nearest.raw;
     let mut pass = graph.add_pass(name, PassKind::Raster);
     // The tile image is read by the vertex shader (it culls the tiles without lines).

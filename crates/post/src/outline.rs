@@ -119,6 +119,13 @@ pub fn widest_line(
 /// Texture slot of the extra-lines mask (`sumi_gbuffer::gpu_types::TEXTURE_SLOTS`).
 const LINES_MASK_SLOT: usize = 8;
 
+/// The largest search reach [`line_reach`] gives (lines are at most 31.875 pixels wide).
+pub const MAX_LINE_REACH: u32 = 17;
+
+/// How far outside the scene's rectangle the line-tile and line passes read the edge image:
+/// the tiles reach [`MAX_LINE_REACH`] beyond it (in whole tiles), their windows as far again.
+const READ_MARGIN: u32 = 2 * MAX_LINE_REACH + TILE_SIZE;
+
 /// How far (in pixels, at a render `height`) the line pass looks for segments: the widest
 /// line's half width plus one pixel, 0 when no line can be drawn.
 pub fn line_reach(widest_at_1080: f32, height: u32) -> u32 {
@@ -198,14 +205,23 @@ pub(crate) fn add_named_edge_pass<'a>(
         0,
         vk::WHOLE_SIZE,
     )
-    .color(&mut segments, LoadOp::Clear(ClearValue::Color([0.0; 4])))
+    .color(&mut segments, LoadOp::DontCare)
     .depth_read_only(&gbuffer.depth);
-    // Only the scene's pixels can own a segment (toon stencil); the rest keep the clear.
+    // Only the scene's pixels can own a segment (toon stencil); the rest keep the clear,
+    // which covers what the line-tile and line passes read: the scene grown by their reach.
     let rect = scene_rect(scene);
     pass.execute(move |ctx| {
         let Some((x, y, w, h)) = rect else {
             return Ok(());
         };
+        let m = READ_MARGIN;
+        let cleared = (
+            x.saturating_sub(m),
+            y.saturating_sub(m),
+            w + 2 * m,
+            h + 2 * m,
+        );
+        ctx.clear_color_rect(0, cleared, ClearValue::ColorUint([0; 4]));
         ctx.set_scissor(x, y, w, h);
         ctx.bind_pipeline(pipeline)?;
         ctx.set_stencil_reference(STENCIL_TOON);
@@ -322,4 +338,26 @@ pub fn add_outline_pass<'a>(
         OUTLINE_PASS,
     );
     hdr
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn no_reach_exceeds_the_cleared_margin() {
+        for height in [1, 540, 1080, 2160, 16384] {
+            assert!(line_reach(f32::MAX, height) <= MAX_LINE_REACH);
+        }
+        assert_eq!(line_reach(f32::MAX, 1080), MAX_LINE_REACH);
+        assert_eq!(line_reach(0.0, 1080), 0);
+        assert_eq!(line_reach(2.0, 1080), 2);
+    }
+
+    #[test]
+    fn tile_rect_covers_the_grown_rectangle() {
+        // Pixels 10..30 grown by 3: 7..33, tiles 0..5 of 8 pixels (0..40).
+        assert_eq!(tile_rect((10, 10, 20, 20), 3), (0, 0, 5, 5));
+        assert_eq!(tile_rect((16, 8, 8, 8), 0), (2, 1, 1, 1));
+    }
 }

@@ -440,6 +440,53 @@ impl<'c> PassContext<'c> {
         unsafe { self.device.raw.cmd_set_scissor(self.cmd, 0, &[rect]) };
     }
 
+    /// Clears the rectangle `x, y, width, height` (clamped to the render area) of this
+    /// raster pass's colour attachment `attachment` (its index in the pass's colour list) to
+    /// `value`: a partial clear for a pass that loads its target with `LoadOp::DontCare` and
+    /// needs defined content only there.
+    pub fn clear_color_rect(
+        &self,
+        attachment: u32,
+        (x, y, width, height): (u32, u32, u32, u32),
+        value: super::ClearValue,
+    ) {
+        let Some(area) = self.extent else {
+            return;
+        };
+        let x0 = x.min(area.width);
+        let y0 = y.min(area.height);
+        let (w, h) = (width.min(area.width - x0), height.min(area.height - y0));
+        if w == 0 || h == 0 {
+            return;
+        }
+        let clear = vk::ClearAttachment {
+            aspect_mask: vk::ImageAspectFlags::COLOR,
+            color_attachment: attachment,
+            clear_value: value.vk(),
+        };
+        let rect = vk::ClearRect {
+            rect: vk::Rect2D {
+                offset: vk::Offset2D {
+                    x: x0 as i32,
+                    y: y0 as i32,
+                },
+                extent: vk::Extent2D {
+                    width: w,
+                    height: h,
+                },
+            },
+            base_array_layer: 0,
+            layer_count: 1,
+        };
+        // SAFETY: recording inside the pass's rendering, `attachment` one of its colour
+        // attachments, the rectangle inside the render area.
+        unsafe {
+            self.device
+                .raw
+                .cmd_clear_attachments(self.cmd, &[clear], &[rect])
+        };
+    }
+
     /// Dispatches enough `local`-sized workgroups to cover `width` x `height`.
     pub fn dispatch_2d(&self, width: u32, height: u32, local: [u32; 2]) {
         // SAFETY: recording with a bound compute pipeline.
