@@ -10,11 +10,14 @@ use crate::settings::{EyebrowParams, OutlineParams};
 use crate::shaders::{edges_frag as b, line_tiles_frag as t};
 use sumi_core::graph::{ClearValue, ImageHandle, LoadOp, PassKind, RenderGraph, TransientImage};
 use sumi_core::vk;
-use sumi_core::DescriptorKind;
+use sumi_core::{DescriptorKind, Pipeline};
 use sumi_gbuffer::base_pass::GBufferTargets;
 use sumi_gbuffer::encoding::{FLAG_EYEBROW, FLAG_OUTLINE};
 use sumi_gbuffer::gpu_types::{MaterialParams, STENCIL_TOON};
 use sumi_gbuffer::upload::GpuScene;
+
+/// A screen rectangle: x, y, width, height (in pixels, or in tiles where said).
+pub type PixelRect = (u32, u32, u32, u32);
 
 /// Name of the edge pass.
 pub const EDGE_PASS: &str = "post edges";
@@ -164,10 +167,23 @@ pub(crate) fn add_named_edge_pass<'a>(
     let constants = edge_constants(outline, eyebrow, &scene.view.proj.to_cols_array_2d());
     let lines = constants.flags[0] & (EDGE_OUTER | EDGE_INNER | EDGE_LINES) != 0;
     let eyebrows = constants.flags[0] & EDGE_EYEBROW != 0;
-    let pipeline = match (lines, eyebrows) {
-        (true, false) => &pipelines.edges[0],
-        (true, true) => &pipelines.edges[1],
-        _ => &pipelines.edges[2],
+    // The draws: (pipeline, rectangle). The covered eyebrows are looked for only around the
+    // eyebrows (their own draw over the lines-only one there).
+    let scene_pixels = scene_rect(scene);
+    let brow_pixels = scene.view.screen_rect(&scene.eyebrow_bounds, 2.0);
+    let draws: [(&'a Pipeline, Option<PixelRect>); 2] = match (lines, eyebrows) {
+        (true, false) => [
+            (&pipelines.edges[0], scene_pixels),
+            (&pipelines.edges[0], None),
+        ],
+        (true, true) => [
+            (&pipelines.edges[0], scene_pixels),
+            (&pipelines.edges[1], brow_pixels),
+        ],
+        _ => [
+            (&pipelines.edges[2], brow_pixels),
+            (&pipelines.edges[2], None),
+        ],
     };
     let image = |graph: &mut RenderGraph<'a>, label: &str, format| {
         graph.create_image(
@@ -209,9 +225,8 @@ pub(crate) fn add_named_edge_pass<'a>(
     .depth_read_only(&gbuffer.depth);
     // Only the scene's pixels can own a segment (toon stencil); the rest keep the clear,
     // which covers what the line-tile and line passes read: the scene grown by their reach.
-    let rect = scene_rect(scene);
     pass.execute(move |ctx| {
-        let Some((x, y, w, h)) = rect else {
+        let Some((x, y, w, h)) = scene_pixels else {
             return Ok(());
         };
         let m = READ_MARGIN;
@@ -222,11 +237,16 @@ pub(crate) fn add_named_edge_pass<'a>(
             h + 2 * m,
         );
         ctx.clear_color_rect(0, cleared, ClearValue::ColorUint([0; 4]));
-        ctx.set_scissor(x, y, w, h);
-        ctx.bind_pipeline(pipeline)?;
-        ctx.set_stencil_reference(STENCIL_TOON);
-        ctx.push_constants(pipeline, constants.as_bytes())?;
-        ctx.draw(3);
+        for (pipeline, rect) in &draws {
+            let Some((x, y, w, h)) = *rect else {
+                continue;
+            };
+            ctx.set_scissor(x, y, w, h);
+            ctx.bind_pipeline(pipeline)?;
+            ctx.set_stencil_reference(STENCIL_TOON);
+            ctx.push_constants(pipeline, constants.as_bytes())?;
+            ctx.draw(3);
+        }
         Ok(())
     });
     Edges { segments }
@@ -234,13 +254,13 @@ pub(crate) fn add_named_edge_pass<'a>(
 
 /// The screen rectangle (x, y, width, height) of the scene's pixels, with a margin of two
 /// pixels; `None` when nothing can be drawn.
-pub fn scene_rect(scene: &GpuScene) -> Option<(u32, u32, u32, u32)> {
+pub fn scene_rect(scene: &GpuScene) -> Option<PixelRect> {
     scene.view.screen_rect(&scene.bounds, 2.0)
 }
 
 /// The tiles (x, y, width, height in tiles) whose line window can reach into the pixel
 /// rectangle `rect`: `rect` grown by `reach` pixels, in whole [`TILE_SIZE`] tiles.
-pub fn tile_rect(rect: (u32, u32, u32, u32), reach: u32) -> (u32, u32, u32, u32) {
+pub fn tile_rect(rect: PixelRect, reach: u32) -> PixelRect {
     let (x, y, w, h) = rect;
     let x0 = x.saturating_sub(reach) / TILE_SIZE;
     let y0 = y.saturating_sub(reach) / TILE_SIZE;
@@ -260,7 +280,7 @@ pub fn add_tile_pass<'a>(
     segments: &ImageHandle,
     reach: u32,
     size: (u32, u32),
-    rect: Option<(u32, u32, u32, u32)>,
+    rect: Option<PixelRect>,
     name: &str,
 ) -> ImageHandle {
     let (width, height) = size;

@@ -86,6 +86,26 @@ pub struct GpuScene {
     pub view: View,
     /// World-space bounds of every instance.
     pub bounds: crate::scene::Aabb,
+    /// World-space bounds of the eyebrow instances (those drawn into the custom depth).
+    pub eyebrow_bounds: crate::scene::Aabb,
+}
+
+/// World-space bounds of the instances whose material is a toon eyebrow.
+fn eyebrow_bounds(scene: &Scene) -> crate::scene::Aabb {
+    let mut bounds = crate::scene::Aabb::EMPTY;
+    for inst in &scene.instances {
+        let Some(p) = scene.primitives.get(inst.primitive) else {
+            continue;
+        };
+        let model = scene
+            .materials
+            .get(p.material)
+            .and_then(|m| m.toon.as_ref());
+        if model.map(|t| t.model) == Some(ToonModel::Eyebrow) {
+            bounds = bounds.union(&p.bounds.transformed(&inst.world));
+        }
+    }
+    bounds
 }
 
 fn draw_list(scene: &Scene) -> Result<(Vec<Draw>, Vec<InstanceData>)> {
@@ -243,6 +263,7 @@ impl GpuScene {
             textures,
             view: View::default(),
             bounds: scene.bounds,
+            eyebrow_bounds: eyebrow_bounds(scene),
         };
         gpu.set_view(&View::default())?;
         Ok(gpu)
