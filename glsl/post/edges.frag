@@ -118,9 +118,16 @@ uint width_code(float width) {
 void main() {
     ivec2 p = ivec2(gl_FragCoord.xy);
     ivec2 size = ivec2(frame.viewport.xy);
-    float d = texelFetch(u_depth, p, 0).r;
+    // This pixel's depth and its four neighbours' from two gathers at the corners before
+    // and after it (left, this, up | down, right), the depths two pixels away fetched.
+    vec2 texel = 1.0 / vec2(size);
+    vec4 before = textureGather(u_depth, vec2(p) * texel, 0);
+    vec4 after = textureGather(u_depth, vec2(p + 1) * texel, 0);
+    float d = before.y;
     Px me = px_at(p, d);
-    // The neighbours' depths (1 = background outside the image) and those two pixels away.
+    // The neighbours' depths (2 = outside the image: no pair) and those two pixels away
+    // (1 = background outside the image).
+    vec4 gathered = vec4(before.x, after.z, before.z, after.x);
     float near_d[4];
     float far_d[4];
     for (int k = 0; k < 4; k++) {
@@ -128,7 +135,7 @@ void main() {
         ivec2 r = p + 2 * DIRECTIONS[k];
         bool q_in = all(greaterThanEqual(q, ivec2(0))) && all(lessThan(q, size));
         bool r_in = all(greaterThanEqual(r, ivec2(0))) && all(lessThan(r, size));
-        near_d[k] = q_in ? texelFetch(u_depth, clamp(q, ivec2(0), size - 1), 0).r : 2.0;
+        near_d[k] = q_in ? gathered[k] : 2.0;
         far_d[k] = r_in ? texelFetch(u_depth, clamp(r, ivec2(0), size - 1), 0).r : 1.0;
     }
     bool hidden_brow = false;
