@@ -52,6 +52,14 @@ float coverage(ivec2 p, out uint owner) {
     uint best_word = 0u;
     LINE_LOOP for (int j = -REACH; j <= REACH; j++) {
         LINE_LOOP for (int i = -REACH; i <= REACH; i++) {
+#if LINE_REACH >= 2
+            // A corner texel's segments lie at least sqrt(2) (reach - 1/2) >= reach away:
+            // beyond any line this reach serves (width <= 2 (reach - 1)), so they can give no
+            // coverage (and, as the nearest, only a coverage of 0).
+            if (abs(i) == REACH && abs(j) == REACH) {
+                continue;
+            }
+#endif
             ivec2 q = p + ivec2(i, j);
             bool inside = all(greaterThanEqual(q, ivec2(0))) && all(lessThan(q, size));
             uvec2 texel = texelFetch(u_segments, clamp(q, ivec2(0), size - 1), 0).xy;
