@@ -1,4 +1,5 @@
 #version 460
+#extension GL_EXT_control_flow_attributes : require
 // Edge pass: finds the line segments of the G-buffer. It runs on toon pixels only (stencil
 // test on the TOON bit; no other material can own a line) and tests the pair each pixel
 // forms with each of its four neighbours. A pair's segment is stored once, by its owner:
@@ -130,7 +131,7 @@ void main() {
     vec4 gathered = vec4(before.x, after.z, before.z, after.x);
     float near_d[4];
     float far_d[4];
-    for (int k = 0; k < 4; k++) {
+    [[unroll]] for (int k = 0; k < 4; k++) {
         ivec2 q = p + DIRECTIONS[k];
         ivec2 r = p + 2 * DIRECTIONS[k];
         bool q_in = all(greaterThanEqual(q, ivec2(0))) && all(lessThan(q, size));
@@ -144,7 +145,7 @@ void main() {
         hidden_brow = dc < 1.0 && abs(linear_depth(dc) - linear_depth(d)) >= pc.thresholds.w;
     }
     uint kinds = 0u;
-    for (int k = 0; k < 4; k++) {
+    [[unroll]] for (int k = 0; k < 4; k++) {
         ivec2 q = clamp(p + DIRECTIONS[k], ivec2(0), size - 1);
         // 2.0: outside the image, no pair.
         float dq = near_d[k];
