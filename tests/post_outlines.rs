@@ -1,11 +1,12 @@
 //! The outline pass on lavapipe: silhouette-only outer lines of a cube in front of a plane,
 //! widths in proportion to the resolution, no false lines on a grazing plane or in a
 //! sphere's interior, a closed outer outline on a flat-shaded (split-normal) cube, inner
-//! lines on its creases, and the edge detector and line coverage against the Rust twin.
+//! lines on its creases, the edge detector and line coverage against the Rust twin, and no
+//! stale segments from an earlier frame (the pooled edge image is cleared only in part).
 
 mod common;
 
-use common::post_render::{render_post, PostFrame};
+use common::post_render::{render_post, Chain, PostFrame, PostRig};
 use common::post_scenes::{convex_hull, cube, floor, perimeter, polygon_distance, toon};
 use common::scenes::{quad, scene_of, sphere};
 use glam::{Mat4, Vec3};
@@ -492,6 +493,57 @@ fn edges_and_line_coverage_match_the_rust_twin() {
         "{bad} pixels differ from the twin line pass (worst {} at {})",
         worst.0,
         worst.1
+    );
+    common::assert_clean(&device);
+}
+
+#[test]
+fn a_moved_camera_reads_no_stale_segments() {
+    // The edge image is pooled and cleared only around the scene: after a frame with the
+    // cube a little to the left, a frame with it a little to the right (the old outline
+    // inside the new frame's cleared area, on pixels the new frame's edge pass does not
+    // shade) must equal a fresh renderer's.
+    let device = common::validated_device();
+    let scene = cube_scene(false);
+    let settings = PostSettings::default();
+    let view_at = |x: f32| {
+        View::look_at(
+            Vec3::new(x, 0.0, 9.0),
+            Vec3::new(x, 0.0, 0.0),
+            40f32.to_radians(),
+            480,
+            270,
+        )
+    };
+    let (left, right) = (view_at(0.3), view_at(-0.3));
+    let mut reused = PostRig::new(&device, &scene, &left, &rig());
+    let first = reused.render(&settings, Chain::Fused, true);
+    reused.gpu.set_view(&right).expect("view");
+    reused.view = right;
+    let second = reused.render(&settings, Chain::Fused, true);
+    let fresh = PostRig::new(&device, &scene, &right, &rig()).render(&settings, Chain::Fused, true);
+    let lined = |f: &PostFrame| {
+        (0..f.post.len())
+            .filter(|&i| f.coverage(i, MAGENTA) > 0.5)
+            .count()
+    };
+    assert!(
+        lined(&first) > 200 && lined(&second) > 200,
+        "both frames draw the outline"
+    );
+    let moved = (0..first.post.len())
+        .filter(|&i| (first.coverage(i, MAGENTA) > 0.5) != (second.coverage(i, MAGENTA) > 0.5))
+        .count();
+    assert!(moved > 200, "the outline moved ({moved} pixels changed)");
+    let stale = second
+        .post
+        .iter()
+        .zip(&fresh.post)
+        .filter(|(a, b)| a != b)
+        .count();
+    assert_eq!(
+        stale, 0,
+        "{stale} pixels differ from a fresh renderer's frame"
     );
     common::assert_clean(&device);
 }

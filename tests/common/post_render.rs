@@ -162,11 +162,25 @@ impl<'d> PostRig<'d> {
                 .map(|c| [c[0], c[1], c[2], c[3]])
                 .collect()
         });
+        // The edge image is defined inside edge_image_rect only (outside it the pooled
+        // image keeps an earlier frame's texels, which no pass reads): 0 outside here.
+        let defined = sumi_post::outline::edge_image_rect(&self.gpu).unwrap_or((0, 0, 0, 0));
+        let inside = |i: usize| {
+            let (x, y) = ((i as u32) % w, (i as u32) / w);
+            x >= defined.0
+                && y >= defined.1
+                && x - defined.0 < defined.2
+                && y - defined.1 < defined.3
+        };
         let edges = edges_id.map(|id| {
             frame
                 .readback(id)
                 .chunks_exact(8)
-                .map(|c| {
+                .enumerate()
+                .map(|(i, c)| {
+                    if !inside(i) {
+                        return [0, 0];
+                    }
                     let word = |i: usize| u32::from_le_bytes([c[i], c[i + 1], c[i + 2], c[i + 3]]);
                     [word(0), word(4)]
                 })

@@ -30,8 +30,24 @@ pub const OUTLINE_PASS: &str = "outlines";
 pub struct Edges {
     /// Per pixel: its segment word (its material, the kinds of the segments it owns on its
     /// four sides, the covered-eyebrow flag) and its width word (the widths of its outer,
-    /// inner and colour lines), [`EDGE_FORMAT`].
+    /// inner and colour lines), [`EDGE_FORMAT`]. Defined only inside [`edge_image_rect`]
+    /// (0 there where nothing was found); the texels outside are never read by the post
+    /// passes and hold whatever the pooled image held before.
     pub segments: ImageHandle,
+}
+
+/// The part of the edge image the edge pass defines for `scene` (clamp it to the image):
+/// the scene's screen rectangle grown by what the line-tile and line passes can read around
+/// it. `None` when nothing can be drawn (then no texel is written).
+pub fn edge_image_rect(scene: &GpuScene) -> Option<PixelRect> {
+    let (x, y, w, h) = scene_rect(scene)?;
+    let m = READ_MARGIN;
+    Some((
+        x.saturating_sub(m),
+        y.saturating_sub(m),
+        w + 2 * m,
+        h + 2 * m,
+    ))
 }
 
 /// The affine map q = A d + B from device depth d to the quantity the edge pass compares:
@@ -225,17 +241,11 @@ pub(crate) fn add_named_edge_pass<'a>(
     .depth_read_only(&gbuffer.depth);
     // Only the scene's pixels can own a segment (toon stencil); the rest keep the clear,
     // which covers what the line-tile and line passes read: the scene grown by their reach.
+    let cleared = edge_image_rect(scene);
     pass.execute(move |ctx| {
-        let Some((x, y, w, h)) = scene_pixels else {
+        let Some(cleared) = cleared else {
             return Ok(());
         };
-        let m = READ_MARGIN;
-        let cleared = (
-            x.saturating_sub(m),
-            y.saturating_sub(m),
-            w + 2 * m,
-            h + 2 * m,
-        );
         ctx.clear_color_rect(0, cleared, ClearValue::ColorUint([0; 4]));
         for (pipeline, rect) in &draws {
             let Some((x, y, w, h)) = *rect else {
