@@ -72,7 +72,8 @@ pub(crate) fn add_line_pass<'a>(
     let (width, height) = (gbuffer.width, gbuffer.height);
     let mut constants = line_constants(width, height, inputs.reach, inputs.outline, inputs.eyebrow);
     // Only the tiles that can reach the scene's pixels are drawn (the others hold no line).
-    let Some((x0, y0, tiles_x, tiles_y)) = scene_rect(scene).map(|r| tile_rect(r, inputs.reach))
+    let Some((x0, y0, tiles_x, tiles_y)) =
+        scene_rect(scene).map(|r| tile_rect(r, inputs.reach, (width, height)))
     else {
         return;
     };

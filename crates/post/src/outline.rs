@@ -268,14 +268,16 @@ pub fn scene_rect(scene: &GpuScene) -> Option<PixelRect> {
     scene.view.screen_rect(&scene.bounds, 2.0)
 }
 
-/// The tiles (x, y, width, height in tiles) whose line window can reach into the pixel
-/// rectangle `rect`: `rect` grown by `reach` pixels, in whole [`TILE_SIZE`] tiles.
-pub fn tile_rect(rect: PixelRect, reach: u32) -> PixelRect {
+/// The tiles (x, y, width, height in tiles) of a `size` render whose line window can reach
+/// into the pixel rectangle `rect`: `rect` grown by `reach` pixels, in whole [`TILE_SIZE`]
+/// tiles, within the image's tiles.
+pub fn tile_rect(rect: PixelRect, reach: u32, size: (u32, u32)) -> PixelRect {
     let (x, y, w, h) = rect;
-    let x0 = x.saturating_sub(reach) / TILE_SIZE;
-    let y0 = y.saturating_sub(reach) / TILE_SIZE;
-    let x1 = (x + w + reach).div_ceil(TILE_SIZE);
-    let y1 = (y + h + reach).div_ceil(TILE_SIZE);
+    let (tiles_x, tiles_y) = (size.0.div_ceil(TILE_SIZE), size.1.div_ceil(TILE_SIZE));
+    let x0 = (x.saturating_sub(reach) / TILE_SIZE).min(tiles_x);
+    let y0 = (y.saturating_sub(reach) / TILE_SIZE).min(tiles_y);
+    let x1 = (x + w + reach).div_ceil(TILE_SIZE).clamp(x0, tiles_x);
+    let y1 = (y + h + reach).div_ceil(TILE_SIZE).clamp(y0, tiles_y);
     (x0, y0, x1 - x0, y1 - y0)
 }
 
@@ -309,7 +311,7 @@ pub fn add_tile_pass<'a>(
     pass.bind_sampled_with(t::U_SEGMENTS, segments, pipelines.nearest.raw)
         .color(&mut out, LoadOp::Clear(ClearValue::Color([0.0; 4])));
     let pipeline = &pipelines.tiles;
-    let tiles = rect.map(|r| tile_rect(r, reach));
+    let tiles = rect.map(|r| tile_rect(r, reach, size));
     pass.execute(move |ctx| {
         let Some((x, y, w, h)) = tiles else {
             return Ok(());
@@ -387,7 +389,10 @@ mod tests {
     #[test]
     fn tile_rect_covers_the_grown_rectangle() {
         // Pixels 10..30 grown by 3: 7..33, tiles 0..5 of 8 pixels (0..40).
-        assert_eq!(tile_rect((10, 10, 20, 20), 3), (0, 0, 5, 5));
-        assert_eq!(tile_rect((16, 8, 8, 8), 0), (2, 1, 1, 1));
+        assert_eq!(tile_rect((10, 10, 20, 20), 3, (100, 100)), (0, 0, 5, 5));
+        assert_eq!(tile_rect((16, 8, 8, 8), 0, (100, 100)), (2, 1, 1, 1));
+        // At the image's border: no tile beyond the image's 13 x 13 tiles.
+        assert_eq!(tile_rect((90, 90, 10, 10), 3, (100, 100)), (10, 10, 3, 3));
+        assert_eq!(tile_rect((0, 0, 100, 100), 17, (100, 100)), (0, 0, 13, 13));
     }
 }
