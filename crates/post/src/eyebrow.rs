@@ -2,8 +2,8 @@
 //! depth there differs by at least the threshold (hair in front), the eyebrow colour is
 //! drawn with an opacity, and the covered eyebrow gets its outline.
 
-use crate::lines::{add_line_pass, LineInputs};
-use crate::outline::{add_named_edge_pass, add_tile_pass, line_reach, scene_rect, widest_line};
+use crate::lines::{add_line_chain, LineChain};
+use crate::outline::{line_reach, widest_line};
 use crate::pipelines::PostPipelines;
 use crate::settings::EyebrowParams;
 use sumi_core::graph::{ImageHandle, RenderGraph};
@@ -32,40 +32,12 @@ pub fn add_eyebrow_pass<'a>(
         return hdr;
     }
     let reach = line_reach(widest_line(&[], None, Some(params)), gbuffer.height);
-    let edges = add_named_edge_pass(
-        graph,
-        pipelines,
-        gbuffer,
-        scene,
-        None,
-        Some(params),
-        EYEBROW_EDGE_PASS,
-    );
-    let size = (gbuffer.width, gbuffer.height);
-    let tiles = add_tile_pass(
-        graph,
-        pipelines,
-        &edges.segments,
-        reach,
-        size,
-        scene_rect(scene),
-        EYEBROW_TILE_PASS,
-    );
-    let inputs = LineInputs {
-        edges: &edges,
-        tiles: &tiles,
-        reach,
+    let chain = LineChain {
         outline: None,
         eyebrow: Some(params),
+        reach,
+        names: [EYEBROW_EDGE_PASS, EYEBROW_TILE_PASS, EYEBROW_PASS],
     };
-    add_line_pass(
-        graph,
-        pipelines,
-        gbuffer,
-        scene,
-        &mut hdr,
-        &inputs,
-        EYEBROW_PASS,
-    );
+    add_line_chain(graph, pipelines, gbuffer, scene, &mut hdr, &chain);
     hdr
 }

@@ -34,8 +34,8 @@ pub use settings::{
     EyebrowParams, HairShadowParams, LineKind, OutlineParams, OutputParams, PostSettings, Tonemap,
 };
 
-use lines::{add_line_pass, LineInputs};
-use outline::{add_edge_pass, add_tile_pass, line_reach, widest_line, Edges};
+use lines::{add_line_chain, LineChain};
+use outline::{line_reach, widest_line, Edges};
 use sumi_core::graph::{ImageHandle, RenderGraph};
 use sumi_gbuffer::base_pass::GBufferTargets;
 use sumi_gbuffer::upload::GpuScene;
@@ -85,27 +85,13 @@ pub fn add_post_passes<'a>(
     );
     let mut edges = None;
     if reach > 0 || eyebrow.is_some() {
-        let found = add_edge_pass(graph, pipelines, gbuffer, scene, outline, eyebrow);
-        let size = (gbuffer.width, gbuffer.height);
-        let tiles = add_tile_pass(
-            graph,
-            pipelines,
-            &found.segments,
-            reach,
-            size,
-            outline::scene_rect(scene),
-            outline::TILE_PASS,
-        );
-        let inputs = LineInputs {
-            edges: &found,
-            tiles: &tiles,
-            reach,
+        let chain = LineChain {
             outline,
             eyebrow,
+            reach,
+            names: [outline::EDGE_PASS, outline::TILE_PASS, LINE_PASS],
         };
-        add_line_pass(
-            graph, pipelines, gbuffer, scene, &mut hdr, &inputs, LINE_PASS,
-        );
+        let found = add_line_chain(graph, pipelines, gbuffer, scene, &mut hdr, &chain);
         edges = Some(found);
     }
     let display = output::add_output_transform_pass(

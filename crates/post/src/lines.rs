@@ -3,7 +3,7 @@
 //! of the edge pass's segments.
 
 use crate::gpu_types::{LineConstants, FEATURE_EYEBROW, FEATURE_LINES, TILE_SIZE};
-use crate::outline::{scene_rect, tile_rect, Edges};
+use crate::outline::{add_named_edge_pass, add_tile_pass, scene_rect, tile_rect, Edges};
 use crate::pipelines::{PostPipelines, UNROLLED_REACH};
 use crate::settings::{EyebrowParams, OutlineParams};
 use crate::shaders::{lines_frag as b, tile_quads_vert as v};
@@ -14,7 +14,7 @@ use sumi_gbuffer::base_pass::GBufferTargets;
 use sumi_gbuffer::upload::GpuScene;
 
 /// What one line pass draws.
-pub(crate) struct LineInputs<'h> {
+struct LineInputs<'h> {
     pub edges: &'h Edges,
     pub tiles: &'h ImageHandle,
     /// Search reach in pixels (0 = no lines, eyebrow colour only).
@@ -60,7 +60,7 @@ pub fn line_constants(
 }
 
 /// Adds the line pass over `hdr` (in place).
-pub(crate) fn add_line_pass<'a>(
+fn add_line_pass<'a>(
     graph: &mut RenderGraph<'a>,
     pipelines: &'a PostPipelines,
     gbuffer: &GBufferTargets,
@@ -107,4 +107,56 @@ pub(crate) fn add_line_pass<'a>(
         ctx.draw(tiles * 6);
         Ok(())
     });
+}
+
+/// One set of line passes: what they draw and their pass names.
+pub(crate) struct LineChain<'h> {
+    /// The lines of the outline settings, if on.
+    pub outline: Option<&'h OutlineParams>,
+    /// The covered eyebrows (and their outline), if on.
+    pub eyebrow: Option<&'h EyebrowParams>,
+    /// Search reach in pixels (0 = no lines, eyebrow colour only).
+    pub reach: u32,
+    /// Names of the edge, line-tile and line passes.
+    pub names: [&'h str; 3],
+}
+
+/// Adds an edge pass, a line-tile pass and a line pass drawing in place over `hdr`; returns
+/// the edge pass's outputs.
+pub(crate) fn add_line_chain<'a>(
+    graph: &mut RenderGraph<'a>,
+    pipelines: &'a PostPipelines,
+    gbuffer: &GBufferTargets,
+    scene: &'a GpuScene,
+    hdr: &mut ImageHandle,
+    chain: &LineChain<'_>,
+) -> Edges {
+    let [edge_name, tile_name, line_name] = chain.names;
+    let edges = add_named_edge_pass(
+        graph,
+        pipelines,
+        gbuffer,
+        scene,
+        chain.outline,
+        chain.eyebrow,
+        edge_name,
+    );
+    let tiles = add_tile_pass(
+        graph,
+        pipelines,
+        &edges.segments,
+        chain.reach,
+        (gbuffer.width, gbuffer.height),
+        scene_rect(scene),
+        tile_name,
+    );
+    let inputs = LineInputs {
+        edges: &edges,
+        tiles: &tiles,
+        reach: chain.reach,
+        outline: chain.outline,
+        eyebrow: chain.eyebrow,
+    };
+    add_line_pass(graph, pipelines, gbuffer, scene, hdr, &inputs, line_name);
+    edges
 }

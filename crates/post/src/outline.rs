@@ -4,7 +4,7 @@
 
 use crate::gpu_types::{EdgeConstants, TileConstants, TILE_SIZE};
 use crate::gpu_types::{EDGE_EYEBROW, EDGE_INNER, EDGE_LINES, EDGE_OUTER};
-use crate::lines::{add_line_pass, LineInputs};
+use crate::lines::{add_line_chain, LineChain};
 use crate::pipelines::{PostPipelines, EDGE_FORMAT, TILE_FORMAT};
 use crate::settings::{EyebrowParams, OutlineParams};
 use crate::shaders::{edges_frag as b, line_tiles_frag as t};
@@ -341,34 +341,13 @@ pub fn add_outline_pass<'a>(
     if !params.enabled || reach == 0 {
         return hdr;
     }
-    let edges = add_edge_pass(graph, pipelines, gbuffer, scene, Some(params), None);
-    let size = (gbuffer.width, gbuffer.height);
-    let rect = scene_rect(scene);
-    let tiles = add_tile_pass(
-        graph,
-        pipelines,
-        &edges.segments,
-        reach,
-        size,
-        rect,
-        TILE_PASS,
-    );
-    let inputs = LineInputs {
-        edges: &edges,
-        tiles: &tiles,
-        reach,
+    let chain = LineChain {
         outline: Some(params),
         eyebrow: None,
+        reach,
+        names: [EDGE_PASS, TILE_PASS, OUTLINE_PASS],
     };
-    add_line_pass(
-        graph,
-        pipelines,
-        gbuffer,
-        scene,
-        &mut hdr,
-        &inputs,
-        OUTLINE_PASS,
-    );
+    add_line_chain(graph, pipelines, gbuffer, scene, &mut hdr, &chain);
     hdr
 }
 
