@@ -82,7 +82,7 @@ bool side_fails(float d_near, float d_far, float q_other) {
     return abs(q_pred - q_other) > pc.thresholds.x * min(q_pred, q_other);
 }
 
-// Whether a depth discontinuity separates a and b (a the left / upper pixel): their linear
+// Whether a depth discontinuity separates a and b (symmetric in the two): their linear
 // depths differ by more than the threshold (relative to the nearer), and, with the slope
 // correction, neither side's plane explains the other side (each side's plane extrapolated
 // from its two pixels; `a_out` is the depth one pixel beyond a, away from b, `b_out` one
@@ -94,8 +94,8 @@ bool depth_edge(Px a, Px b, float a_out, float b_out) {
     return plain && corrected;
 }
 
-// The kind of line (KIND_*, 0 = none) the pair (a, b) draws, a being the left / upper
-// pixel and the owner having `flags`.
+// The kind of line (KIND_*, 0 = none) the pair (a, b) draws, the owner having `flags`.
+// Every test is symmetric in a and b, so each pixel passes itself as a.
 uint pair_kind(Px a, Px b, float a_out, float b_out, uint flags) {
     bool outlined = (flags & GBUFFER_FLAG_OUTLINE) != 0u;
     if (outlined && (pc.flags.x & EDGE_OUTER) != 0u

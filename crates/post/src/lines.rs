@@ -2,8 +2,8 @@
 //! line-tile pass marked, it paints the covered eyebrows' colour and the anti-aliased lines
 //! of the edge pass's segments.
 
-use crate::gpu_types::{LineConstants, FEATURE_EYEBROW, FEATURE_LINES, TILE_SIZE};
-use crate::outline::{add_named_edge_pass, add_tile_pass, scene_rect, tile_rect, Edges};
+use crate::gpu_types::{LineConstants, FEATURE_EYEBROW, FEATURE_LINES};
+use crate::outline::{add_named_edge_pass, add_tile_pass, scene_rect, tile_rect, Edges, PixelRect};
 use crate::pipelines::{PostPipelines, UNROLLED_REACH};
 use crate::settings::{EyebrowParams, OutlineParams};
 use crate::shaders::{lines_frag as b, tile_quads_vert as v};
@@ -17,6 +17,8 @@ use sumi_gbuffer::upload::GpuScene;
 struct LineInputs<'h> {
     pub edges: &'h Edges,
     pub tiles: &'h ImageHandle,
+    /// The tiles drawn (x, y, width, height in tiles): those that can reach the scene.
+    pub drawn: PixelRect,
     /// Search reach in pixels (0 = no lines, eyebrow colour only).
     pub reach: u32,
     /// The lines of the outline settings, if on.
@@ -25,10 +27,12 @@ struct LineInputs<'h> {
     pub eyebrow: Option<&'h EyebrowParams>,
 }
 
-/// The line pass's push constants for a `width` x `height` render.
+/// The line pass's push constants for a `width` x `height` render that draws the tiles of
+/// `tiles` (x, y, width, height in tiles; see [`tile_rect`]).
 pub fn line_constants(
     width: u32,
     height: u32,
+    tiles: PixelRect,
     reach: u32,
     outline: Option<&OutlineParams>,
     eyebrow: Option<&EyebrowParams>,
@@ -54,8 +58,8 @@ pub fn line_constants(
             c.size[2] = e.outline_width * height as f32 / 1080.0;
         }
     }
-    // The whole image's tiles; add_line_pass narrows this to the scene's tiles.
-    c.flags = [features, reach, 0, width.div_ceil(TILE_SIZE)];
+    let (x0, y0, tiles_x, _) = tiles;
+    c.flags = [features, reach, x0 | (y0 << 16), tiles_x];
     c
 }
 
@@ -70,16 +74,15 @@ fn add_line_pass<'a>(
     name: &str,
 ) {
     let (width, height) = (gbuffer.width, gbuffer.height);
-    let mut constants = line_constants(width, height, inputs.reach, inputs.outline, inputs.eyebrow);
-    // Only the tiles that can reach the scene's pixels are drawn (the others hold no line).
-    let Some((x0, y0, tiles_x, tiles_y)) =
-        scene_rect(scene).map(|r| tile_rect(r, inputs.reach, (width, height)))
-    else {
-        return;
-    };
-    constants.flags[2] = x0 | (y0 << 16);
-    constants.flags[3] = tiles_x;
-    let tiles = tiles_x * tiles_y;
+    let constants = line_constants(
+        width,
+        height,
+        inputs.drawn,
+        inputs.reach,
+        inputs.outline,
+        inputs.eyebrow,
+    );
+    let tiles = inputs.drawn.2 * inputs.drawn.3;
     let nearest = pipelines.nearest.raw;
     let mut pass = graph.add_pass(name, PassKind::Raster);
     // The tile image is read by the vertex shader (it culls the tiles without lines).
@@ -141,22 +144,28 @@ pub(crate) fn add_line_chain<'a>(
         chain.eyebrow,
         edge_name,
     );
+    // Only the tiles that can reach the scene's pixels run (the others hold no line).
+    let size = (gbuffer.width, gbuffer.height);
+    let drawn = scene_rect(scene).map(|r| tile_rect(r, chain.reach, size));
     let tiles = add_tile_pass(
         graph,
         pipelines,
         &edges.segments,
         chain.reach,
-        (gbuffer.width, gbuffer.height),
-        scene_rect(scene),
+        size,
+        drawn,
         tile_name,
     );
-    let inputs = LineInputs {
-        edges: &edges,
-        tiles: &tiles,
-        reach: chain.reach,
-        outline: chain.outline,
-        eyebrow: chain.eyebrow,
-    };
-    add_line_pass(graph, pipelines, gbuffer, scene, hdr, &inputs, line_name);
+    if let Some(drawn) = drawn {
+        let inputs = LineInputs {
+            edges: &edges,
+            tiles: &tiles,
+            drawn,
+            reach: chain.reach,
+            outline: chain.outline,
+            eyebrow: chain.eyebrow,
+        };
+        add_line_pass(graph, pipelines, gbuffer, scene, hdr, &inputs, line_name);
+    }
     edges
 }

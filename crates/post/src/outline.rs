@@ -10,7 +10,7 @@ use crate::settings::{EyebrowParams, OutlineParams};
 use crate::shaders::{edges_frag as b, line_tiles_frag as t};
 use sumi_core::graph::{ClearValue, ImageHandle, LoadOp, PassKind, RenderGraph, TransientImage};
 use sumi_core::vk;
-use sumi_core::{DescriptorKind, Pipeline};
+use sumi_core::DescriptorKind;
 use sumi_gbuffer::base_pass::GBufferTargets;
 use sumi_gbuffer::encoding::{FLAG_EYEBROW, FLAG_OUTLINE};
 use sumi_gbuffer::gpu_types::{MaterialParams, STENCIL_TOON};
@@ -40,14 +40,18 @@ pub struct Edges {
 /// the scene's screen rectangle grown by what the line-tile and line passes can read around
 /// it. `None` when nothing can be drawn (then no texel is written).
 pub fn edge_image_rect(scene: &GpuScene) -> Option<PixelRect> {
-    let (x, y, w, h) = scene_rect(scene)?;
+    scene_rect(scene).map(read_area)
+}
+
+/// `rect` grown by [`READ_MARGIN`] on every side.
+fn read_area((x, y, w, h): PixelRect) -> PixelRect {
     let m = READ_MARGIN;
-    Some((
+    (
         x.saturating_sub(m),
         y.saturating_sub(m),
         w + 2 * m,
         h + 2 * m,
-    ))
+    )
 }
 
 /// The affine map q = A d + B from device depth d to the quantity the edge pass compares:
@@ -183,24 +187,13 @@ pub(crate) fn add_named_edge_pass<'a>(
     let constants = edge_constants(outline, eyebrow, &scene.view.proj.to_cols_array_2d());
     let lines = constants.flags[0] & (EDGE_OUTER | EDGE_INNER | EDGE_LINES) != 0;
     let eyebrows = constants.flags[0] & EDGE_EYEBROW != 0;
-    // The draws: (pipeline, rectangle). The covered eyebrows are looked for only around the
-    // eyebrows (their own draw over the lines-only one there).
+    // The draws (pipeline, rectangle): the lines over the scene, the covered eyebrows only
+    // around the eyebrows (a second draw over the lines-only one there).
     let scene_pixels = scene_rect(scene);
     let brow_pixels = scene.view.screen_rect(&scene.eyebrow_bounds, 2.0);
-    let draws: [(&'a Pipeline, Option<PixelRect>); 2] = match (lines, eyebrows) {
-        (true, false) => [
-            (&pipelines.edges[0], scene_pixels),
-            (&pipelines.edges[0], None),
-        ],
-        (true, true) => [
-            (&pipelines.edges[0], scene_pixels),
-            (&pipelines.edges[1], brow_pixels),
-        ],
-        _ => [
-            (&pipelines.edges[2], brow_pixels),
-            (&pipelines.edges[2], None),
-        ],
-    };
+    let line_draw = lines.then_some((&pipelines.edges[0], scene_pixels));
+    let brow_variant = if lines { 1 } else { 2 };
+    let brow_draw = eyebrows.then_some((&pipelines.edges[brow_variant], brow_pixels));
     let image = |graph: &mut RenderGraph<'a>, label: &str, format| {
         graph.create_image(
             label,
@@ -241,14 +234,14 @@ pub(crate) fn add_named_edge_pass<'a>(
     .depth_read_only(&gbuffer.depth);
     // Only the scene's pixels can own a segment (toon stencil); the rest keep the clear,
     // which covers what the line-tile and line passes read: the scene grown by their reach.
-    let cleared = edge_image_rect(scene);
+    let cleared = scene_pixels.map(read_area);
     pass.execute(move |ctx| {
         let Some(cleared) = cleared else {
             return Ok(());
         };
         ctx.clear_color_rect(0, cleared, ClearValue::ColorUint([0; 4]));
-        for (pipeline, rect) in &draws {
-            let Some((x, y, w, h)) = *rect else {
+        for (pipeline, rect) in [line_draw, brow_draw].into_iter().flatten() {
+            let Some((x, y, w, h)) = rect else {
                 continue;
             };
             ctx.set_scissor(x, y, w, h);
@@ -283,16 +276,16 @@ pub fn tile_rect(rect: PixelRect, reach: u32, size: (u32, u32)) -> PixelRect {
 
 /// Adds the line-tile pass: one texel per [`TILE_SIZE`]-pixel tile of a `size` render, 1
 /// where a segment (or a covered-eyebrow pixel) of `segments` lies within `reach` of one of
-/// its pixels. Segments lie only inside the pixel rectangle `rect` (`None`: nowhere), so
-/// only the tiles that can reach it run the shader; the rest stay 0. Returns the
-/// [`TILE_FORMAT`] image.
+/// its pixels. Only the tiles of `tiles` (x, y, width, height in tiles, see [`tile_rect`];
+/// `None`: none) run the shader, the rest stay 0: segments lie only where those tiles
+/// reach. Returns the [`TILE_FORMAT`] image.
 pub fn add_tile_pass<'a>(
     graph: &mut RenderGraph<'a>,
     pipelines: &'a PostPipelines,
     segments: &ImageHandle,
     reach: u32,
     size: (u32, u32),
-    rect: Option<PixelRect>,
+    tiles: Option<PixelRect>,
     name: &str,
 ) -> ImageHandle {
     let (width, height) = size;
@@ -311,7 +304,6 @@ pub fn add_tile_pass<'a>(
     pass.bind_sampled_with(t::U_SEGMENTS, segments, pipelines.nearest.raw)
         .color(&mut out, LoadOp::Clear(ClearValue::Color([0.0; 4])));
     let pipeline = &pipelines.tiles;
-    let tiles = rect.map(|r| tile_rect(r, reach, size));
     pass.execute(move |ctx| {
         let Some((x, y, w, h)) = tiles else {
             return Ok(());
