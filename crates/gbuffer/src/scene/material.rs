@@ -1,5 +1,6 @@
 //! glTF metallic-roughness materials.
 
+use super::mtoon::MToonMaterial;
 use super::toon::ToonMaterial;
 use glam::{Mat3, Vec2, Vec3, Vec4};
 
@@ -102,6 +103,9 @@ pub struct Material {
     /// Toon inputs from `SUMI_materials_toon` or the look file; `None` = default lit
     /// (or unlit).
     pub toon: Option<ToonMaterial>,
+    /// MToon 1.0 inputs (`VRMC_materials_mtoon`, or VRM 0.x MToon migrated); used when
+    /// `toon` is `None` (a look file's toon setup takes precedence).
+    pub mtoon: Option<MToonMaterial>,
 }
 
 impl Default for Material {
@@ -124,6 +128,7 @@ impl Default for Material {
             double_sided: false,
             unlit: false,
             toon: None,
+            mtoon: None,
         }
     }
 }

@@ -258,6 +258,7 @@ pub(crate) fn materials(root: &json::Root, ctx: &Ctx) -> Result<Vec<Material>, S
             double_sided: m.double_sided,
             unlit: ext.is_some_and(|e| e.unlit.is_some()),
             toon,
+            mtoon: None,
         });
     }
     Ok(out)
