@@ -62,6 +62,7 @@ fn input(i: u32) -> GBuffer {
         outline_id: (i % 256) as u8,
         lines_mask: hash(i, 11),
         hair_mask: hash(i, 12),
+        emission: Vec3::new(hash(i, 13), hash(i, 14), hash(i, 15)),
     }
 }
 
@@ -89,6 +90,10 @@ fn input_bytes(pixels: &[GBuffer]) -> Vec<u8> {
             f32::from(g.outline_id),
             g.lines_mask,
             g.hair_mask,
+            0.0,
+            g.emission.x,
+            g.emission.y,
+            g.emission.z,
             0.0,
         ];
         out.extend(values.iter().flat_map(|v| v.to_le_bytes()));

@@ -56,7 +56,8 @@ void main() {
         texelFetch(u_normal, p, 0),
         texelFetch(u_surface, p, 0),
         texelFetch(u_toon, p, 0),
-        texelFetch(u_masks, p, 0));
+        texelFetch(u_masks, p, 0),
+        vec4(0.0)); // no debug view shows the emission target
     vec3 c = vec3(0.0);
     bool background = depth >= 1.0;
     switch (pc.view) {

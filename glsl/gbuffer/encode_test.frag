@@ -9,6 +9,7 @@ struct Input {
     vec4 color_ao;       // rgb linear base colour, a ao
     vec4 toon;           // shadow mask, face sdf, face sdf mirrored, highlight mask
     vec4 masks;          // outline id, lines mask, hair mask, unused
+    vec4 emission;       // emission rgb, unused
 };
 
 layout(binding = 0, std430) readonly buffer Inputs {
@@ -24,6 +25,7 @@ layout(location = 1) out vec4 o_t1;
 layout(location = 2) out vec4 o_t2;
 layout(location = 3) out vec4 o_t3;
 layout(location = 4) out vec4 o_t4;
+layout(location = 5) out vec4 o_t5;
 
 void main() {
     uvec2 p = uvec2(gl_FragCoord.xy);
@@ -44,5 +46,6 @@ void main() {
     g.outline_id = uint(i.masks.x);
     g.lines_mask = i.masks.y;
     g.hair_mask = i.masks.z;
-    encode_gbuffer(g, o_t0, o_t1, o_t2, o_t3, o_t4);
+    g.emission = i.emission.rgb;
+    encode_gbuffer(g, o_t0, o_t1, o_t2, o_t3, o_t4, o_t5);
 }

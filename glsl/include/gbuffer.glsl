@@ -20,6 +20,7 @@ struct GBuffer {
     uint outline_id;
     float lines_mask;
     float hair_mask;
+    vec3 emission;
 };
 
 vec2 oct_sign_not_zero(vec2 v) {
@@ -46,7 +47,7 @@ vec3 oct_decode(vec2 e) {
     return normalize(n);
 }
 
-void encode_gbuffer(GBuffer g, out vec4 t0, out vec4 t1, out vec4 t2, out vec4 t3, out vec4 t4) {
+void encode_gbuffer(GBuffer g, out vec4 t0, out vec4 t1, out vec4 t2, out vec4 t3, out vec4 t4, out vec4 t5) {
     GBufferFields f;
     f.base_color_r = g.base_color.r;
     f.base_color_g = g.base_color.g;
@@ -68,11 +69,14 @@ void encode_gbuffer(GBuffer g, out vec4 t0, out vec4 t1, out vec4 t2, out vec4 t
     f.lines_mask = g.lines_mask;
     f.hair_mask = g.hair_mask;
     f.spare = 0.0;
-    gbuffer_pack(f, t0, t1, t2, t3, t4);
+    f.emission_r = g.emission.r;
+    f.emission_g = g.emission.g;
+    f.emission_b = g.emission.b;
+    gbuffer_pack(f, t0, t1, t2, t3, t4, t5);
 }
 
-GBuffer decode_gbuffer(vec4 t0, vec4 t1, vec4 t2, vec4 t3, vec4 t4) {
-    GBufferFields f = gbuffer_unpack(t0, t1, t2, t3, t4);
+GBuffer decode_gbuffer(vec4 t0, vec4 t1, vec4 t2, vec4 t3, vec4 t4, vec4 t5) {
+    GBufferFields f = gbuffer_unpack(t0, t1, t2, t3, t4, t5);
     GBuffer g;
     g.base_color = vec3(f.base_color_r, f.base_color_g, f.base_color_b);
     g.ao = f.ao;
@@ -89,6 +93,38 @@ GBuffer decode_gbuffer(vec4 t0, vec4 t1, vec4 t2, vec4 t3, vec4 t4) {
     g.outline_id = f.outline_id;
     g.lines_mask = f.lines_mask;
     g.hair_mask = f.hair_mask;
+    g.emission = vec3(f.emission_r, f.emission_g, f.emission_b);
     return g;
+}
+
+// MToon: the shade colour stored square-root encoded in the toon channels, the shift
+// sample in the highlight channel (twin: GBuffer::set_mtoon_shade / mtoon_shade).
+vec3 mtoon_shade_color(GBuffer g) {
+    vec3 s = vec3(g.shadow_mask, g.face_sdf, g.face_sdf_mirrored);
+    return s * s;
+}
+
+// MToon: the rim term over its per-channel bound, square-root encoded in the roughness,
+// metallic and AO channels (twin: GBuffer::set_mtoon_rim / mtoon_rim).
+vec3 mtoon_rim_color(GBuffer g, vec3 bound) {
+    vec3 s = vec3(g.roughness, g.metallic, g.ao);
+    return s * s * bound;
+}
+
+// Twin: sumi_gbuffer::encoding::mtoon_rim_bound (the matcap factor is 0 without a texture).
+vec3 mtoon_rim_bound(vec3 matcap_factor, vec3 rim_color) {
+    return max(max(matcap_factor, vec3(0.0)) + max(rim_color, vec3(0.0)), vec3(1e-6));
+}
+
+void mtoon_store(inout GBuffer g, vec3 shade, float shift_sample, vec3 rim, vec3 bound) {
+    vec3 s = sqrt(clamp(shade, vec3(0.0), vec3(1.0)));
+    g.shadow_mask = s.r;
+    g.face_sdf = s.g;
+    g.face_sdf_mirrored = s.b;
+    g.highlight_mask = shift_sample;
+    vec3 r = sqrt(clamp(rim / bound, vec3(0.0), vec3(1.0)));
+    g.roughness = r.r;
+    g.metallic = r.g;
+    g.ao = r.b;
 }
 #endif

@@ -8,6 +8,7 @@ layout(binding = 0) uniform sampler2D u_color;
 layout(binding = 1) uniform sampler2D u_normal;
 layout(binding = 2) uniform sampler2D u_surface;
 layout(binding = 3) uniform sampler2D u_toon;
+layout(binding = 4) uniform sampler2D u_emission;
 layout(binding = 5) uniform sampler2D u_depth;
 layout(binding = 6) uniform sampler2D u_ramp;
 layout(binding = 7) uniform sampler2D u_shadow;

@@ -7,6 +7,7 @@
 #include "scene_types.glsl"
 #include "toon_brdf.glsl"
 #include "toon_lights.glsl"
+#include "mtoon_lighting.glsl"
 
 // The ramp atlas row `row` at shading value `s`, filtered linearly along the row exactly
 // like the Rust twin (two texel fetches, so GPU and twin agree to float precision).
@@ -33,8 +34,12 @@ float toon_value(GBuffer g, uint model, uint mi, vec4 toon, vec3 l, float visibi
 // per-model pipelines, so the branches below fold away) and material row `mi`.
 vec3 shade_pixel(GBuffer g, uint model, uint mi, vec3 p, vec3 v) {
     vec3 base = g.base_color;
+    vec3 emission = materials[mi].emissive_cutoff.rgb * g.emission;
     if (model == SHADING_MODEL_UNLIT) {
-        return base;
+        return base + emission;
+    }
+    if (model == SHADING_MODEL_MTOON) {
+        return shade_mtoon(g, mi, p, v) + emission;
     }
     uint count = min(params.counts.x, uint(lights.length()));
     uint main_light = params.counts.y;
@@ -78,11 +83,11 @@ vec3 shade_pixel(GBuffer g, uint model, uint mi, vec3 p, vec3 v) {
         }
         total += rim;
     }
-    return total;
+    return total + emission;
 }
 
 // The lit colour of pixel `px` (alpha 0 on background). `model_class` 0 branches on the
-// pixel's shading model; 1 body, 2 face, 3 hair fix it; 4 = the non-toon models.
+// pixel's shading model; 1 body, 2 face, 3 hair fix it; 4 = the non-toon models; 5 MToon.
 vec4 light_pixel(ivec2 px, vec2 size, uint model_class) {
     float depth = texelFetch(u_depth, px, 0).r;
     if (depth >= 1.0) {
@@ -93,7 +98,8 @@ vec4 light_pixel(ivec2 px, vec2 size, uint model_class) {
         texelFetch(u_normal, px, 0),
         texelFetch(u_surface, px, 0),
         texelFetch(u_toon, px, 0),
-        vec4(0.0)); // the masks target is for the post passes
+        vec4(0.0), // the masks target is for the post passes
+        texelFetch(u_emission, px, 0));
     vec4 ndc = vec4((vec2(px) + 0.5) / size * 2.0 - 1.0, depth, 1.0);
     vec4 world = frame.inv_view_proj * ndc;
     vec3 p = world.xyz / world.w;
@@ -107,6 +113,8 @@ vec4 light_pixel(ivec2 px, vec2 size, uint model_class) {
         model = SHADING_MODEL_TOON_HAIR;
     } else if (model_class == 4u) {
         model = model == SHADING_MODEL_UNLIT ? SHADING_MODEL_UNLIT : SHADING_MODEL_DEFAULT_LIT;
+    } else if (model_class == 5u) {
+        model = SHADING_MODEL_MTOON;
     }
     return vec4(shade_pixel(g, model, g.material_index, p, v), 1.0);
 }

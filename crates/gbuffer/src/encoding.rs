@@ -76,6 +76,8 @@ pub struct GBuffer {
     pub lines_mask: f32,
     /// Hair mask.
     pub hair_mask: f32,
+    /// Emissive texture sample (linear; 1 where the material has no emissive texture).
+    pub emission: Vec3,
 }
 
 fn index(name: &str) -> usize {
@@ -83,6 +85,14 @@ fn index(name: &str) -> usize {
         .iter()
         .position(|f| f.name == name)
         .unwrap_or(usize::MAX)
+}
+
+/// The largest rim term an MToon material can produce, per channel: the matcap factor (when
+/// it has a matcap texture) plus the parametric rim colour (textures and the fresnel term
+/// are at most 1). The G-buffer stores the rim divided by this bound.
+pub fn mtoon_rim_bound(matcap_factor: Vec3, has_matcap: bool, rim_color: Vec3) -> Vec3 {
+    let matcap = if has_matcap { matcap_factor } else { Vec3::ZERO };
+    (matcap.max(Vec3::ZERO) + rim_color.max(Vec3::ZERO)).max(Vec3::splat(1e-6))
 }
 
 impl GBuffer {
@@ -113,6 +123,9 @@ impl GBuffer {
         set(&mut v, "outline_id", f32::from(self.outline_id));
         set(&mut v, "lines_mask", self.lines_mask);
         set(&mut v, "hair_mask", self.hair_mask);
+        set(&mut v, "emission_r", self.emission.x);
+        set(&mut v, "emission_g", self.emission.y);
+        set(&mut v, "emission_b", self.emission.z);
         v
     }
 
@@ -139,7 +152,45 @@ impl GBuffer {
             outline_id: get("outline_id") as u8,
             lines_mask: get("lines_mask"),
             hair_mask: get("hair_mask"),
+            emission: Vec3::new(get("emission_r"), get("emission_g"), get("emission_b")),
         }
+    }
+
+    /// MToon: the shade colour term (`shadeColorFactor` x shade-multiply texture), stored
+    /// square-root encoded in the toon channels.
+    pub fn mtoon_shade(&self) -> Vec3 {
+        let s = Vec3::new(self.shadow_mask, self.face_sdf, self.face_sdf_mirrored);
+        s * s
+    }
+
+    /// MToon: the shading-shift texture sample (R), in the highlight-mask channel.
+    pub fn mtoon_shift_sample(&self) -> f32 {
+        self.highlight_mask
+    }
+
+    /// MToon: the rim term before lighting (matcap + parametric rim, times the rim-multiply
+    /// texture) divided per channel by `bound` ([`mtoon_rim_bound`]), stored square-root
+    /// encoded in the roughness, metallic and AO channels.
+    pub fn mtoon_rim(&self, bound: Vec3) -> Vec3 {
+        let s = Vec3::new(self.roughness, self.metallic, self.ao);
+        s * s * bound
+    }
+
+    /// MToon: stores a shade colour and a shift sample (the base pass's encoding).
+    pub fn set_mtoon_shade(&mut self, shade: Vec3, shift_sample: f32) {
+        let s = shade.clamp(Vec3::ZERO, Vec3::ONE);
+        self.shadow_mask = s.x.sqrt();
+        self.face_sdf = s.y.sqrt();
+        self.face_sdf_mirrored = s.z.sqrt();
+        self.highlight_mask = shift_sample;
+    }
+
+    /// MToon: stores a rim term divided per channel by `bound` (the base pass's encoding).
+    pub fn set_mtoon_rim(&mut self, rim: Vec3, bound: Vec3) {
+        let r = (rim / bound.max(Vec3::splat(1e-6))).clamp(Vec3::ZERO, Vec3::ONE);
+        self.roughness = r.x.sqrt();
+        self.metallic = r.y.sqrt();
+        self.ao = r.z.sqrt();
     }
 
     /// Encodes into target texels (what the base pass writes).

@@ -19,7 +19,8 @@ gpu_struct! {
         camera_position: vec4,
         /// Render size: width, height, 1/width, 1/height.
         viewport: vec4,
-        /// Near plane, far plane (0 = infinite), output height / 1080, unused.
+        /// Near plane, far plane (0 = infinite), output height / 1080, frame time in seconds
+        /// (drives MToon UV animation).
         params: vec4,
     }
 }
@@ -38,7 +39,10 @@ gpu_struct! {
 
 /// The material texture slots in binding order; `MaterialParams::ids.y` has bit i set when
 /// slot i holds a texture of the material, and `ids.z` bit i when it reads UV1.
-pub const TEXTURE_SLOTS: [&str; 9] = [
+///
+/// MToon materials hold other textures in the toon slots (a material is either toon or
+/// MToon): [`MTOON_SLOTS`] names them.
+pub const TEXTURE_SLOTS: [&str; 10] = [
     "base_color",
     "metallic_roughness",
     "normal",
@@ -48,6 +52,16 @@ pub const TEXTURE_SLOTS: [&str; 9] = [
     "face_sdf",
     "highlight_mask",
     "lines_mask",
+    "emissive",
+];
+
+/// What the toon slots 4..9 hold on an MToon material, in slot order.
+pub const MTOON_SLOTS: [(&str, usize); 5] = [
+    ("shade_multiply", 4),
+    ("shading_shift", 5),
+    ("matcap", 6),
+    ("rim_multiply", 7),
+    ("uv_animation_mask", 8),
 ];
 
 gpu_struct! {
@@ -76,10 +90,23 @@ gpu_struct! {
         head_front: vec4,
         /// World-space head right vector (xyz).
         head_right: vec4,
+        /// MToon: shade colour factor (rgb), shading toony.
+        mtoon_shade: vec4,
+        /// MToon: shading shift factor, shift texture scale, GI equalization, rim lighting mix.
+        mtoon_shift: vec4,
+        /// MToon: parametric rim colour (rgb), fresnel power.
+        mtoon_rim: vec4,
+        /// MToon: matcap factor (rgb, 0 without a matcap texture), rim lift.
+        mtoon_matcap: vec4,
+        /// MToon: UV scroll speed x, y (UV units/s), rotation speed (rad/s), outline lighting mix.
+        mtoon_uv_animation: vec4,
         /// Per slot two rows (a, b, c), (d, e, f) of the KHR_texture_transform: uv' = (a u + b v + c, d u + e v + f).
-        uv_transform: [vec4; 18],
+        uv_transform: [vec4; 20],
     }
 }
+
+/// Bit of `MaterialParams::ids.w` set on MToon materials with UV animation.
+pub const MATERIAL_UV_ANIMATION: u32 = 1 << 24;
 
 /// Stencil bit of face pixels.
 pub const STENCIL_FACE: u32 = 1;
@@ -89,11 +116,15 @@ pub const STENCIL_HAIR: u32 = 2;
 pub const STENCIL_EYEBROW: u32 = 4;
 /// Stencil bit of every toon (character) pixel.
 pub const STENCIL_TOON: u32 = 8;
+/// Stencil bit of MToon pixels (set together with [`STENCIL_TOON`], so post passes treat
+/// them as character pixels; the lighting pass gives them their own pipeline).
+pub const STENCIL_MTOON: u32 = 16;
 
 /// The stencil bits by name, for the generated GLSL constants.
-pub const STENCIL_BITS: [(&str, u32); 4] = [
+pub const STENCIL_BITS: [(&str, u32); 5] = [
     ("FACE", STENCIL_FACE),
     ("HAIR", STENCIL_HAIR),
     ("EYEBROW", STENCIL_EYEBROW),
     ("TOON", STENCIL_TOON),
+    ("MTOON", STENCIL_MTOON),
 ];

@@ -50,8 +50,12 @@ pub struct Field {
     pub meaning: &'static str,
 }
 
-/// The colour targets, in attachment order. 4 bytes each: 20 bytes per pixel in all.
-pub const TARGETS: [Target; 5] = [
+/// The colour targets, in attachment order. 4 bytes each: 24 bytes per pixel in all.
+///
+/// MToon pixels reinterpret the channels that only the toon and PBR models use (as UE's
+/// custom data does per shading model): see the `MToon:` part of each field's meaning and
+/// docs/vrm.md.
+pub const TARGETS: [Target; 6] = [
     Target {
         name: "color",
         kind: TargetKind::Srgb8,
@@ -77,10 +81,15 @@ pub const TARGETS: [Target; 5] = [
         kind: TargetKind::Packed32,
         meaning: "line and hair masks for post passes",
     },
+    Target {
+        name: "emission",
+        kind: TargetKind::Srgb8,
+        meaning: "emissive texture sample (times the material's emissive factor in lighting)",
+    },
 ];
 
 /// Every field, grouped by target.
-pub const FIELDS: [Field; 19] = [
+pub const FIELDS: [Field; 22] = [
     Field {
         name: "base_color_r",
         target: 0,
@@ -111,7 +120,7 @@ pub const FIELDS: [Field; 19] = [
         bit_offset: 24,
         bits: 8,
         kind: FieldKind::Unorm,
-        meaning: "ambient occlusion after intensity (1 = unoccluded)",
+        meaning: "ambient occlusion after intensity (1 = unoccluded); MToon: rim blue",
     },
     Field {
         name: "normal_oct_x",
@@ -151,7 +160,7 @@ pub const FIELDS: [Field; 19] = [
         bit_offset: 0,
         bits: 8,
         kind: FieldKind::Unorm,
-        meaning: "perceptual roughness (default lit)",
+        meaning: "perceptual roughness (default lit); MToon: rim red",
     },
     Field {
         name: "metallic",
@@ -159,7 +168,7 @@ pub const FIELDS: [Field; 19] = [
         bit_offset: 8,
         bits: 8,
         kind: FieldKind::Unorm,
-        meaning: "metallic (default lit)",
+        meaning: "metallic (default lit); MToon: rim green",
     },
     Field {
         name: "material_index",
@@ -175,7 +184,7 @@ pub const FIELDS: [Field; 19] = [
         bit_offset: 0,
         bits: 8,
         kind: FieldKind::Unorm,
-        meaning: "shadow-mask texture sample",
+        meaning: "shadow-mask texture sample; MToon: shade colour red",
     },
     Field {
         name: "face_sdf",
@@ -183,7 +192,7 @@ pub const FIELDS: [Field; 19] = [
         bit_offset: 8,
         bits: 8,
         kind: FieldKind::Unorm,
-        meaning: "face shadow map sampled at u",
+        meaning: "face shadow map sampled at u; MToon: shade colour green",
     },
     Field {
         name: "face_sdf_mirrored",
@@ -191,7 +200,7 @@ pub const FIELDS: [Field; 19] = [
         bit_offset: 16,
         bits: 8,
         kind: FieldKind::Unorm,
-        meaning: "face shadow map sampled at 1 - u",
+        meaning: "face shadow map sampled at 1 - u; MToon: shade colour blue",
     },
     Field {
         name: "highlight_mask",
@@ -199,7 +208,7 @@ pub const FIELDS: [Field; 19] = [
         bit_offset: 24,
         bits: 8,
         kind: FieldKind::Unorm,
-        meaning: "hair highlight (angel ring) mask",
+        meaning: "hair highlight (angel ring) mask; MToon: shading-shift texture sample",
     },
     Field {
         name: "outline_id",
@@ -232,6 +241,30 @@ pub const FIELDS: [Field; 19] = [
         bits: 8,
         kind: FieldKind::Unorm,
         meaning: "reserved",
+    },
+    Field {
+        name: "emission_r",
+        target: 5,
+        bit_offset: 0,
+        bits: 8,
+        kind: FieldKind::Unorm,
+        meaning: "emissive texture red (linear value, stored sRGB)",
+    },
+    Field {
+        name: "emission_g",
+        target: 5,
+        bit_offset: 8,
+        bits: 8,
+        kind: FieldKind::Unorm,
+        meaning: "emissive texture green",
+    },
+    Field {
+        name: "emission_b",
+        target: 5,
+        bit_offset: 16,
+        bits: 8,
+        kind: FieldKind::Unorm,
+        meaning: "emissive texture blue",
     },
 ];
 

@@ -124,7 +124,7 @@ mod tests {
                 TARGETS[t].name
             );
         }
-        assert_eq!(TARGETS.len() * 4, 20, "20 bytes per pixel");
+        assert_eq!(TARGETS.len() * 4, 24, "24 bytes per pixel");
     }
 
     #[test]

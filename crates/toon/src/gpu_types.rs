@@ -18,10 +18,12 @@ gpu_struct! {
 gpu_struct! {
     /// Per-frame lighting settings.
     LightingParams {
-        /// Light count, main light index, option bits (1 = rim on the lit side only, 2 = shadow map on), unused.
+        /// Light count, main light index, option bits (1 = rim on the lit side only, 2 = shadow map on, 4 = MToon direct light / pi), unused.
         counts: uvec4,
-        /// Ambient colour times intensity (rgb), unused (w).
+        /// Ambient colour times intensity (rgb), unused (w); the sky colour of MToon's GI.
         ambient: vec4,
+        /// MToon GI: the ambient's ground colour (rgb; equal to `ambient` for a uniform ambient), unused (w).
+        ambient_ground: vec4,
         /// Shadow edge half-width (PCF fraction), depth bias, normal-offset bias (world units), shadow map texel size in world units.
         shadow: vec4,
         /// World to the main light's shadow-map clip space.
@@ -39,5 +41,8 @@ pub const LIGHT_SPOT: f32 = 2.0;
 pub const OPTION_RIM_LIT_SIDE: u32 = 1;
 /// Option bit: the main light has a shadow map.
 pub const OPTION_SHADOWS: u32 = 2;
+/// Option bit: MToon direct light divided by pi (the three.js r155+ convention, for
+/// side-by-side comparisons; the MToon spec and UniVRM do not divide).
+pub const OPTION_DIRECT_OVER_PI: u32 = 4;
 /// Most lights one frame takes.
 pub const MAX_LIGHTS: usize = 64;

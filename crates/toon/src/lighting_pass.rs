@@ -15,7 +15,7 @@ use sumi_gbuffer::base_pass::{
 };
 use sumi_gbuffer::camera::View;
 use sumi_gbuffer::gpu_types::FrameUniforms;
-use sumi_gbuffer::gpu_types::{STENCIL_FACE, STENCIL_HAIR, STENCIL_TOON};
+use sumi_gbuffer::gpu_types::{STENCIL_FACE, STENCIL_HAIR, STENCIL_MTOON, STENCIL_TOON};
 use sumi_gbuffer::upload::GpuScene;
 
 /// Format of the lit HDR scene colour.
@@ -35,19 +35,35 @@ pub enum LightingVariant {
     Compute,
 }
 
-/// Stencil compare mask and reference of each model class (body, face, hair, non-toon).
-const CLASS_STENCIL: [(u32, u32); 4] = [
-    (STENCIL_FACE | STENCIL_HAIR | STENCIL_TOON, STENCIL_TOON),
+/// Stencil compare mask and reference of each model class (body, face, hair, non-toon,
+/// MToon).
+const CLASS_STENCIL: [(u32, u32); 5] = [
+    (
+        STENCIL_FACE | STENCIL_HAIR | STENCIL_TOON | STENCIL_MTOON,
+        STENCIL_TOON,
+    ),
     (STENCIL_FACE, STENCIL_FACE),
     (STENCIL_HAIR, STENCIL_HAIR),
     (STENCIL_TOON, 0),
+    (STENCIL_MTOON, STENCIL_MTOON),
 ];
 
-const SAMPLED: [u32; 7] = [
+/// The G-buffer targets the lighting pass samples, with their bindings (the masks target is
+/// for the post passes).
+const GBUFFER_SAMPLED: [(usize, u32); 5] = [
+    (0, b::U_COLOR),
+    (1, b::U_NORMAL),
+    (2, b::U_SURFACE),
+    (3, b::U_TOON),
+    (5, b::U_EMISSION),
+];
+
+const SAMPLED: [u32; 8] = [
     b::U_COLOR,
     b::U_NORMAL,
     b::U_SURFACE,
     b::U_TOON,
+    b::U_EMISSION,
     b::U_DEPTH,
     b::U_RAMP,
     b::U_SHADOW,
@@ -120,7 +136,7 @@ impl ToonLighting {
             .map(|(i, &(mask, _))| {
                 let name = format!(
                     "toon lighting ({})",
-                    ["body", "face", "hair", "non-toon"][i]
+                    ["body", "face", "hair", "non-toon", "MToon"][i]
                 );
                 let mut desc = GraphicsPipelineDesc::new(
                     &name,
@@ -273,10 +289,10 @@ impl ToonLighting {
         };
         let mut pass = graph.add_pass("toon lighting", kind);
         let nearest = self.nearest.raw;
-        let sources = gbuffer.targets[..4].iter().chain([&gbuffer.depth]);
-        for (binding, image) in SAMPLED[..5].iter().zip(sources) {
-            pass.bind_sampled_with(*binding, image, nearest);
+        for (target, binding) in GBUFFER_SAMPLED {
+            pass.bind_sampled_with(binding, &gbuffer.targets[target], nearest);
         }
+        pass.bind_sampled_with(b::U_DEPTH, &gbuffer.depth, nearest);
         pass.bind_static_image(b::U_RAMP, scene.ramp_image.view, Some(nearest));
         match shadow_map {
             Some(map) => pass.bind_sampled_with(b::U_SHADOW, map, nearest),

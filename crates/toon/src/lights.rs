@@ -3,7 +3,7 @@
 //! their packing for the GPU.
 
 use crate::gpu_types::{LightData, LightingParams, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT};
-use crate::gpu_types::{OPTION_RIM_LIT_SIDE, OPTION_SHADOWS};
+use crate::gpu_types::{OPTION_DIRECT_OVER_PI, OPTION_RIM_LIT_SIDE, OPTION_SHADOWS};
 use glam::{Mat4, Vec3};
 use sumi_gbuffer::scene::{Aabb, LightKind, Scene};
 
@@ -95,6 +95,11 @@ pub struct LightRig {
     pub rim_lit_side: bool,
     /// Received shadows from the main light (directional only), or none.
     pub shadows: Option<ShadowSettings>,
+    /// The ambient's ground colour for MToon's direction-dependent GI; `None` = `ambient`
+    /// (a uniform ambient, under which `giEqualizationFactor` changes nothing).
+    pub ambient_ground: Option<Vec3>,
+    /// MToon direct light divided by pi, as three.js r155+ does (for comparisons with it).
+    pub direct_over_pi: bool,
 }
 
 impl Default for LightRig {
@@ -105,6 +110,8 @@ impl Default for LightRig {
             main: None,
             rim_lit_side: false,
             shadows: None,
+            ambient_ground: None,
+            direct_over_pi: false,
         }
     }
 }
@@ -136,6 +143,7 @@ impl LightRig {
             main: Some(0),
             rim_lit_side: false,
             shadows: Some(ShadowSettings::default()),
+            ..LightRig::default()
         }
     }
 
@@ -258,6 +266,9 @@ impl LightRig {
         if self.rim_lit_side {
             options |= OPTION_RIM_LIT_SIDE;
         }
+        if self.direct_over_pi {
+            options |= OPTION_DIRECT_OVER_PI;
+        }
         let shadows = self.casts_shadow_map();
         if shadows {
             options |= OPTION_SHADOWS;
@@ -272,6 +283,7 @@ impl LightRig {
                 0,
             ],
             ambient: self.ambient.extend(0.0).to_array(),
+            ambient_ground: self.ambient_ground.unwrap_or(self.ambient).extend(0.0).to_array(),
             shadow: [s.edge, s.depth_bias, s.normal_offset_texels * texel, texel],
             shadow_view_proj: view_proj.to_cols_array_2d(),
         }

@@ -27,6 +27,7 @@ fn pixel(model: ShadingModel, normal: Vec3) -> GBuffer {
         outline_id: 1,
         lines_mask: 0.0,
         hair_mask: 0.0,
+        emission: glam::Vec3::ONE,
     }
 }
 

@@ -18,7 +18,7 @@ use sumi_core::{CoreError, DescriptorKind, Pipeline};
 
 /// The graph images the base passes write.
 pub struct GBufferTargets {
-    /// The colour targets in [`TARGETS`] order (color, normal, surface, toon, masks).
+    /// The colour targets in [`TARGETS`] order (color, normal, surface, toon, masks, emission).
     pub targets: Vec<ImageHandle>,
     /// Scene depth (cleared to 1 = background) and stencil (`gpu_types::STENCIL_*`).
     pub depth: ImageHandle,

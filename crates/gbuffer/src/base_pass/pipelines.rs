@@ -31,6 +31,7 @@ pub const SLOT_BINDINGS: [u32; TEXTURE_SLOTS.len()] = [
     base_frag::T_FACE_SDF,
     base_frag::T_HIGHLIGHT_MASK,
     base_frag::T_LINES_MASK,
+    base_frag::T_EMISSIVE,
 ];
 
 /// Bindings of the frame uniforms, instance table and material table (shared by the base

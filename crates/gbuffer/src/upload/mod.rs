@@ -7,12 +7,15 @@ mod tables;
 mod textures;
 
 pub use ramp_atlas::{RampAtlas, DEFAULT_RAMP, RAMP_WIDTH};
-pub use tables::{head_vectors, material_params, model_and_flags, stencil_bits};
+pub use tables::{
+    head_vectors, material_params, material_slots, model_and_flags, mtoon_outline_width,
+    stencil_bits,
+};
 pub use textures::{sampler_desc, GpuTextures};
 
 use crate::camera::View;
 use crate::error::{GBufferError, Result};
-use crate::gpu_types::{FrameUniforms, InstanceData, MaterialParams};
+use crate::gpu_types::{FrameUniforms, InstanceData, MaterialParams, TEXTURE_SLOTS};
 use crate::scene::{AlphaMode, Scene, ToonModel, Vertex};
 use sumi_core::graph::StaticDescriptor;
 use sumi_core::vk;
@@ -69,7 +72,7 @@ pub struct GpuScene {
     /// Draws, opaque first, grouped by pipeline variant.
     pub draws: Vec<Draw>,
     /// Per material, its nine texture slots (see `gpu_types::TEXTURE_SLOTS`).
-    pub material_textures: Vec<[(vk::ImageView, vk::Sampler); 9]>,
+    pub material_textures: Vec<[(vk::ImageView, vk::Sampler); TEXTURE_SLOTS.len()]>,
     /// The material-table rows as uploaded.
     pub material_params: Vec<MaterialParams>,
     /// Material names, by material index.

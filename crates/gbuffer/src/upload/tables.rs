@@ -5,13 +5,33 @@ use crate::encoding::{
     ShadingModel, FLAG_CASTS_HAIR_SHADOW, FLAG_EYEBROW, FLAG_OUTLINE, FLAG_RECEIVES_HAIR_SHADOW,
 };
 use crate::gpu_types::{
-    InstanceData, MaterialParams, STENCIL_EYEBROW, STENCIL_FACE, STENCIL_HAIR, STENCIL_TOON,
+    InstanceData, MaterialParams, MATERIAL_UV_ANIMATION, STENCIL_EYEBROW, STENCIL_FACE, STENCIL_HAIR, STENCIL_MTOON,
+    STENCIL_TOON,
 };
-use crate::scene::{AlphaMode, Material, Scene, TextureRef, TextureTransform, ToonModel};
+use crate::scene::{
+    AlphaMode, MToonMaterial, Material, OutlineWidthMode, Scene, TextureRef, TextureTransform,
+    ToonModel,
+};
 use glam::{Mat4, Vec3};
 
 /// The texture of each slot of [`crate::gpu_types::TEXTURE_SLOTS`] and whether it is sRGB.
-pub fn material_slots(m: &Material) -> [(Option<TextureRef>, bool); 9] {
+/// An MToon material (one without toon inputs) holds its own textures in the toon slots
+/// (see [`crate::gpu_types::MTOON_SLOTS`]).
+pub fn material_slots(m: &Material) -> [(Option<TextureRef>, bool); 10] {
+    if let (None, Some(t)) = (&m.toon, &m.mtoon) {
+        return [
+            (m.base_color_texture, true),
+            (None, false),
+            (m.normal_texture, false),
+            (None, false),
+            (t.shade_multiply_texture, true),
+            (t.shading_shift_texture, false),
+            (t.matcap_texture, true),
+            (t.rim_multiply_texture, true),
+            (t.uv_animation_mask_texture, false),
+            (m.emissive_texture, true),
+        ];
+    }
     let toon = m.toon.as_ref();
     [
         (m.base_color_texture, true),
@@ -23,11 +43,18 @@ pub fn material_slots(m: &Material) -> [(Option<TextureRef>, bool); 9] {
         (toon.and_then(|t| t.face_sdf), false),
         (toon.and_then(|t| t.highlight_mask), false),
         (toon.and_then(|t| t.lines_mask), false),
+        (m.emissive_texture, true),
     ]
 }
 
+
+
 /// The shading model and flags a material writes.
 pub fn model_and_flags(m: &Material) -> (ShadingModel, u8) {
+    if let (None, Some(t)) = (&m.toon, &m.mtoon) {
+        let outline = t.outline_width_mode != OutlineWidthMode::None && t.outline_width > 0.0;
+        return (ShadingModel::MToon, if outline { FLAG_OUTLINE } else { 0 });
+    }
     let Some(t) = &m.toon else {
         let model = if m.unlit {
             ShadingModel::Unlit
@@ -57,6 +84,7 @@ pub fn model_and_flags(m: &Material) -> (ShadingModel, u8) {
 /// The stencil bits a material writes (see `gpu_types::STENCIL_*`).
 pub fn stencil_bits(m: &Material) -> u32 {
     match m.toon.as_ref().map(|t| t.model) {
+        None if m.mtoon.is_some() => STENCIL_TOON | STENCIL_MTOON,
         None => 0,
         Some(ToonModel::Body) => STENCIL_TOON,
         Some(ToonModel::Face) => STENCIL_TOON | STENCIL_FACE,
@@ -91,7 +119,7 @@ pub fn material_params(scene: &Scene, m: &Material, atlas: &RampAtlas) -> Materi
     let mut present = 0u32;
     let mut uv1 = 0u32;
     let mut transformed = 0u32;
-    let mut uv_transform = [[0.0; 4]; 18];
+    let mut uv_transform = [[0.0; 4]; 20];
     for (i, (slot, _)) in slots.iter().enumerate() {
         let transform = slot.map(|r| r.transform).unwrap_or_default().matrix();
         if let Some(r) = slot {
@@ -156,10 +184,52 @@ pub fn material_params(scene: &Scene, m: &Material, atlas: &RampAtlas) -> Materi
             if t.hair_mask { 1.0 } else { 0.0 },
         ];
         p.outline = v4(t.outline_color, t.outline_width);
+    } else if let Some(t) = &m.mtoon {
+        mtoon_params(&mut p, t);
     } else {
         p.rim_params = [1.0, 1.0, 0.0, 0.0];
     }
     p
+}
+
+/// The outline width of an MToon material as the post outlines read it: pixels at 1080p for
+/// `screenCoordinates` (a fraction of the image height), minus the width in metres for
+/// `worldCoordinates` (the edge pass converts it with the pixel's depth).
+pub fn mtoon_outline_width(t: &MToonMaterial) -> f32 {
+    match t.outline_width_mode {
+        OutlineWidthMode::None => 0.0,
+        OutlineWidthMode::ScreenCoordinates => t.outline_width * 1080.0,
+        OutlineWidthMode::WorldCoordinates => -t.outline_width,
+    }
+}
+
+fn mtoon_params(p: &mut MaterialParams, t: &MToonMaterial) {
+    let outline = t.outline_width_mode != OutlineWidthMode::None && t.outline_width > 0.0;
+    p.rim_params = [1.0, 1.0, if outline { 1.0 / 255.0 } else { 0.0 }, 0.0];
+    p.outline = v4(t.outline_color, mtoon_outline_width(t));
+    p.mtoon_shade = v4(t.shade_color, t.shading_toony);
+    p.mtoon_shift = [
+        t.shading_shift,
+        t.shading_shift_texture_scale,
+        t.gi_equalization,
+        t.rim_lighting_mix,
+    ];
+    p.mtoon_rim = v4(t.rim_color, t.rim_fresnel_power);
+    let matcap = if t.matcap_texture.is_some() {
+        t.matcap_factor
+    } else {
+        Vec3::ZERO
+    };
+    p.mtoon_matcap = v4(matcap, t.rim_lift);
+    p.mtoon_uv_animation = [
+        t.uv_scroll_speed.x,
+        t.uv_scroll_speed.y,
+        t.uv_rotation_speed,
+        t.outline_lighting_mix,
+    ];
+    if t.has_uv_animation() {
+        p.ids[3] |= MATERIAL_UV_ANIMATION;
+    }
 }
 
 /// The instance-table row of a draw under `world`.

@@ -28,6 +28,7 @@ fn pixel(material: u16, normal: Vec3) -> GBuffer {
         outline_id: 1,
         lines_mask: 0.0,
         hair_mask: 0.0,
+        emission: glam::Vec3::ONE,
     }
 }
 

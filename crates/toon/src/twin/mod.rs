@@ -3,6 +3,7 @@
 
 pub mod brdf;
 pub mod lights;
+pub mod mtoon;
 pub mod shade;
 
 pub use brdf::*;

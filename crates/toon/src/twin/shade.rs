@@ -60,8 +60,12 @@ pub fn shade_pixel(
 ) -> Vec3 {
     let base = g.base_color;
     let model = g.shading_model;
+    let emission = v3(&m.emissive_cutoff) * g.emission;
     if model == ShadingModel::Unlit as u8 {
-        return base;
+        return base + emission;
+    }
+    if model == ShadingModel::MToon as u8 {
+        return super::mtoon::shade_mtoon(g, m, p, inputs) + emission;
     }
     let params = inputs.params;
     let count = (params.counts[0] as usize).min(inputs.lights.len());
@@ -112,5 +116,5 @@ pub fn shade_pixel(
         }
         total += rim;
     }
-    total
+    total + emission
 }
