@@ -268,7 +268,7 @@ fn debug_views_match_their_rust_twin() {
         let mut worst = 0.0f32;
         let mut nonzero = 0;
         for i in 0..(W * H) as usize {
-            let mut texels = [[0u8; 4]; 5];
+            let mut texels = [[0u8; 4]; sumi_gbuffer::layout::TARGETS.len()];
             for (t, target) in texels.iter_mut().zip(&r.targets) {
                 t.copy_from_slice(&target[i * 4..i * 4 + 4]);
             }

@@ -25,4 +25,14 @@ float pixels_per_unit(float clip_w) {
     return 0.5 * frame.viewport.y * abs(frame.proj[1][1]) / max(clip_w, 1e-6);
 }
 
+// A material's outline width in output pixels at depth-buffer value `d`: `w` >= 0 is in
+// pixels at 1080p; `w` < 0 is -metres (MToon worldCoordinates), projected at the pixel.
+float outline_pixels(float w, float d) {
+    if (w >= 0.0) {
+        return w * frame.params.z;
+    }
+    float clip_w = frame.proj[2][3] != 0.0 ? linear_depth(d) : 1.0;
+    return -w * pixels_per_unit(clip_w);
+}
+
 #endif

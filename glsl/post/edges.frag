@@ -62,7 +62,7 @@ Px px_at(ivec2 p, float d) {
     x.bg = d >= 1.0;
     x.q = pc.depth.x * d + pc.depth.y;
     GBufferFields f = gbuffer_unpack(vec4(0.0), texelFetch(u_normal, p, 0), vec4(0.0),
-                                     vec4(0.0), texelFetch(u_masks, p, 0));
+                                     vec4(0.0), texelFetch(u_masks, p, 0), vec4(0.0));
     x.id = x.bg ? 0u : f.outline_id;
     x.flags = x.bg ? 0u : f.flags;
     x.n = oct_decode(vec2(f.normal_oct_x, f.normal_oct_y));
@@ -174,9 +174,9 @@ void main() {
     uint widths = 0u;
     if (kinds != 0u || hidden_brow) {
         uint material = gbuffer_unpack(vec4(0.0), vec4(0.0), texelFetch(u_surface, p, 0),
-                                       vec4(0.0), vec4(0.0)).material_index;
+                                       vec4(0.0), vec4(0.0), vec4(0.0)).material_index;
         segments = (material & 65535u) | kinds | (hidden_brow ? 1u << 28u : 0u);
-        float w = materials[material].outline.w * frame.params.z;
+        float w = outline_pixels(materials[material].outline.w, d);
         widths = width_code(w * pc.widths.x) | (width_code(w * pc.widths.y) << 8u)
             | (width_code(w * pc.widths.z) << 16u);
     }

@@ -33,7 +33,7 @@ const vec2 SHADOW_TAPS[8] = vec2[8](
 
 float shadow_amount(ivec2 p) {
     GBufferFields f = gbuffer_unpack(vec4(0.0), texelFetch(u_normal, p, 0), vec4(0.0),
-                                     vec4(0.0), vec4(0.0));
+                                     vec4(0.0), vec4(0.0), vec4(0.0));
     if ((f.flags & GBUFFER_FLAG_RECEIVES_HAIR_SHADOW) == 0u
         || f.shading_model == SHADING_MODEL_TOON_HAIR) {
         return 0.0;
@@ -43,7 +43,7 @@ float shadow_amount(ivec2 p) {
         return 0.0;
     }
     GBufferFields m = gbuffer_unpack(vec4(0.0), vec4(0.0), vec4(0.0), vec4(0.0),
-                                     texelFetch(u_masks, p, 0));
+                                     texelFetch(u_masks, p, 0), vec4(0.0));
     if (m.hair_mask >= 0.5) {
         return 0.0;
     }

@@ -58,7 +58,7 @@ impl GBufferImages {
     /// The decoded G-buffer at (x, y).
     pub fn at(&self, x: u32, y: u32) -> GBuffer {
         let i = ((y * self.width + x) * 4) as usize;
-        let mut texels = [[0u8; 4]; 5];
+        let mut texels = [[0u8; 4]; sumi_gbuffer::layout::TARGETS.len()];
         for (t, target) in texels.iter_mut().zip(&self.targets) {
             t.copy_from_slice(&target[i..i + 4]);
         }

@@ -101,7 +101,7 @@ pub fn render_lit(
 impl Lit {
     /// The decoded G-buffer at pixel index `i`.
     pub fn gbuffer(&self, i: usize) -> GBuffer {
-        let mut texels = [[0u8; 4]; 5];
+        let mut texels = [[0u8; 4]; sumi_gbuffer::layout::TARGETS.len()];
         for (t, target) in texels.iter_mut().zip(&self.targets) {
             t.copy_from_slice(&target[i * 4..i * 4 + 4]);
         }

@@ -206,7 +206,7 @@ impl<'d> PostRig<'d> {
             let targets: Vec<&[u8]> = targets.iter().map(|&id| frame.readback(id)).collect();
             out.gbuffer = (0..(w * h) as usize)
                 .map(|i| {
-                    let mut texels = [[0u8; 4]; 5];
+                    let mut texels = [[0u8; 4]; sumi_gbuffer::layout::TARGETS.len()];
                     for (t, target) in texels.iter_mut().zip(&targets) {
                         t.copy_from_slice(&target[i * 4..i * 4 + 4]);
                     }

@@ -67,3 +67,17 @@ pub fn world_position(frame: &FrameUniforms, x: i32, y: i32, d: f32) -> Vec3 {
 pub fn pixels_per_unit(frame: &FrameUniforms, clip_w: f32) -> f32 {
     0.5 * frame.viewport[1] * frame.proj[1][1].abs() / clip_w.max(1e-6)
 }
+
+/// `outline_pixels` of `post_common.glsl`: a material's outline width in output pixels at
+/// depth-buffer value `d` (`w` >= 0: pixels at 1080p; `w` < 0: minus metres).
+pub fn outline_pixels(frame: &FrameUniforms, w: f32, d: f32) -> f32 {
+    if w >= 0.0 {
+        return w * frame.params[2];
+    }
+    let clip_w = if frame.proj[2][3] != 0.0 {
+        linear_depth(frame, d)
+    } else {
+        1.0
+    };
+    -w * pixels_per_unit(frame, clip_w)
+}
