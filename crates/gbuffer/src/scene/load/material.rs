@@ -1,7 +1,7 @@
 //! glTF materials (metallic-roughness, normal/occlusion/emissive, alpha, unlit, emissive
 //! strength, texture transforms), textures and samplers.
 
-use super::{label, toon_ext, Ctx};
+use super::{label, mtoon_ext, mtoon_v0, toon_ext, Ctx};
 use crate::scene::{
     AlphaMode, Filter, Material, SamplerInfo, SceneError, Texture, TextureRef, TextureTransform,
     Wrap,
@@ -226,6 +226,10 @@ pub(crate) fn materials(root: &json::Root, ctx: &Ctx) -> Result<Vec<Material>, S
         let emissive_strength = ext
             .and_then(|e| e.emissive_strength.as_ref())
             .map_or(1.0, |s| s.emissive_strength.0);
+        let others = ext.map(|e| &e.others);
+        let mtoon = mtoon_ext::material(others, alpha_mode, &what, count, ctx)?;
+        let emissive_strength =
+            emissive_strength * mtoon_ext::emissive_multiplier(others, &what, ctx)?;
         let toon = match ext.and_then(|e| e.others.get(toon_ext::EXTENSION)) {
             Some(value) => Some(toon_ext::material(value, &what, count, ctx)?),
             None => None,
@@ -256,10 +260,11 @@ pub(crate) fn materials(root: &json::Root, ctx: &Ctx) -> Result<Vec<Material>, S
             alpha_mode,
             alpha_cutoff: m.alpha_cutoff.map_or(0.5, |c| c.0),
             double_sided: m.double_sided,
-            unlit: ext.is_some_and(|e| e.unlit.is_some()),
+            unlit: mtoon.is_none() && ext.is_some_and(|e| e.unlit.is_some()),
             toon,
-            mtoon: None,
+            mtoon,
         });
     }
+    mtoon_v0::migrate(root, &mut out, count, ctx)?;
     Ok(out)
 }

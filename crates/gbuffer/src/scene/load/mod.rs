@@ -11,6 +11,8 @@ mod glb;
 pub(crate) mod image;
 pub(crate) mod material;
 mod mesh;
+mod mtoon_ext;
+mod mtoon_v0;
 mod nodes;
 mod tangents;
 pub(crate) mod toon_ext;
@@ -28,6 +30,8 @@ const SUPPORTED_REQUIRED: &[&str] = &[
     "KHR_texture_transform",
     "KHR_materials_emissive_strength",
     toon_ext::EXTENSION,
+    mtoon_ext::EXTENSION,
+    mtoon_ext::EMISSIVE_MULTIPLIER,
 ];
 
 /// Loads the glTF/GLB/VRM file at `path`, then the look file `look` if given.
