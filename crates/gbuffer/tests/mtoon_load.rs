@@ -273,13 +273,13 @@ fn godette_migration() {
     // max = lerp(1, -0.45, 0.8) = -0.16, toony' = (2 - 0.29) / 2 = 0.855,
     // shift' = 0.61 / 2 = 0.305. _IndirectLightIntensity 0.25 → giEqualization 0.75.
     // Outline 0.25 (screen) → 0.00125. Body's outline colour G 0.79216 (sRGB 202/255) →
-    // 0.59084 linear.
+    // 0.590619 linear.
     let face = mtoon(&scene, "Face");
     assert!(close(face.shading_toony, 0.855));
     assert!(close(face.shading_shift, 0.305));
     assert!(close(face.gi_equalization, 0.75));
     assert!(close(face.outline_width, 0.00125));
-    assert!((mtoon(&scene, "Body").outline_color.y - 0.590_84).abs() < 1e-4);
+    assert!((mtoon(&scene, "Body").outline_color.y - 0.590_619).abs() < 1e-5);
 }
 
 #[test]
@@ -432,12 +432,7 @@ fn malformed_vrm1() {
         return;
     };
     expect_error(load(&path), "not-object.gltf", &["VRMC_materials_mtoon", "object"]);
-    let Some(path) = cube_variant(&dir, "mult.gltf", |ext| {
-        ext["specVersion"] = json!("1.0");
-    }) else {
-        return;
-    };
-    let mut doc: Value = serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
+    let mut doc = self_contained(&cube_path().unwrap());
     doc["materials"][0]["extensions"]["VRMC_materials_hdr_emissiveMultiplier"] =
         json!({"emissiveMultiplier": "bright"});
     let path = write_json(&dir, "mult.gltf", &doc);
