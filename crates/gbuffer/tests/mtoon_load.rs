@@ -54,7 +54,8 @@ fn self_contained(path: &Path) -> Value {
         ));
     }
     let pixel = format!("data:image/png;base64,{}", base64(&png(1, 1, [255; 4])));
-    for image in doc["images"].as_array_mut().into_iter().flatten() {
+    let images = doc.get_mut("images").and_then(Value::as_array_mut);
+    for image in images.into_iter().flatten() {
         *image = json!({ "uri": pixel });
     }
     doc
