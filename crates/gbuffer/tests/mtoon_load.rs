@@ -161,7 +161,10 @@ fn mtoon_shift_texture_transform_and_queue() {
     assert!(close(t.gi_equalization, 0.3));
     assert_eq!(t.uv_rotation_speed, 1.5);
     assert!(t.transparent_with_z_write);
-    assert_eq!(t.render_queue_offset, 9, "clamped to 0..=9 for BLEND + z-write");
+    assert_eq!(
+        t.render_queue_offset, 9,
+        "clamped to 0..=9 for BLEND + z-write"
+    );
     // Without z-write the range is -9..=0; OPAQUE allows only 0.
     let ext = &mut doc["materials"][0]["extensions"]["VRMC_materials_mtoon"];
     ext["transparentWithZWrite"] = json!(false);
@@ -175,7 +178,9 @@ fn mtoon_shift_texture_transform_and_queue() {
 
 #[test]
 fn vrm1_uv_animation() {
-    let Some(assets) = shared_assets() else { return };
+    let Some(assets) = shared_assets() else {
+        return;
+    };
     let scene = load(&assets.join("vrm1/VRMC_materials_mtoon_UV_Animation_Test.vrm")).unwrap();
     for (name, scroll, rotation) in [
         ("ScrollX", Vec2::new(1.0, 0.0), 0.0),
@@ -183,7 +188,10 @@ fn vrm1_uv_animation() {
         ("ScrollRot", Vec2::ZERO, 1.0),
     ] {
         let m = material(&scene, name);
-        assert!(!m.unlit, "{name}: MToon takes precedence over KHR_materials_unlit");
+        assert!(
+            !m.unlit,
+            "{name}: MToon takes precedence over KHR_materials_unlit"
+        );
         assert!(m.double_sided);
         let t = m.mtoon.as_ref().unwrap();
         assert_eq!(t.source, MToonSource::Vrm1);
@@ -237,7 +245,10 @@ fn godette_migration() {
         assert_eq!(material(&scene, name).mtoon, None, "{name} keeps glTF");
     }
     assert_eq!(material(&scene, "GodotLogo").alpha_mode, AlphaMode::Blend);
-    assert!(material(&scene, "GodotLogo").unlit, "GodotLogo's glTF is unlit");
+    assert!(
+        material(&scene, "GodotLogo").unlit,
+        "GodotLogo's glTF is unlit"
+    );
     for (i, name) in [(0, "Face"), (1, "Body")] {
         let p = &props[i];
         assert_eq!(p["name"], name);
@@ -245,7 +256,10 @@ fn godette_migration() {
         let vectors = &p["vectorProperties"];
         let f = |k: &str| floats[k].as_f64().unwrap() as f32;
         let m = material(&scene, name);
-        assert!(!m.unlit, "{name}: the unlit glTF material is only a fallback");
+        assert!(
+            !m.unlit,
+            "{name}: the unlit glTF material is only a fallback"
+        );
         assert_eq!(m.alpha_mode, AlphaMode::Opaque);
         assert!(!m.double_sided);
         assert_eq!(m.base_color_factor, Vec4::ONE);
@@ -319,14 +333,25 @@ fn godette_variants() {
     assert_eq!(body.alpha_mode, AlphaMode::Blend);
     assert!(body.double_sided);
     let c = 0.214_041;
-    assert!((body.base_color_factor - Vec4::new(c, c, c, 0.5)).abs().max_element() < 1e-5);
-    assert!(close3(body.emissive_factor, Vec3::new(0.5, 0.25, 0.0)), "linear");
+    assert!(
+        (body.base_color_factor - Vec4::new(c, c, c, 0.5))
+            .abs()
+            .max_element()
+            < 1e-5
+    );
+    assert!(
+        close3(body.emissive_factor, Vec3::new(0.5, 0.25, 0.0)),
+        "linear"
+    );
     let base = body.base_color_texture.unwrap();
     assert_eq!(base.transform.scale, Vec2::new(2.0, 0.5));
     assert!(close(base.transform.offset.x, 0.1) && close(base.transform.offset.y, 0.3));
     let t = mtoon(&scene, "Body");
     assert_eq!(t.shade_multiply_texture.unwrap().transform, base.transform);
-    assert_eq!(t.uv_animation_mask_texture.unwrap().transform, base.transform);
+    assert_eq!(
+        t.uv_animation_mask_texture.unwrap().transform,
+        base.transform
+    );
     assert_eq!(t.matcap_texture.unwrap().texture, 1);
     assert_eq!(t.matcap_texture.unwrap().transform, Default::default());
     assert_eq!(t.matcap_factor, Vec3::ONE);
@@ -343,21 +368,38 @@ fn godette_variants() {
     assert_eq!((logo.alpha_mode, logo.alpha_cutoff), (AlphaMode::Mask, 0.3));
     assert!(logo.unlit && logo.mtoon.is_none());
     let backpack = material(&scene, "Backpack");
-    assert!(backpack.mtoon.is_none() && !backpack.unlit, "unknown shader keeps glTF");
+    assert!(
+        backpack.mtoon.is_none() && !backpack.unlit,
+        "unknown shader keeps glTF"
+    );
 }
 
 #[test]
 fn emissive_strength_and_multiplier() {
-    let Some(assets) = shared_assets() else { return };
+    let Some(assets) = shared_assets() else {
+        return;
+    };
     let path = assets.join("three-vrm/mtoon/khr-materials-emissive-strength-test.gltf");
     let scene = load(&path).unwrap();
     let hdr = Vec3::new(10.0, 5.0, 0.0);
-    assert!(close3(material(&scene, "Standard HDR emissive").emissive_factor, hdr));
-    assert!(close3(material(&scene, "MToon HDR emissive").emissive_factor, hdr));
+    assert!(close3(
+        material(&scene, "Standard HDR emissive").emissive_factor,
+        hdr
+    ));
+    assert!(close3(
+        material(&scene, "MToon HDR emissive").emissive_factor,
+        hdr
+    ));
     assert!(mtoon(&scene, "MToon HDR emissive").shade_color == Vec3::ZERO);
     let plain = Vec3::new(1.0, 0.5, 0.0);
-    assert!(close3(material(&scene, "MToon emissive").emissive_factor, plain));
-    assert!(close3(mtoon(&scene, "MToon diffuse").shade_color, Vec3::new(0.5, 0.25, 0.0)));
+    assert!(close3(
+        material(&scene, "MToon emissive").emissive_factor,
+        plain
+    ));
+    assert!(close3(
+        mtoon(&scene, "MToon diffuse").shade_color,
+        Vec3::new(0.5, 0.25, 0.0)
+    ));
     // VRMC_materials_hdr_emissiveMultiplier multiplies too (with the strength, if both).
     let dir = TempDir::new("emissive");
     let mut doc = self_contained(&path);
@@ -366,8 +408,14 @@ fn emissive_strength_and_multiplier() {
     doc["materials"][5]["extensions"]["VRMC_materials_hdr_emissiveMultiplier"] = multiplier;
     doc["extensionsRequired"] = json!(["VRMC_materials_hdr_emissiveMultiplier"]);
     let scene = load(&write_json(&dir, "multiplier.gltf", &doc)).unwrap();
-    assert!(close3(material(&scene, "MToon emissive").emissive_factor, plain * 3.0));
-    assert!(close3(material(&scene, "MToon HDR emissive").emissive_factor, hdr * 3.0));
+    assert!(close3(
+        material(&scene, "MToon emissive").emissive_factor,
+        plain * 3.0
+    ));
+    assert!(close3(
+        material(&scene, "MToon HDR emissive").emissive_factor,
+        hdr * 3.0
+    ));
 }
 
 /// The cube with its MToon extension changed by `edit`, written to `dir`.
@@ -384,7 +432,11 @@ fn malformed_vrm1() {
         (
             "shadeColorFactor",
             json!("red"),
-            &["material 0 (Cube Material)", "VRMC_materials_mtoon.shadeColorFactor", "invalid type"],
+            &[
+                "material 0 (Cube Material)",
+                "VRMC_materials_mtoon.shadeColorFactor",
+                "invalid type",
+            ],
         ),
         (
             "shadingToonyFactor",
@@ -394,7 +446,10 @@ fn malformed_vrm1() {
         (
             "rimMultiplyTexture",
             json!({"index": 99}),
-            &["VRMC_materials_mtoon.rimMultiplyTexture", "texture 99 does not exist"],
+            &[
+                "VRMC_materials_mtoon.rimMultiplyTexture",
+                "texture 99 does not exist",
+            ],
         ),
         (
             "outlineWidthMode",
@@ -404,7 +459,10 @@ fn malformed_vrm1() {
         (
             "renderQueueOffsetNumber",
             json!(2.5),
-            &["VRMC_materials_mtoon.renderQueueOffsetNumber", "invalid type"],
+            &[
+                "VRMC_materials_mtoon.renderQueueOffsetNumber",
+                "invalid type",
+            ],
         ),
         (
             "outlineColorFactor",
@@ -419,7 +477,10 @@ fn malformed_vrm1() {
         (
             "matcapTexture",
             json!({"index": 0, "extensions": {"KHR_texture_transform": {"rotation": "x"}}}),
-            &["VRMC_materials_mtoon.matcapTexture", "KHR_texture_transform"],
+            &[
+                "VRMC_materials_mtoon.matcapTexture",
+                "KHR_texture_transform",
+            ],
         ),
     ];
     for (i, (key, value, words)) in cases.into_iter().enumerate() {
@@ -432,12 +493,20 @@ fn malformed_vrm1() {
     let Some(path) = cube_variant(&dir, "not-object.gltf", |ext| *ext = json!([1])) else {
         return;
     };
-    expect_error(load(&path), "not-object.gltf", &["VRMC_materials_mtoon", "object"]);
+    expect_error(
+        load(&path),
+        "not-object.gltf",
+        &["VRMC_materials_mtoon", "object"],
+    );
     let mut doc = self_contained(&cube_path().unwrap());
     doc["materials"][0]["extensions"]["VRMC_materials_hdr_emissiveMultiplier"] =
         json!({"emissiveMultiplier": "bright"});
     let path = write_json(&dir, "mult.gltf", &doc);
-    expect_error(load(&path), "mult.gltf", &["VRMC_materials_hdr_emissiveMultiplier"]);
+    expect_error(
+        load(&path),
+        "mult.gltf",
+        &["VRMC_materials_hdr_emissiveMultiplier"],
+    );
 }
 
 #[test]
@@ -452,23 +521,38 @@ fn malformed_vrm0() {
         ),
         (
             |p| p[0]["textureProperties"]["_MainTex"] = json!(42),
-            &["VRM.materialProperties[0] (Face).textureProperties._MainTex", "texture 42 does not exist"],
+            &[
+                "VRM.materialProperties[0] (Face).textureProperties._MainTex",
+                "texture 42 does not exist",
+            ],
         ),
         (
             |p| p[0]["floatProperties"]["_ShadeShift"] = json!(1e39),
-            &["materialProperties[0] (Face).floatProperties._ShadeShift", "not a finite"],
+            &[
+                "materialProperties[0] (Face).floatProperties._ShadeShift",
+                "not a finite",
+            ],
         ),
         (
             |p| p[1]["vectorProperties"]["_ShadeColor"] = json!([1, "x", 0, 1]),
-            &["materialProperties[1] (Body).vectorProperties._ShadeColor", "expected a number"],
+            &[
+                "materialProperties[1] (Body).vectorProperties._ShadeColor",
+                "expected a number",
+            ],
         ),
         (
             |p| p[0]["floatProperties"]["_BlendMode"] = json!(7),
-            &["materialProperties[0] (Face).floatProperties._BlendMode", "not one of"],
+            &[
+                "materialProperties[0] (Face).floatProperties._BlendMode",
+                "not one of",
+            ],
         ),
         (
             |p| p[0]["textureProperties"]["_BumpMap"] = json!(-1),
-            &["(Face).textureProperties._BumpMap", "expected a texture index"],
+            &[
+                "(Face).textureProperties._BumpMap",
+                "expected a texture index",
+            ],
         ),
         (
             |p| *p = json!({"Face": {}}),

@@ -4,7 +4,9 @@
 //! `docs/mtoon-import.md`.
 
 use super::{material, Ctx};
-use crate::scene::{AlphaMode, MToonMaterial, MToonSource, OutlineWidthMode, SceneError, TextureRef};
+use crate::scene::{
+    AlphaMode, MToonMaterial, MToonSource, OutlineWidthMode, SceneError, TextureRef,
+};
 use glam::{Vec2, Vec3};
 use serde::Deserialize;
 use serde_json::{Map, Value};
@@ -137,7 +139,9 @@ pub(crate) fn material(
     let file = ctx.path.display();
     match f.get::<String>("specVersion")?.as_deref() {
         Some("1.0") => {}
-        Some(v) => tracing::warn!("{file}: {what} {EXTENSION}: specVersion {v:?}, reading it as 1.0"),
+        Some(v) => {
+            tracing::warn!("{file}: {what} {EXTENSION}: specVersion {v:?}, reading it as 1.0")
+        }
         None => tracing::warn!("{file}: {what} {EXTENSION}: no specVersion, reading it as 1.0"),
     }
     if obj.contains_key("giIntensityFactor") && !obj.contains_key("giEqualizationFactor") {
@@ -150,7 +154,10 @@ pub(crate) fn material(
         source: MToonSource::Vrm1,
         ..MToonMaterial::default()
     };
-    set(&mut m.transparent_with_z_write, f.get("transparentWithZWrite")?);
+    set(
+        &mut m.transparent_with_z_write,
+        f.get("transparentWithZWrite")?,
+    );
     let offset: i32 = f.get("renderQueueOffsetNumber")?.unwrap_or(0);
     let (lo, hi) = queue_range(alpha_mode, m.transparent_with_z_write);
     m.render_queue_offset = offset.clamp(lo, hi);

@@ -54,7 +54,10 @@ pub(crate) fn migrate(
     }
     let queues = QueueMap::new(entries.iter().zip(&modes).filter_map(|(e, mode)| {
         let mode = (*mode)?;
-        Some((mode.group()?, e.render_queue.unwrap_or(mode.default_queue())))
+        Some((
+            mode.group()?,
+            e.render_queue.unwrap_or(mode.default_queue()),
+        ))
     }));
     if queues.overflows() {
         tracing::warn!(
@@ -98,7 +101,11 @@ pub(crate) fn migrate(
 /// The glTF material of each entry. By name when every entry's name names exactly one
 /// glTF material and no two entries share one; otherwise by index (what UniVRM and
 /// three-vrm do), with a warning when the names disagree.
-fn match_entries(entries: &[Option<&str>], gltf: &[Option<&str>], path: &Path) -> Vec<Option<usize>> {
+fn match_entries(
+    entries: &[Option<&str>],
+    gltf: &[Option<&str>],
+    path: &Path,
+) -> Vec<Option<usize>> {
     let file = path.display();
     let count = |names: &[Option<&str>], n: &str| names.iter().filter(|&&x| x == Some(n)).count();
     let by_name = !entries.is_empty()
@@ -160,6 +167,9 @@ mod tests {
             [Some(0), Some(1), None]
         );
         // Unnamed entries: by index.
-        assert_eq!(match_entries(&[None, None], &[a, b], path), [Some(0), Some(1)]);
+        assert_eq!(
+            match_entries(&[None, None], &[a, b], path),
+            [Some(0), Some(1)]
+        );
     }
 }

@@ -3,10 +3,10 @@
 //! fallback). Follows UniVRM's `MigrationMToonMaterial`; missing properties take the MToon
 //! 0.x shader's defaults.
 
+use super::super::Ctx;
 use super::convert::{self, srgb_rgb, srgb_rgba};
 use super::props::Entry;
 use super::queue::{Group, QueueMap};
-use super::super::Ctx;
 use crate::scene::{
     AlphaMode, MToonMaterial, MToonSource, Material, OutlineWidthMode, SceneError, TextureRef,
     TextureTransform,
@@ -75,7 +75,9 @@ pub(super) fn migrate(
     // texture (UniVRM); the matcap is sampled at view-space normals and keeps none.
     let main = entry.texture("_MainTex");
     let st = match main {
-        Some(_) => entry.vec4("_MainTex", ctx)?.map(convert::main_tex_transform),
+        Some(_) => entry
+            .vec4("_MainTex", ctx)?
+            .map(convert::main_tex_transform),
         None => None,
     };
     let tex = |key: &str| entry.texture(key).map(|t| texture(t, st));
@@ -105,8 +107,8 @@ pub(super) fn migrate(
     let toony0 = entry.float("_ShadeToony", 0.9);
     let shift0 = entry.float("_ShadeShift", 0.0);
     let width_mode = match entry.float("_OutlineWidthMode", 0.0) {
-        x if x == 1.0 => OutlineWidthMode::WorldCoordinates,
-        x if x == 2.0 => OutlineWidthMode::ScreenCoordinates,
+        1.0 => OutlineWidthMode::WorldCoordinates,
+        2.0 => OutlineWidthMode::ScreenCoordinates,
         x => {
             if x != 0.0 {
                 tracing::warn!(
@@ -125,10 +127,7 @@ pub(super) fn migrate(
     };
     let sphere = entry.texture("_SphereAdd");
     let render_queue_offset = match mode.group() {
-        Some(group) => queues.offset(
-            group,
-            entry.render_queue.unwrap_or(mode.default_queue()),
-        ),
+        Some(group) => queues.offset(group, entry.render_queue.unwrap_or(mode.default_queue())),
         None => 0,
     };
     m.mtoon = Some(MToonMaterial {
@@ -143,7 +142,11 @@ pub(super) fn migrate(
         shading_shift_texture_scale: 1.0,
         shading_toony: convert::shading_toony(toony0, shift0),
         gi_equalization: convert::gi_equalization(entry.float("_IndirectLightIntensity", 0.1)),
-        matcap_factor: if sphere.is_some() { Vec3::ONE } else { Vec3::ZERO },
+        matcap_factor: if sphere.is_some() {
+            Vec3::ONE
+        } else {
+            Vec3::ZERO
+        },
         matcap_texture: sphere.map(|t| texture(t, None)),
         rim_color: srgb_rgb(entry.color("_RimColor", BLACK, ctx)?),
         rim_fresnel_power: entry.float("_RimFresnelPower", 1.0),

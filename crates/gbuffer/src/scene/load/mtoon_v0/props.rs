@@ -77,23 +77,36 @@ impl Entry {
             label = format!("{label} ({name})");
         }
         let shader = string(obj, "shader", &label, ctx)?;
-        let render_queue = match obj.get("renderQueue") {
-            None | Some(Value::Null) => None,
-            Some(v) => Some(v.as_i64().ok_or_else(|| {
-                ctx.content(format!("{label}.renderQueue: expected an integer"))
-            })?),
-        };
+        let render_queue =
+            match obj.get("renderQueue") {
+                None | Some(Value::Null) => None,
+                Some(v) => Some(v.as_i64().ok_or_else(|| {
+                    ctx.content(format!("{label}.renderQueue: expected an integer"))
+                })?),
+            };
         let err = |map: &str, key: &str, problem: String| {
             ctx.content(format!("{label}.{map}.{key}: {problem}"))
         };
         let mut floats = BTreeMap::new();
-        for (key, v) in object(obj, "floatProperties", &label, ctx)?.into_iter().flatten() {
+        for (key, v) in object(obj, "floatProperties", &label, ctx)?
+            .into_iter()
+            .flatten()
+        {
             let x = finite(v).map_err(|p| err("floatProperties", key, p))?;
             floats.insert(key.clone(), x);
         }
         let mut vectors = BTreeMap::new();
-        for (key, v) in object(obj, "vectorProperties", &label, ctx)?.into_iter().flatten() {
-            let bad = || err("vectorProperties", key, "expected an array of numbers".into());
+        for (key, v) in object(obj, "vectorProperties", &label, ctx)?
+            .into_iter()
+            .flatten()
+        {
+            let bad = || {
+                err(
+                    "vectorProperties",
+                    key,
+                    "expected an array of numbers".into(),
+                )
+            };
             let items = v.as_array().ok_or_else(bad)?;
             let xs = items
                 .iter()
@@ -103,7 +116,10 @@ impl Entry {
             vectors.insert(key.clone(), xs);
         }
         let mut textures = BTreeMap::new();
-        for (key, v) in object(obj, "textureProperties", &label, ctx)?.into_iter().flatten() {
+        for (key, v) in object(obj, "textureProperties", &label, ctx)?
+            .into_iter()
+            .flatten()
+        {
             let t = v
                 .as_u64()
                 .ok_or_else(|| err("textureProperties", key, "expected a texture index".into()))?;
@@ -144,16 +160,18 @@ impl Entry {
     }
 
     /// `floatProperties.key` as one of `0..count` (an enum stored as a float).
-    pub fn choice(&self, key: &str, default: u32, count: u32, ctx: &Ctx) -> Result<u32, SceneError> {
+    pub fn choice(
+        &self,
+        key: &str,
+        default: u32,
+        count: u32,
+        ctx: &Ctx,
+    ) -> Result<u32, SceneError> {
         let Some(x) = self.float_opt(key) else {
             return Ok(default);
         };
         if x.fract() != 0.0 || x < 0.0 || x >= count as f32 {
-            return Err(self.float_error(
-                key,
-                format!("{x} is not one of 0..{}", count - 1),
-                ctx,
-            ));
+            return Err(self.float_error(key, format!("{x} is not one of 0..{}", count - 1), ctx));
         }
         Ok(x as u32)
     }
