@@ -55,6 +55,30 @@ pub(crate) fn parse_size(text: &str) -> Result<(u32, u32), String> {
     Ok((w, h))
 }
 
+/// A finite number in `min..=max`, for clap value parsers.
+pub(crate) fn parse_ranged(text: &str, min: f32, max: f32) -> Result<f32, String> {
+    let v: f32 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("{text:?} is not a number"))?;
+    if !v.is_finite() || v < min || v > max {
+        return Err(format!(
+            "{text:?}: must be a finite number in {min}..={max}"
+        ));
+    }
+    Ok(v)
+}
+
+/// `--time`: seconds, 0..=86400.
+pub(crate) fn parse_time(text: &str) -> Result<f32, String> {
+    parse_ranged(text, 0.0, 86400.0)
+}
+
+/// `--fps`: frames per second, 1..=1000.
+pub(crate) fn parse_fps(text: &str) -> Result<f32, String> {
+    parse_ranged(text, 1.0, 1000.0)
+}
+
 /// Runs the CLI and maps errors to a one-line message and exit code 1.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();

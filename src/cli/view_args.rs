@@ -41,6 +41,18 @@ pub enum LightsArg {
     Rig,
     /// One directional light from the camera's upper left.
     Single,
+    /// The three-vrm peer's scene (`../shared/peer`): one white directional light of
+    /// intensity 1 from normalize(-0.5, 0.8, 0.6), ambient 0.3, no shadow map.
+    Peer,
+}
+
+/// How MToon's direct light is scaled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum LightConvention {
+    /// The MToon spec and UniVRM: light colour as given.
+    Spec,
+    /// three.js r155+: direct light divided by pi (for side-by-side comparisons).
+    Threejs,
 }
 
 /// Light options.
@@ -62,6 +74,17 @@ pub struct LightArgs {
     /// lights from the model's left towards its right, seen from the front).
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     pub light_yaw: f32,
+    /// Ground colour intensity of the ambient for MToon's GI (sky = --ambient); default:
+    /// the ambient itself (uniform).
+    #[arg(long, value_parser = parse_intensity)]
+    pub ambient_ground: Option<f32>,
+    /// MToon direct-light convention.
+    #[arg(long, value_enum, default_value = "spec")]
+    pub light_convention: LightConvention,
+}
+
+fn parse_intensity(text: &str) -> std::result::Result<f32, String> {
+    super::parse_ranged(text, 0.0, 1000.0)
 }
 
 /// The yaw, in degrees, that puts a camera in front of the model (0 for +Z, 180 for -Z).
@@ -148,6 +171,15 @@ impl LightArgs {
                 shadows: Some(ShadowSettings::default()),
                 ..LightRig::default()
             },
+            LightsArg::Peer => LightRig {
+                lights: vec![RigLight::directional(
+                    turn * -Vec3::new(-0.5, 0.8, 0.6),
+                    Vec3::ONE,
+                    1.0,
+                )],
+                ambient: Vec3::splat(0.3),
+                ..LightRig::default()
+            },
         };
         let spin = Quat::from_rotation_y(self.light_yaw.to_radians());
         for l in &mut rig.lights {
@@ -157,7 +189,9 @@ impl LightArgs {
         if let Some(a) = self.ambient {
             rig.ambient = Vec3::splat(a.max(0.0));
         }
-        if self.no_shadows {
+        rig.ambient_ground = self.ambient_ground.map(Vec3::splat);
+        rig.direct_over_pi = self.light_convention == LightConvention::Threejs;
+        if self.no_shadows || self.lights == LightsArg::Peer {
             rig.shadows = None;
         } else if rig.shadows.is_none() {
             rig.shadows = Some(ShadowSettings::default());

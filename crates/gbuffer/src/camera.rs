@@ -23,6 +23,8 @@ pub struct View {
     pub width: u32,
     /// Render height in pixels.
     pub height: u32,
+    /// The frame's time in seconds (drives MToon UV animation).
+    pub time: f32,
 }
 
 impl Default for View {
@@ -57,6 +59,7 @@ impl View {
             far,
             width,
             height,
+            time: 0.0,
         }
     }
 
@@ -119,6 +122,7 @@ impl View {
             far,
             width,
             height,
+            time: 0.0,
         }
     }
 
@@ -149,7 +153,7 @@ impl View {
             inv_view_proj: view_proj.inverse().to_cols_array_2d(),
             camera_position: self.position.extend(1.0).to_array(),
             viewport: [w, h, 1.0 / w, 1.0 / h],
-            params: [self.near, self.far, h / 1080.0, 0.0],
+            params: [self.near, self.far, h / 1080.0, self.time],
         }
     }
 

@@ -249,11 +249,12 @@ pub fn add_debug_view<'a>(
     let sampler = pipeline.sampler.raw;
     let mut pass = graph.add_pass(&format!("debug view {}", view.name()), PassKind::Raster);
     pass.color(&mut out, LoadOp::DontCare);
-    let sources =
-        gbuffer
-            .targets
-            .iter()
-            .chain([&gbuffer.depth, &gbuffer.custom_depth, &gbuffer.hair_depth]);
+    // The first five targets: no view shows the emission target.
+    let sources = gbuffer.targets[..5].iter().chain([
+        &gbuffer.depth,
+        &gbuffer.custom_depth,
+        &gbuffer.hair_depth,
+    ]);
     for (binding, image) in INPUTS.iter().zip(sources) {
         pass.bind_sampled_with(*binding, image, sampler);
     }

@@ -91,7 +91,11 @@ fn index(name: &str) -> usize {
 /// it has a matcap texture) plus the parametric rim colour (textures and the fresnel term
 /// are at most 1). The G-buffer stores the rim divided by this bound.
 pub fn mtoon_rim_bound(matcap_factor: Vec3, has_matcap: bool, rim_color: Vec3) -> Vec3 {
-    let matcap = if has_matcap { matcap_factor } else { Vec3::ZERO };
+    let matcap = if has_matcap {
+        matcap_factor
+    } else {
+        Vec3::ZERO
+    };
     (matcap.max(Vec3::ZERO) + rim_color.max(Vec3::ZERO)).max(Vec3::splat(1e-6))
 }
 

@@ -110,9 +110,16 @@ pub fn scene_types_header() -> String {
         let _ = writeln!(s, "const uint SLOT_{} = {i}u;", slot.to_uppercase());
     }
     for (name, slot) in MTOON_SLOTS {
-        let _ = writeln!(s, "const uint SLOT_MTOON_{} = {slot}u;", name.to_uppercase());
+        let _ = writeln!(
+            s,
+            "const uint SLOT_MTOON_{} = {slot}u;",
+            name.to_uppercase()
+        );
     }
-    let _ = writeln!(s, "const uint MATERIAL_UV_ANIMATION = {MATERIAL_UV_ANIMATION}u;");
+    let _ = writeln!(
+        s,
+        "const uint MATERIAL_UV_ANIMATION = {MATERIAL_UV_ANIMATION}u;"
+    );
     for (name, bit) in STENCIL_BITS {
         let _ = writeln!(s, "const uint STENCIL_{name} = {bit}u;");
     }

@@ -283,7 +283,11 @@ impl LightRig {
                 0,
             ],
             ambient: self.ambient.extend(0.0).to_array(),
-            ambient_ground: self.ambient_ground.unwrap_or(self.ambient).extend(0.0).to_array(),
+            ambient_ground: self
+                .ambient_ground
+                .unwrap_or(self.ambient)
+                .extend(0.0)
+                .to_array(),
             shadow: [s.edge, s.depth_bias, s.normal_offset_texels * texel, texel],
             shadow_view_proj: view_proj.to_cols_array_2d(),
         }

@@ -40,6 +40,12 @@ pub struct RenderArgs {
     /// A turntable of N frames: the camera orbits a full turn (light rig fixed).
     #[arg(long)]
     turntable: Option<u32>,
+    /// Scene time of frame 0 in seconds (drives MToon UV animation), 0..=86400.
+    #[arg(long, default_value_t = 0.0, value_parser = super::parse_time)]
+    time: f32,
+    /// Frames per second of a frame range: frame N is at `--time` + N / fps, 1..=1000.
+    #[arg(long, default_value_t = 30.0, value_parser = super::parse_fps)]
+    fps: f32,
     /// AOV layers to add to EXR files (comma separated).
     #[arg(long, value_enum, value_delimiter = ',')]
     aov: Vec<Aov>,
@@ -208,16 +214,18 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             Some(t) => *frame as f32 / t.max(1) as f32,
             None => 0.0,
         };
-        let view = args.camera.view(renderer.scene(), turn, w * n, h * n)?;
+        let mut view = args.camera.view(renderer.scene(), turn, w * n, h * n)?;
+        view.time = args.time + *frame as f32 / args.fps;
         renderer.set_view(&view)?;
         let rendered = renderer.render(&request)?;
         let header = ExrHeader {
             world_to_camera: view.view.to_cols_array(),
             world_to_ndc: view.view_proj().to_cols_array(),
             settings: format!(
-                "renderer=sumi {}\ninput={}\nframe={frame}\nsize={w}x{h}\nsupersample={n}\nlights={:?}\nshadows={}\nyaw={}\npitch={}\nfov={}",
+                "renderer=sumi {}\ninput={}\nframe={frame}\ntime={}\nsize={w}x{h}\nsupersample={n}\nlights={:?}\nshadows={}\nyaw={}\npitch={}\nfov={}",
                 env!("CARGO_PKG_VERSION"),
                 args.input.display(),
+                view.time,
                 args.light.lights,
                 !args.light.no_shadows,
                 args.camera.yaw + turn * 360.0,

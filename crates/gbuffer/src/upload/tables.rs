@@ -5,8 +5,8 @@ use crate::encoding::{
     ShadingModel, FLAG_CASTS_HAIR_SHADOW, FLAG_EYEBROW, FLAG_OUTLINE, FLAG_RECEIVES_HAIR_SHADOW,
 };
 use crate::gpu_types::{
-    InstanceData, MaterialParams, MATERIAL_UV_ANIMATION, STENCIL_EYEBROW, STENCIL_FACE, STENCIL_HAIR, STENCIL_MTOON,
-    STENCIL_TOON,
+    InstanceData, MaterialParams, MATERIAL_UV_ANIMATION, STENCIL_EYEBROW, STENCIL_FACE,
+    STENCIL_HAIR, STENCIL_MTOON, STENCIL_TOON,
 };
 use crate::scene::{
     AlphaMode, MToonMaterial, Material, OutlineWidthMode, Scene, TextureRef, TextureTransform,
@@ -46,8 +46,6 @@ pub fn material_slots(m: &Material) -> [(Option<TextureRef>, bool); 10] {
         (m.emissive_texture, true),
     ]
 }
-
-
 
 /// The shading model and flags a material writes.
 pub fn model_and_flags(m: &Material) -> (ShadingModel, u8) {

@@ -88,12 +88,7 @@ pub fn rim_term(
 
 /// Twin of `shade_mtoon`: the lit colour (without emission) of an MToon pixel at `p`, seen
 /// along `v` (unit, towards the camera).
-pub fn shade_mtoon(
-    g: &GBuffer,
-    m: &MaterialParams,
-    p: Vec3,
-    inputs: &LightingInputs<'_>,
-) -> Vec3 {
+pub fn shade_mtoon(g: &GBuffer, m: &MaterialParams, p: Vec3, inputs: &LightingInputs<'_>) -> Vec3 {
     let params = inputs.params;
     let lit = g.base_color;
     let shade = g.mtoon_shade();
@@ -134,8 +129,8 @@ pub fn shade_mtoon(
     let sky = v3(&params.ambient);
     let ground = v3(&params.ambient_ground);
     total += lit * gi(g.normal, sky, ground, m.mtoon_shift[2]);
-    let rim_light = Vec3::ONE.lerp(main_radiance + raw_gi(g.normal, sky, ground), mix)
-        + additional_rim * mix;
+    let rim_light =
+        Vec3::ONE.lerp(main_radiance + raw_gi(g.normal, sky, ground), mix) + additional_rim * mix;
     let bound = mtoon_rim_bound(v3(&m.mtoon_matcap), true, v3(&m.mtoon_rim));
     total + g.mtoon_rim(bound) * rim_light
 }
@@ -190,7 +185,15 @@ mod tests {
 
     #[test]
     fn rim_term_is_fresnel_times_colour_plus_matcap() {
-        let r = rim_term(Vec3::Z, Vec3::Z, Vec3::ONE, Vec3::splat(0.5), Vec3::ONE, 5.0, 0.0);
+        let r = rim_term(
+            Vec3::Z,
+            Vec3::Z,
+            Vec3::ONE,
+            Vec3::splat(0.5),
+            Vec3::ONE,
+            5.0,
+            0.0,
+        );
         assert!((r - Vec3::splat(0.5)).length() < 1e-6);
         let grazing = rim_term(Vec3::X, Vec3::Z, Vec3::ZERO, Vec3::ZERO, Vec3::X, 2.0, 0.0);
         assert!((grazing - Vec3::X).length() < 1e-6);
