@@ -193,8 +193,8 @@ fn glsl_encoding_round_trips_through_rust_decoding() {
         for (k, f) in FIELDS.iter().enumerate() {
             if f.kind == FieldKind::Unorm && !f.name.starts_with("normal") {
                 let step = 1.0 / ((1u32 << f.bits) - 1) as f32;
-                // Base colour is compared in the stored (sRGB-encoded) space: one 8-bit step.
-                let (a, b) = if f.name.starts_with("base_color") {
+                // Base colour and emission are compared in the stored (sRGB-encoded) space: one 8-bit step.
+                let (a, b) = if f.name.starts_with("base_color") || f.name.starts_with("emission") {
                     (srgb_encode(fields_gpu[k]), srgb_encode(fields_rust[k]))
                 } else {
                     (fields_gpu[k], fields_rust[k])

@@ -7,8 +7,10 @@ use std::path::PathBuf;
 use sumi::{FrameRequest, Renderer};
 use sumi_core::{Device, DeviceOptions};
 use sumi_gbuffer::encoding::{
-    FLAG_CASTS_HAIR_SHADOW, FLAG_EYEBROW, FLAG_OUTLINE, FLAG_RECEIVES_HAIR_SHADOW,
+    mtoon_rim_bound, FLAG_CASTS_HAIR_SHADOW, FLAG_EYEBROW, FLAG_OUTLINE, FLAG_RECEIVES_HAIR_SHADOW,
 };
+use sumi_gbuffer::scene::MToonMaterial;
+use sumi_gbuffer::GBuffer;
 
 /// Arguments of `sumi inspect`.
 #[derive(clap::Args)]
@@ -57,6 +59,28 @@ fn flag_names(flags: u8) -> String {
     }
 }
 
+/// The MToon channels of a pixel, decoded with its material's parameters.
+fn print_mtoon(g: &GBuffer, t: &MToonMaterial) {
+    let shade = g.mtoon_shade();
+    println!(
+        "mtoon shade    {:.4} {:.4} {:.4} (shade factor x multiply texture, linear)",
+        shade.x, shade.y, shade.z
+    );
+    let shift = t.shading_shift + g.mtoon_shift_sample() * t.shading_shift_texture_scale;
+    println!(
+        "mtoon shift    {:.4} (texture sample {:.4}), toony {:.4}",
+        shift,
+        g.mtoon_shift_sample(),
+        t.shading_toony
+    );
+    let bound = mtoon_rim_bound(t.matcap_factor, t.matcap_texture.is_some(), t.rim_color);
+    let rim = g.mtoon_rim(bound);
+    println!(
+        "mtoon rim      {:.4} {:.4} {:.4} (matcap + parametric rim x multiply, before lighting)",
+        rim.x, rim.y, rim.z
+    );
+}
+
 /// Renders one frame and prints the pixel.
 pub fn run(args: &InspectArgs) -> Result<()> {
     let (w, h) = args.size;
@@ -86,16 +110,26 @@ pub fn run(args: &InspectArgs) -> Result<()> {
         "base colour    {:.4} {:.4} {:.4} (linear)",
         g.base_color.x, g.base_color.y, g.base_color.z
     );
-    println!("ao             {:.4}", g.ao);
     println!(
         "normal         {:.4} {:.4} {:.4}",
         g.normal.x, g.normal.y, g.normal.z
     );
-    println!("roughness      {:.4}", g.roughness);
-    println!("metallic       {:.4}", g.metallic);
+    let material = renderer.scene().materials.get(usize::from(g.material_index));
+    match material.and_then(|m| m.mtoon.as_ref().filter(|_| m.toon.is_none())) {
+        Some(t) => print_mtoon(g, t),
+        None => {
+            println!("ao             {:.4}", g.ao);
+            println!("roughness      {:.4}", g.roughness);
+            println!("metallic       {:.4}", g.metallic);
+            println!(
+                "toon           shadow mask {:.4}, face SDF {:.4} / mirrored {:.4}, highlight {:.4}",
+                g.shadow_mask, g.face_sdf, g.face_sdf_mirrored, g.highlight_mask
+            );
+        }
+    }
     println!(
-        "toon           shadow mask {:.4}, face SDF {:.4} / mirrored {:.4}, highlight {:.4}",
-        g.shadow_mask, g.face_sdf, g.face_sdf_mirrored, g.highlight_mask
+        "emission       {:.4} {:.4} {:.4} (texture sample)",
+        g.emission.x, g.emission.y, g.emission.z
     );
     println!(
         "masks          outline id {}, lines {:.4}, hair {:.4}",

@@ -33,6 +33,9 @@ pub struct BenchArgs {
     /// Frame size.
     #[arg(long, default_value = "1920x1080", value_parser = super::parse_size)]
     size: (u32, u32),
+    /// The camera, as `sumi render` takes it (e.g. `--fov 30` for the peer's framing).
+    #[command(flatten)]
+    camera: super::view_args::CameraArgs,
     /// Measured frames (after warm-up).
     #[arg(long, default_value_t = 20)]
     frames: usize,

@@ -7,7 +7,6 @@ use glam::Vec3;
 use std::path::Path;
 use sumi::{FrameRequest, Renderer};
 use sumi_core::{Device, DeviceOptions};
-use sumi_gbuffer::camera::View;
 use sumi_gbuffer::scene::LightKind;
 use sumi_toon::{LightRig, LightingVariant, RigLight, ShadowSettings};
 
@@ -37,15 +36,8 @@ pub fn run(args: &BenchArgs, model: &Path) -> Result<Report> {
     let device = Device::new(&DeviceOptions::default()).context("creating the Vulkan device")?;
     let mut renderer = Renderer::load(&device, model, args.look.as_deref())?;
     let bounds = renderer.scene().bounds;
-    renderer.set_view(&View::framing(
-        &bounds,
-        0.0,
-        0.0,
-        35f32.to_radians(),
-        1.05,
-        width,
-        height,
-    ))?;
+    let view = args.camera.view(renderer.scene(), 0.0, width, height)?;
+    renderer.set_view(&view)?;
     renderer.set_lights(&rig(args.lights, args.shadows, &bounds))?;
     let mut post = sumi_post::PostSettings::default();
     if args.no_post {
