@@ -5,6 +5,7 @@
 //! Loading is all CPU work and never trusts its input: every index, range and size is
 //! checked, URIs may not leave the model's folder, and sizes are capped by [`Limits`].
 
+mod avatar;
 mod error;
 mod geometry;
 mod load;
@@ -15,6 +16,13 @@ mod nodes;
 mod texture;
 mod toon;
 
+pub use avatar::{
+    AllowedUser, AnnotationTarget, Avatar, AvatarPermission, BoneRest, CommercialUsage,
+    CreditNotation, Expression, ExpressionOverride, ExpressionPreset, FirstPerson,
+    FirstPersonType, HumanBone, Humanoid, Licence, LicenceV0, LicenceV1, LicenseName, LookAt,
+    LookAtType, MaterialColorBind, MaterialColorType, MeshAnnotation, Meta, Modification,
+    MorphTargetBind, RangeMap, TextureTransformBind, Usage, VrmEnum, VrmVersion,
+};
 pub use error::SceneError;
 pub use geometry::{Aabb, Primitive, Vertex};
 pub use load::load;
@@ -78,6 +86,10 @@ pub struct Scene {
     pub bounds: Aabb,
     /// The way the model faces: +Z for glTF (and VRM 1.0), -Z for VRM 0.x avatars.
     pub front: glam::Vec3,
+    /// The VRM avatar (`VRM` 0.x or `VRMC_vrm` 1.0 extension), if the file is one.
+    pub avatar: Option<Avatar>,
+    /// `extensionsUsed` entries this loader does not read (logged as warnings at load).
+    pub ignored_extensions: Vec<String>,
 }
 
 impl Default for Scene {
@@ -95,6 +107,8 @@ impl Default for Scene {
             heads: Vec::new(),
             bounds: Aabb::EMPTY,
             front: glam::Vec3::Z,
+            avatar: None,
+            ignored_extensions: Vec::new(),
         }
     }
 }

@@ -8,6 +8,7 @@
 mod accessor;
 mod buffers;
 mod glb;
+mod ignored;
 pub(crate) mod image;
 pub(crate) mod material;
 mod mesh;
@@ -15,6 +16,7 @@ mod nodes;
 mod tangents;
 pub(crate) mod toon_ext;
 pub(crate) mod uri;
+mod vrm;
 
 use crate::scene::{Limits, Material, Scene, SceneError};
 use gltf::json;
@@ -126,6 +128,8 @@ fn load_gltf(path: &Path, limits: &Limits) -> Result<Scene, SceneError> {
     }
     let placed = nodes::place(&root, &meshes.by_mesh, &meshes.primitives, &ctx)?;
     let heads = toon_ext::heads(&root, &ctx)?;
+    let avatar = vrm::avatar(&root, &placed.nodes, &ctx)?;
+    let ignored_extensions = ignored::extensions(&root, avatar.as_ref(), &ctx);
     Ok(Scene {
         source: path.to_path_buf(),
         primitives: meshes.primitives,
@@ -143,6 +147,8 @@ fn load_gltf(path: &Path, limits: &Limits) -> Result<Scene, SceneError> {
         } else {
             glam::Vec3::Z
         },
+        avatar,
+        ignored_extensions,
     })
 }
 
