@@ -1,5 +1,5 @@
-//! `sumi info`: what a model holds — materials with their shading models and toon inputs,
-//! lights, cameras, heads, geometry.
+//! `sumi info`: what a model holds — materials with their shading models, toon and MToon
+//! inputs, lights, cameras, heads, geometry, and a VRM avatar (see [`super::info_vrm`]).
 
 use anyhow::Result;
 use std::path::PathBuf;
@@ -70,6 +70,9 @@ pub fn run(args: &InfoArgs) -> Result<()> {
             if m.double_sided { " double-sided" } else { "" },
             toon
         );
+        if let Some(line) = super::info_vrm::mtoon_line(m.mtoon.as_ref()) {
+            println!("{line}");
+        }
     }
     println!("heads      {}", scene.heads.len());
     for h in &scene.heads {
@@ -96,5 +99,6 @@ pub fn run(args: &InfoArgs) -> Result<()> {
     for c in &scene.cameras {
         println!("  {} {:?}", c.name, c.projection);
     }
+    super::info_vrm::print_avatar(&scene);
     Ok(())
 }

@@ -4,6 +4,7 @@ mod bench;
 mod demo;
 mod devices;
 mod info;
+mod info_vrm;
 mod inspect;
 pub(crate) mod render;
 mod view_args;

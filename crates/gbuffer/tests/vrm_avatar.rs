@@ -7,9 +7,9 @@ mod vrm_support;
 use glam::Quat;
 use scene_support::{shared_assets, TempDir};
 use sumi_gbuffer::scene::{
-    self, AllowedUser, AnnotationTarget, Avatar, AvatarPermission, CommercialUsage,
-    CreditNotation, ExpressionPreset, FirstPersonType, HumanBone, Licence, LicenseName,
-    Limits, LookAtType, Modification, Scene, Usage, VrmVersion,
+    self, AllowedUser, AnnotationTarget, Avatar, AvatarPermission, CommercialUsage, CreditNotation,
+    ExpressionPreset, FirstPersonType, HumanBone, Licence, LicenseName, Limits, LookAtType,
+    Modification, Scene, Usage, VrmVersion,
 };
 use vrm_support::*;
 
@@ -40,7 +40,7 @@ fn godette_vrm0_meta_licence_and_bones() {
         Some("https://github.com/SirRichard94/low-poly-godette")
     );
     assert_eq!(a.meta.references, ["Adapted to VRM by Lyuma"]);
-    assert!(a.meta.thumbnail_image.is_some());
+    assert_eq!(a.meta.thumbnail_image, Some(1), "texture 4 → image 1");
     let Licence::V0(l) = &a.meta.licence else {
         panic!("0.x licence expected")
     };
@@ -107,7 +107,10 @@ fn godette_blend_shape_groups_are_vrm1_expressions() {
     assert!((a.look_at.vertical_up.output_scale - 2.9).abs() < 1e-6);
     assert_eq!(a.first_person.first_person_bone, Some(5));
     assert_eq!(a.first_person.annotations.len(), 2);
-    assert_eq!(a.first_person.annotations[1].target, AnnotationTarget::Mesh(1));
+    assert_eq!(
+        a.first_person.annotations[1].target,
+        AnnotationTarget::Mesh(1)
+    );
     assert_eq!(a.first_person.annotations[1].kind, FirstPersonType::Auto);
 }
 
@@ -125,7 +128,10 @@ fn vrm1_avatar_meta_and_53_bones() {
     assert_eq!(l.avatar_permission, AvatarPermission::Everyone);
     assert_eq!(l.commercial_usage, CommercialUsage::Corporation);
     assert_eq!(l.credit_notation, CreditNotation::Unnecessary);
-    assert_eq!(l.modification, Modification::AllowModificationRedistribution);
+    assert_eq!(
+        l.modification,
+        Modification::AllowModificationRedistribution
+    );
     assert!(l.allow_excessively_violent_usage && l.allow_excessively_sexual_usage);
     assert!(l.allow_political_or_religious_usage && l.allow_redistribution);
     assert!(!l.allow_antisocial_or_hate_usage);
@@ -139,7 +145,10 @@ fn vrm1_avatar_meta_and_53_bones() {
 
 #[test]
 fn three_vrm_cube_expressions_with_morph_binds() {
-    let Some(scene) = load(CUBE) else { return };
+    let Some(dir) = shared_assets() else { return };
+    let tmp = TempDir::new("vrm-cube");
+    let path = mutate_cube(&dir.join(CUBE), tmp.path(), "cube.gltf", |_| {});
+    let scene = scene::load(&path, None, &Limits::default()).unwrap_or_else(|e| panic!("{e}"));
     let a = avatar(&scene);
     assert_eq!(a.version, VrmVersion::V1);
     assert_eq!(a.meta.name, "Cube");
@@ -160,7 +169,10 @@ fn three_vrm_cube_expressions_with_morph_binds() {
     assert_eq!(blink.morph_target_binds[1].weight, -0.75);
     assert!(!blink.is_binary);
     assert_eq!(a.look_at.kind, LookAtType::Bone);
-    assert_eq!(a.look_at.offset_from_head_bone.to_array(), [0.0, 0.25, 0.01]);
+    assert_eq!(
+        a.look_at.offset_from_head_bone.to_array(),
+        [0.0, 0.25, 0.01]
+    );
     assert_eq!(a.look_at.horizontal_inner.map(45.0), 5.0);
     assert_eq!(a.first_person.annotations.len(), 4);
     assert_eq!(
@@ -181,11 +193,9 @@ fn normalized_bone_rotations_reach_the_raw_bones() {
         // world rotation is the normalized rotation applied on top of its rest one.
         let n = Quat::from_rotation_z(0.4);
         let raw = b.raw_local_rotation(n);
-        let parent = scene.nodes[b.node]
-            .parent
-            .map_or(Quat::IDENTITY, |p| {
-                scene.nodes[p].world.to_scale_rotation_translation().1
-            });
+        let parent = scene.nodes[b.node].parent.map_or(Quat::IDENTITY, |p| {
+            scene.nodes[p].world.to_scale_rotation_translation().1
+        });
         let world = parent * raw;
         assert!(
             world.dot(n * b.world_rotation).abs() > 1.0 - 1e-4,
@@ -213,5 +223,8 @@ fn unread_extensions_are_listed_not_fatal() {
             scene.ignored_extensions
         );
     }
-    assert!(!scene.ignored_extensions.iter().any(|e| e == "VRMC_vrm" || e == "KHR_materials_unlit"));
+    assert!(!scene
+        .ignored_extensions
+        .iter()
+        .any(|e| e == "VRMC_vrm" || e == "KHR_materials_unlit"));
 }

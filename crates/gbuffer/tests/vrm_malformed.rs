@@ -19,7 +19,9 @@ struct Case {
 }
 
 fn run(source: &str, cases: &[Case]) {
-    let Some(assets) = shared_assets() else { return };
+    let Some(assets) = shared_assets() else {
+        return;
+    };
     let source = assets.join(source);
     let tmp = TempDir::new("vrm-malformed");
     for case in cases {
@@ -76,12 +78,18 @@ fn vrm1_humanoid_and_meta() {
                 edit: |j| {
                     bones(j).as_object_mut().unwrap().remove("hips");
                 },
-                expect: &["VRMC_vrm.humanoid.humanBones", "required bone hips is missing"],
+                expect: &[
+                    "VRMC_vrm.humanoid.humanBones",
+                    "required bone hips is missing",
+                ],
             },
             Case {
                 name: "two_bones_one_node",
                 edit: |j| bones(j)["leftEye"]["node"] = json!(1),
-                expect: &["VRMC_vrm.humanoid.humanBones.rightEye.node", "already bone leftEye"],
+                expect: &[
+                    "VRMC_vrm.humanoid.humanBones.rightEye.node",
+                    "already bone leftEye",
+                ],
             },
             Case {
                 name: "bone_chain_cycle",
@@ -89,7 +97,10 @@ fn vrm1_humanoid_and_meta() {
                     bones(j)["hips"]["node"] = json!(43);
                     bones(j)["spine"]["node"] = json!(52);
                 },
-                expect: &["VRMC_vrm.humanoid.humanBones.spine.node", "contradicts the node hierarchy"],
+                expect: &[
+                    "VRMC_vrm.humanoid.humanBones.spine.node",
+                    "contradicts the node hierarchy",
+                ],
             },
             Case {
                 name: "unknown_bone",
@@ -99,7 +110,10 @@ fn vrm1_humanoid_and_meta() {
             Case {
                 name: "wrong_json_type",
                 edit: |j| bones(j)["head"]["node"] = json!("2"),
-                expect: &["VRMC_vrm.humanoid.humanBones.head.node", "invalid type: string"],
+                expect: &[
+                    "VRMC_vrm.humanoid.humanBones.head.node",
+                    "invalid type: string",
+                ],
             },
             Case {
                 name: "meta_enum",
@@ -133,7 +147,10 @@ fn vrm1_expressions() {
             Case {
                 name: "huge_weight",
                 edit: |j| aa(j)["morphTargetBinds"][0]["weight"] = json!(1e39),
-                expect: &["VRMC_vrm.expressions.preset.aa.morphTargetBinds[0].weight", "out of range"],
+                expect: &[
+                    "VRMC_vrm.expressions.preset.aa.morphTargetBinds[0].weight",
+                    "out of range",
+                ],
             },
             Case {
                 name: "morph_index_beyond_targets",
@@ -145,8 +162,11 @@ fn vrm1_expressions() {
             },
             Case {
                 name: "expression_node_without_mesh",
-                edit: |j| aa(j)["morphTargetBinds"][0]["node"] = json!(1),
-                expect: &["VRMC_vrm.expressions.preset.aa.morphTargetBinds[0].node", "node 1 has no mesh"],
+                edit: |j| aa(j)["morphTargetBinds"][0]["node"] = json!(3),
+                expect: &[
+                    "VRMC_vrm.expressions.preset.aa.morphTargetBinds[0].node",
+                    "node 3 has no mesh",
+                ],
             },
             Case {
                 name: "material_999",
@@ -162,8 +182,7 @@ fn vrm1_expressions() {
             Case {
                 name: "material_bind_type",
                 edit: |j| {
-                    aa(j)["materialColorBinds"] =
-                        json!([{"material": 0, "type": "sparkleColor", "targetValue": [1, 0, 0, 1]}])
+                    aa(j)["materialColorBinds"] = json!([{"material": 0, "type": "sparkleColor", "targetValue": [1, 0, 0, 1]}])
                 },
                 expect: &[
                     "VRMC_vrm.expressions.preset.aa.materialColorBinds[0].type",
@@ -173,13 +192,14 @@ fn vrm1_expressions() {
             Case {
                 name: "override_enum",
                 edit: |j| aa(j)["overrideBlink"] = json!("sometimes"),
-                expect: &["VRMC_vrm.expressions.preset.aa.overrideBlink", "unknown value"],
+                expect: &[
+                    "VRMC_vrm.expressions.preset.aa.overrideBlink",
+                    "unknown value",
+                ],
             },
             Case {
                 name: "unknown_preset",
-                edit: |j| {
-                    j["extensions"]["VRMC_vrm"]["expressions"]["preset"]["smirk"] = json!({})
-                },
+                edit: |j| j["extensions"]["VRMC_vrm"]["expressions"]["preset"]["smirk"] = json!({}),
                 expect: &["VRMC_vrm.expressions.preset", "unknown preset \"smirk\""],
             },
             Case {
@@ -216,7 +236,10 @@ fn vrm1_look_at_and_first_person() {
                     j["extensions"]["VRMC_vrm"]["lookAt"]["rangeMapVerticalUp"]["outputScale"] =
                         json!(-1.0)
                 },
-                expect: &["VRMC_vrm.lookAt.rangeMapVerticalUp.outputScale", "at least 0"],
+                expect: &[
+                    "VRMC_vrm.lookAt.rangeMapVerticalUp.outputScale",
+                    "at least 0",
+                ],
             },
             Case {
                 name: "range_map_inf",
@@ -224,7 +247,10 @@ fn vrm1_look_at_and_first_person() {
                     j["extensions"]["VRMC_vrm"]["lookAt"]["rangeMapHorizontalInner"]
                         ["inputMaxValue"] = json!(1e39)
                 },
-                expect: &["VRMC_vrm.lookAt.rangeMapHorizontalInner.inputMaxValue", "finite"],
+                expect: &[
+                    "VRMC_vrm.lookAt.rangeMapHorizontalInner.inputMaxValue",
+                    "finite",
+                ],
             },
             Case {
                 name: "look_at_type",
@@ -248,7 +274,10 @@ fn vrm1_look_at_and_first_person() {
                     j["extensions"]["VRMC_vrm"]["firstPerson"]["meshAnnotations"][0]["type"] =
                         json!("never")
                 },
-                expect: &["VRMC_vrm.firstPerson.meshAnnotations[0].type", "unknown value"],
+                expect: &[
+                    "VRMC_vrm.firstPerson.meshAnnotations[0].type",
+                    "unknown value",
+                ],
             },
         ],
     );
@@ -280,7 +309,10 @@ fn vrm0_fields() {
                     vrm0(j)["blendShapeMaster"]["blendShapeGroups"][1]["binds"][0]["weight"] =
                         json!(-50000)
                 },
-                expect: &["VRM.blendShapeMaster.blendShapeGroups[1].binds[0].weight", "out of range"],
+                expect: &[
+                    "VRM.blendShapeMaster.blendShapeGroups[1].binds[0].weight",
+                    "out of range",
+                ],
             },
             Case {
                 name: "v0_group_morph_index",
@@ -308,7 +340,10 @@ fn vrm0_fields() {
             Case {
                 name: "v0_first_person_bone",
                 edit: |j| vrm0(j)["firstPerson"]["firstPersonBone"] = json!(99999),
-                expect: &["VRM.firstPerson.firstPersonBone", "node 99999 does not exist"],
+                expect: &[
+                    "VRM.firstPerson.firstPersonBone",
+                    "node 99999 does not exist",
+                ],
             },
             Case {
                 name: "v0_look_at_type",
@@ -317,9 +352,7 @@ fn vrm0_fields() {
             },
             Case {
                 name: "v0_curve",
-                edit: |j| {
-                    vrm0(j)["firstPerson"]["lookAtVerticalDown"]["curve"] = json!([0, 1, 2])
-                },
+                edit: |j| vrm0(j)["firstPerson"]["lookAtVerticalDown"]["curve"] = json!([0, 1, 2]),
                 expect: &["VRM.firstPerson.lookAtVerticalDown.curve", "groups of 4"],
             },
             Case {
@@ -348,7 +381,10 @@ fn vrm0_fields() {
             Case {
                 name: "v0_annotation_mesh",
                 edit: |j| vrm0(j)["firstPerson"]["meshAnnotations"][0]["mesh"] = json!(9),
-                expect: &["VRM.firstPerson.meshAnnotations[0].mesh", "mesh 9 does not exist"],
+                expect: &[
+                    "VRM.firstPerson.meshAnnotations[0].mesh",
+                    "mesh 9 does not exist",
+                ],
             },
         ],
     );

@@ -18,10 +18,10 @@ mod toon;
 
 pub use avatar::{
     AllowedUser, AnnotationTarget, Avatar, AvatarPermission, BoneRest, CommercialUsage,
-    CreditNotation, Expression, ExpressionOverride, ExpressionPreset, FirstPerson,
-    FirstPersonType, HumanBone, Humanoid, Licence, LicenceV0, LicenceV1, LicenseName, LookAt,
-    LookAtType, MaterialColorBind, MaterialColorType, MeshAnnotation, Meta, Modification,
-    MorphTargetBind, RangeMap, TextureTransformBind, Usage, VrmEnum, VrmVersion,
+    CreditNotation, Expression, ExpressionOverride, ExpressionPreset, FirstPerson, FirstPersonType,
+    HumanBone, Humanoid, Licence, LicenceV0, LicenceV1, LicenseName, LookAt, LookAtType,
+    MaterialColorBind, MaterialColorType, MeshAnnotation, Meta, Modification, MorphTargetBind,
+    RangeMap, TextureTransformBind, Usage, VrmEnum, VrmVersion,
 };
 pub use error::SceneError;
 pub use geometry::{Aabb, Primitive, Vertex};

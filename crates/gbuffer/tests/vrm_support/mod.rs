@@ -75,7 +75,9 @@ pub fn mutate_glb(source: &Path, dir: &Path, name: &str, edit: impl FnOnce(&mut 
     path
 }
 
-/// Copies the cube's `.gltf` with `edit` applied, and its `.bin` files, into `dir`.
+/// Copies the cube's `.gltf` with `edit` applied, and its `.bin` files, into `dir`. The
+/// shared folder lacks the cube's `thumbnail.png`: an image file it names but does not have
+/// is written as a 1x1 PNG.
 pub fn mutate_cube(cube: &Path, dir: &Path, name: &str, edit: impl FnOnce(&mut Value)) -> PathBuf {
     let folder = cube.parent().unwrap();
     for entry in std::fs::read_dir(folder).unwrap() {
@@ -85,6 +87,15 @@ pub fn mutate_cube(cube: &Path, dir: &Path, name: &str, edit: impl FnOnce(&mut V
         }
     }
     let mut json: Value = serde_json::from_slice(&std::fs::read(cube).unwrap()).unwrap();
+    for image in json["images"].as_array().into_iter().flatten() {
+        let Some(uri) = image["uri"].as_str() else {
+            continue;
+        };
+        if !folder.join(uri).exists() {
+            let png = image::RgbaImage::from_pixel(1, 1, image::Rgba([255, 255, 255, 255]));
+            png.save(dir.join(uri)).unwrap();
+        }
+    }
     edit(&mut json);
     let path = dir.join(name);
     std::fs::write(&path, serde_json::to_vec(&json).unwrap()).unwrap();

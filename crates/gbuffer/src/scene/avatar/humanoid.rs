@@ -99,7 +99,10 @@ mod tests {
         let parent = Mat4::from_rotation_x(0.7);
         let local = Mat4::from_rotation_translation(Quat::from_rotation_z(0.3), Vec3::Y);
         let rest = BoneRest::new(HumanBone::Spine, 1, local, parent * local);
-        assert!(close(rest.raw_local_rotation(Quat::IDENTITY), rest.rotation));
+        assert!(close(
+            rest.raw_local_rotation(Quat::IDENTITY),
+            rest.rotation
+        ));
         assert!(close(rest.rotation, Quat::from_rotation_z(0.3)));
     }
 
@@ -115,7 +118,10 @@ mod tests {
         // ... is a local rotation that, under the parent, turns about world +X too.
         let world_after = Quat::from_rotation_y(FRAC_PI_2) * raw;
         let expected = normalized * rest.world_rotation;
-        assert!(close(world_after, expected), "{world_after:?} vs {expected:?}");
+        assert!(
+            close(world_after, expected),
+            "{world_after:?} vs {expected:?}"
+        );
         // In the parent's frame that is a turn about local +Z (world +X = parent's local +Z).
         assert!(close(raw, Quat::from_rotation_z(FRAC_PI_2)), "{raw:?}");
         assert!(close(rest.normalized_local_rotation(raw), normalized));

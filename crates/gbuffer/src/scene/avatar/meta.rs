@@ -94,7 +94,10 @@ pub enum AllowedUser {
 impl VrmEnum for AllowedUser {
     const NAMES: &'static [(&'static str, Self)] = &[
         ("OnlyAuthor", AllowedUser::OnlyAuthor),
-        ("ExplicitlyLicensedPerson", AllowedUser::ExplicitlyLicensedPerson),
+        (
+            "ExplicitlyLicensedPerson",
+            AllowedUser::ExplicitlyLicensedPerson,
+        ),
         ("Everyone", AllowedUser::Everyone),
     ];
 }
@@ -138,7 +141,10 @@ pub enum LicenseName {
 
 impl VrmEnum for LicenseName {
     const NAMES: &'static [(&'static str, Self)] = &[
-        ("Redistribution_Prohibited", LicenseName::RedistributionProhibited),
+        (
+            "Redistribution_Prohibited",
+            LicenseName::RedistributionProhibited,
+        ),
         ("CC0", LicenseName::Cc0),
         ("CC_BY", LicenseName::CcBy),
         ("CC_BY_NC", LicenseName::CcByNc),

@@ -21,8 +21,8 @@ pub use human_bone::HumanBone;
 pub use humanoid::{BoneRest, Humanoid};
 pub use look_at::{LookAt, LookAtType, RangeMap};
 pub use meta::{
-    AllowedUser, AvatarPermission, CommercialUsage, CreditNotation, Licence, LicenceV0,
-    LicenceV1, LicenseName, Meta, Modification, Usage,
+    AllowedUser, AvatarPermission, CommercialUsage, CreditNotation, Licence, LicenceV0, LicenceV1,
+    LicenseName, Meta, Modification, Usage,
 };
 pub use names::VrmEnum;
 

@@ -15,7 +15,10 @@ pub trait VrmEnum: Copy + PartialEq + Sized + 'static {
 
     /// The value spelled `name`, if any (exact match).
     fn from_vrm_name(name: &str) -> Option<Self> {
-        Self::NAMES.iter().find(|(n, _)| *n == name).map(|(_, v)| *v)
+        Self::NAMES
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, v)| *v)
     }
 
     /// The accepted spellings, for messages.

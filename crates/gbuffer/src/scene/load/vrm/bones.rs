@@ -25,21 +25,31 @@ pub(crate) fn humanoid(
     let fail = |e: &Entry, problem: String| humanoid.fail_at(&e.path, problem);
     for pair in entries.windows(2) {
         if pair[0].bone == pair[1].bone {
-            return Err(fail(&pair[1], format!("bone {} is given twice", pair[1].bone.name())));
+            return Err(fail(
+                &pair[1],
+                format!("bone {} is given twice", pair[1].bone.name()),
+            ));
         }
     }
     for (i, e) in entries.iter().enumerate() {
         if let Some(other) = entries[..i].iter().find(|o| o.node == e.node) {
             return Err(fail(
                 e,
-                format!("node {} is already bone {}; bones need distinct nodes", e.node, other.bone.name()),
+                format!(
+                    "node {} is already bone {}; bones need distinct nodes",
+                    e.node,
+                    other.bone.name()
+                ),
             ));
         }
     }
     let find = |b: HumanBone| entries.iter().find(|e| e.bone == b);
     for bone in HumanBone::all() {
         if bone.required(v0) && find(bone).is_none() {
-            return Err(humanoid.fail("humanBones", format!("required bone {} is missing", bone.name())));
+            return Err(humanoid.fail(
+                "humanBones",
+                format!("required bone {} is missing", bone.name()),
+            ));
         }
     }
     let mut bones = Vec::with_capacity(entries.len());
@@ -48,7 +58,11 @@ pub(crate) fn humanoid(
             if let Some(p) = e.bone.parent().filter(|p| find(*p).is_none()) {
                 return Err(fail(
                     e,
-                    format!("bone {} needs its parent bone {}, which is missing", e.bone.name(), p.name()),
+                    format!(
+                        "bone {} needs its parent bone {}, which is missing",
+                        e.bone.name(),
+                        p.name()
+                    ),
                 ));
             }
         }
@@ -78,7 +92,11 @@ pub(crate) fn humanoid(
         if !(rest.scale.cmpgt(glam::Vec3::ZERO).all() && rest.scale.is_finite()) {
             return Err(fail(
                 e,
-                format!("node {} has scale {:?}; humanoid bones need positive scale", e.node, rest.scale.to_array()),
+                format!(
+                    "node {} has scale {:?}; humanoid bones need positive scale",
+                    e.node,
+                    rest.scale.to_array()
+                ),
             ));
         }
         bones.push(rest);

@@ -35,11 +35,6 @@ impl<'a> Obj<'a> {
         }
     }
 
-    /// The object's path.
-    pub fn path(&self) -> &str {
-        &self.path
-    }
-
     /// The path of `key` in the object.
     pub fn at(&self, key: &str) -> String {
         format!("{}.{key}", self.path)
@@ -95,8 +90,11 @@ impl<'a> Obj<'a> {
 
     /// A list of `N` finite numbers `key`, or `None` when absent.
     pub fn nums<const N: usize>(&self, key: &str) -> Result<Option<[f32; N]>, SceneError> {
-        let Some(v) = self.opt::<[f32; N]>(key)? else {
+        let Some(v) = self.opt::<Vec<f32>>(key)? else {
             return Ok(None);
+        };
+        let Ok(v) = <[f32; N]>::try_from(v.as_slice()) else {
+            return Err(self.fail(key, format!("has {} numbers, expected {N}", v.len())));
         };
         if v.iter().any(|x| !x.is_finite()) {
             return Err(self.fail(key, "holds a value that is not a finite 32-bit number"));
@@ -115,7 +113,10 @@ impl<'a> Obj<'a> {
             return Ok(None);
         };
         E::from_vrm_name(&s).map(Some).ok_or_else(|| {
-            self.fail(key, format!("unknown value {s:?} (expected one of: {})", E::expected()))
+            self.fail(
+                key,
+                format!("unknown value {s:?} (expected one of: {})", E::expected()),
+            )
         })
     }
 
@@ -127,7 +128,12 @@ impl<'a> Obj<'a> {
     }
 
     /// An optional index `key` below `count`.
-    pub fn opt_index(&self, key: &str, count: usize, what: &str) -> Result<Option<usize>, SceneError> {
+    pub fn opt_index(
+        &self,
+        key: &str,
+        count: usize,
+        what: &str,
+    ) -> Result<Option<usize>, SceneError> {
         match self.opt::<usize>(key)? {
             None => Ok(None),
             Some(i) => {
@@ -159,7 +165,10 @@ impl<'a> Obj<'a> {
             return Err(self.fail(key, format!("expected an array, found {}", kind(v))));
         };
         if items.len() > cap {
-            return Err(self.too_large(key, format!("{} entries, more than the cap of {cap}", items.len())));
+            return Err(self.too_large(
+                key,
+                format!("{} entries, more than the cap of {cap}", items.len()),
+            ));
         }
         items
             .iter()
@@ -175,7 +184,10 @@ impl<'a> Obj<'a> {
             return Ok(Vec::new());
         };
         if map.map.len() > cap {
-            return Err(self.too_large(key, format!("{} entries, more than the cap of {cap}", map.map.len())));
+            return Err(self.too_large(
+                key,
+                format!("{} entries, more than the cap of {cap}", map.map.len()),
+            ));
         }
         map.map
             .iter()
@@ -187,8 +199,14 @@ impl<'a> Obj<'a> {
 /// Checks `i < count`, as a message naming `what`.
 pub(crate) fn check_index(i: usize, count: usize, what: &str) -> Result<(), String> {
     if i >= count {
-        let plural = if count == 1 { "" } else { "s" };
-        return Err(format!("{what} {i} does not exist ({count} {what}{plural})"));
+        let plural = match (count, what.ends_with('h')) {
+            (1, _) => "",
+            (_, true) => "es",
+            _ => "s",
+        };
+        return Err(format!(
+            "{what} {i} does not exist ({count} {what}{plural})"
+        ));
     }
     Ok(())
 }

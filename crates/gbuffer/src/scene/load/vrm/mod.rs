@@ -58,10 +58,14 @@ impl Budget {
         self.expressions += 1;
         self.binds += binds;
         if self.expressions > MAX_EXPRESSIONS {
-            return Err(format!("more than the cap of {MAX_EXPRESSIONS} expressions"));
+            return Err(format!(
+                "more than the cap of {MAX_EXPRESSIONS} expressions"
+            ));
         }
         if self.binds > MAX_BINDS {
-            return Err(format!("more than the cap of {MAX_BINDS} binds in all expressions"));
+            return Err(format!(
+                "more than the cap of {MAX_BINDS} binds in all expressions"
+            ));
         }
         Ok(())
     }

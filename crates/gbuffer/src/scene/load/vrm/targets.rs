@@ -22,14 +22,24 @@ pub(crate) fn node_mesh(root: &Root, node: usize) -> Option<usize> {
 }
 
 /// The mesh of the node at `o.key` (an error when the node has none).
-pub(crate) fn mesh_of_node(o: &Obj, key: &str, root: &Root, node: usize) -> Result<usize, SceneError> {
+pub(crate) fn mesh_of_node(
+    o: &Obj,
+    key: &str,
+    root: &Root,
+    node: usize,
+) -> Result<usize, SceneError> {
     node_mesh(root, node)
         .filter(|&m| m < root.meshes.len())
         .ok_or_else(|| o.fail(key, format!("node {node} has no mesh")))
 }
 
 /// The morph index at `o.key`, checked against mesh `mesh`'s targets.
-pub(crate) fn morph_index(o: &Obj, key: &str, root: &Root, mesh: usize) -> Result<usize, SceneError> {
+pub(crate) fn morph_index(
+    o: &Obj,
+    key: &str,
+    root: &Root,
+    mesh: usize,
+) -> Result<usize, SceneError> {
     let index: usize = o.req(key)?;
     let count = morph_count(root, mesh);
     if index >= count {

@@ -7,8 +7,7 @@ use super::{v0_expressions, MAX_LIST};
 use crate::scene::load::Ctx;
 use crate::scene::{
     AnnotationTarget, Avatar, FirstPerson, FirstPersonType, HumanBone, Humanoid, Licence,
-    LicenceV0, LookAt, LookAtType, MeshAnnotation, Meta, Node, RangeMap, SceneError,
-    VrmVersion,
+    LicenceV0, LookAt, LookAtType, MeshAnnotation, Meta, Node, RangeMap, SceneError, VrmVersion,
 };
 use glam::Vec3;
 use gltf::json::Root;
@@ -18,7 +17,12 @@ use serde_json::Value;
 pub(crate) const EXTENSION: &str = "VRM";
 
 /// Reads the `VRM` object `value`.
-pub(crate) fn read(value: &Value, root: &Root, nodes: &[Node], ctx: &Ctx) -> Result<Avatar, SceneError> {
+pub(crate) fn read(
+    value: &Value,
+    root: &Root,
+    nodes: &[Node],
+    ctx: &Ctx,
+) -> Result<Avatar, SceneError> {
     let ext = Obj::new(value, EXTENSION.into(), ctx)?;
     let spec_version: String = ext.opt("specVersion")?.unwrap_or_default();
     let meta = match ext.child("meta")? {
@@ -51,7 +55,12 @@ pub(crate) fn read(value: &Value, root: &Root, nodes: &[Node], ctx: &Ctx) -> Res
 }
 
 /// An optional index at `o.key` where 0.x exporters write -1 for "none".
-fn opt_index_or_unset(o: &Obj, key: &str, count: usize, what: &str) -> Result<Option<usize>, SceneError> {
+fn opt_index_or_unset(
+    o: &Obj,
+    key: &str,
+    count: usize,
+    what: &str,
+) -> Result<Option<usize>, SceneError> {
     match o.opt::<i64>(key)? {
         None | Some(-1) => Ok(None),
         Some(_) => o.opt_index(key, count, what),
@@ -90,7 +99,10 @@ fn meta(m: &Obj, root: &Root) -> Result<Meta, SceneError> {
         Some(t) => {
             let image = root.textures[t].source.value();
             if image >= root.images.len() {
-                return Err(m.fail("texture", format!("texture {t} names image {image}, which does not exist")));
+                return Err(m.fail(
+                    "texture",
+                    format!("texture {t} names image {image}, which does not exist"),
+                ));
             }
             Some(image)
         }
@@ -145,12 +157,18 @@ fn degree_map(fp: &Obj, key: &str) -> Result<RangeMap, SceneError> {
     }
     let raw: Vec<f32> = d.opt("curve")?.unwrap_or_default();
     if raw.len() % 4 != 0 || raw.iter().any(|v| !v.is_finite()) {
-        return Err(d.fail("curve", "must be finite numbers in groups of 4 (time, value, in, out)"));
+        return Err(d.fail(
+            "curve",
+            "must be finite numbers in groups of 4 (time, value, in, out)",
+        ));
     }
     Ok(RangeMap {
         input_max_value: input,
         output_scale: output,
-        curve: raw.chunks_exact(4).map(|c| [c[0], c[1], c[2], c[3]]).collect(),
+        curve: raw
+            .chunks_exact(4)
+            .map(|c| [c[0], c[1], c[2], c[3]])
+            .collect(),
     })
 }
 
@@ -174,7 +192,11 @@ fn vec3(o: &Obj, key: &str) -> Result<Option<Vec3>, SceneError> {
     let Some(v) = o.child(key)? else {
         return Ok(None);
     };
-    Ok(Some(Vec3::new(v.num("x", 0.0)?, v.num("y", 0.0)?, v.num("z", 0.0)?)))
+    Ok(Some(Vec3::new(
+        v.num("x", 0.0)?,
+        v.num("y", 0.0)?,
+        v.num("z", 0.0)?,
+    )))
 }
 
 fn look_at(fp: &Obj) -> Result<LookAt, SceneError> {

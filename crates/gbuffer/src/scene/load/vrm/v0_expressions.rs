@@ -32,9 +32,10 @@ pub(crate) fn read(b: &Obj, root: &Root) -> Result<Vec<Expression>, SceneError> 
         let preset = match g.opt::<String>("presetName")? {
             None => None,
             Some(p) if p.eq_ignore_ascii_case("unknown") || p.is_empty() => None,
-            Some(p) => Some(ExpressionPreset::from_v0_name(&p).ok_or_else(|| {
-                g.fail("presetName", format!("unknown preset {p:?}"))
-            })?),
+            Some(p) => Some(
+                ExpressionPreset::from_v0_name(&p)
+                    .ok_or_else(|| g.fail("presetName", format!("unknown preset {p:?}")))?,
+            ),
         };
         if preset.is_none() && name.is_empty() {
             return Err(g.fail("name", "a group without a preset needs a name"));
@@ -63,7 +64,12 @@ pub(crate) fn read(b: &Obj, root: &Root) -> Result<Vec<Expression>, SceneError> 
                 .materials
                 .iter()
                 .position(|m| m.name.as_deref() == Some(material_name.as_str()))
-                .ok_or_else(|| v.fail("materialName", format!("no material is named {material_name:?}")))?;
+                .ok_or_else(|| {
+                    v.fail(
+                        "materialName",
+                        format!("no material is named {material_name:?}"),
+                    )
+                })?;
             let property: String = v.req("propertyName")?;
             let target = v
                 .nums::<4>("targetValue")?

@@ -7,8 +7,7 @@ use super::{targets, v1_expressions, MAX_LIST};
 use crate::scene::load::Ctx;
 use crate::scene::{
     AnnotationTarget, Avatar, FirstPerson, FirstPersonType, HumanBone, Humanoid, Licence,
-    LicenceV1, LookAt, LookAtType, MeshAnnotation, Meta, Node, RangeMap, SceneError,
-    VrmVersion,
+    LicenceV1, LookAt, LookAtType, MeshAnnotation, Meta, Node, RangeMap, SceneError, VrmVersion,
 };
 use glam::Vec3;
 use gltf::json::Root;
@@ -18,11 +17,19 @@ use serde_json::Value;
 pub(crate) const EXTENSION: &str = "VRMC_vrm";
 
 /// Reads the `VRMC_vrm` object `value`.
-pub(crate) fn read(value: &Value, root: &Root, nodes: &[Node], ctx: &Ctx) -> Result<Avatar, SceneError> {
+pub(crate) fn read(
+    value: &Value,
+    root: &Root,
+    nodes: &[Node],
+    ctx: &Ctx,
+) -> Result<Avatar, SceneError> {
     let ext = Obj::new(value, EXTENSION.into(), ctx)?;
     let spec: String = ext.req("specVersion")?;
     if spec != "1.0" {
-        tracing::warn!("{}: {EXTENSION}.specVersion is {spec:?}, read as 1.0", ctx.path.display());
+        tracing::warn!(
+            "{}: {EXTENSION}.specVersion is {spec:?}, read as 1.0",
+            ctx.path.display()
+        );
     }
     let meta = meta(&ext.req_child("meta")?, root)?;
     let humanoid = humanoid(&ext.req_child("humanoid")?, nodes)?;

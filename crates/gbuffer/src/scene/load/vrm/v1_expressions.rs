@@ -17,14 +17,20 @@ pub(crate) fn read(e: &Obj, root: &Root) -> Result<Vec<Expression>, SceneError> 
         let Some(preset) = ExpressionPreset::from_vrm_name(name) else {
             return Err(e.fail(
                 "preset",
-                format!("unknown preset {name:?} (expected one of: {})", ExpressionPreset::expected()),
+                format!(
+                    "unknown preset {name:?} (expected one of: {})",
+                    ExpressionPreset::expected()
+                ),
             ));
         };
         out.push(expression(&x, name, Some(preset), root, &mut budget, e)?);
     }
     for (name, x) in e.entries("custom", MAX_EXPRESSIONS)? {
         if ExpressionPreset::from_vrm_name(name).is_some() {
-            return Err(e.fail("custom", format!("custom expression {name:?} has a preset's name")));
+            return Err(e.fail(
+                "custom",
+                format!("custom expression {name:?} has a preset's name"),
+            ));
         }
         out.push(expression(&x, name, None, root, &mut budget, e)?);
     }
