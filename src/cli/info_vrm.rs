@@ -118,7 +118,7 @@ fn print(a: &Avatar) {
     );
 }
 
-/// One material's MToon values, as a line (empty when it has none).
+/// One material's MToon values as a line, or `None` when it has none.
 pub fn mtoon_line(m: Option<&MToonMaterial>) -> Option<String> {
     let t = m?;
     Some(format!(

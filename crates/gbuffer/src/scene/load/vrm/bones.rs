@@ -87,7 +87,9 @@ pub(crate) fn humanoid(
             }
             above = p.parent();
         }
-        let node = &nodes[e.node];
+        let Some(node) = nodes.get(e.node) else {
+            return Err(fail(e, format!("node {} does not exist", e.node)));
+        };
         let rest = BoneRest::new(e.bone, e.node, node.local, node.world);
         if !(rest.scale.cmpgt(glam::Vec3::ZERO).all() && rest.scale.is_finite()) {
             return Err(fail(
