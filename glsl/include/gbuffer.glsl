@@ -72,6 +72,7 @@ void encode_gbuffer(GBuffer g, out vec4 t0, out vec4 t1, out vec4 t2, out vec4 t
     f.emission_r = g.emission.r;
     f.emission_g = g.emission.g;
     f.emission_b = g.emission.b;
+    f.emission_spare = 0.0;
     gbuffer_pack(f, t0, t1, t2, t3, t4, t5);
 }
 

@@ -114,7 +114,10 @@ pub fn run(args: &InspectArgs) -> Result<()> {
         "normal         {:.4} {:.4} {:.4}",
         g.normal.x, g.normal.y, g.normal.z
     );
-    let material = renderer.scene().materials.get(usize::from(g.material_index));
+    let material = renderer
+        .scene()
+        .materials
+        .get(usize::from(g.material_index));
     match material.and_then(|m| m.mtoon.as_ref().filter(|_| m.toon.is_none())) {
         Some(t) => print_mtoon(g, t),
         None => {

@@ -28,6 +28,19 @@ pub struct CameraArgs {
     /// Vertical field of view in degrees.
     #[arg(long, default_value_t = 35.0)]
     pub fov: f32,
+    /// How the default camera fits the model: its bounding sphere, or its bounding box seen
+    /// from the front with a 1.1 margin (the three-vrm peer's framing).
+    #[arg(long, value_enum, default_value = "sphere")]
+    pub fit: FitArg,
+}
+
+/// How the default camera fits the model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum FitArg {
+    /// The bounding sphere fills the narrower side of the image.
+    Sphere,
+    /// The front face of the bounding box (width and height, times 1.1) fits the image.
+    Box,
 }
 
 /// Which lights light the frame.
@@ -129,9 +142,12 @@ impl CameraArgs {
         );
         let aspect = width.max(1) as f32 / height.max(1) as f32;
         let half = (fov * 0.5).tan().min((fov * 0.5).tan() * aspect).atan();
-        let distance = self
-            .distance
-            .unwrap_or(radius.max(1e-3) * 1.05 / half.sin());
+        let fitted = if self.fit == FitArg::Box && !self.portrait && !scene.bounds.is_empty() {
+            box_fit_distance(scene, fov, aspect)
+        } else {
+            radius.max(1e-3) * 1.05 / half.sin()
+        };
+        let distance = self.distance.unwrap_or(fitted);
         Ok(View::look_at(
             center + dir * distance,
             center,
@@ -140,6 +156,16 @@ impl CameraArgs {
             height,
         ))
     }
+}
+
+/// The peer's box framing: the distance from the box centre at which the front face of the
+/// bounding box (width and height times 1.1) fits a `fov` x `aspect` view, plus the box's
+/// half depth (the peer measures from the front face).
+fn box_fit_distance(scene: &Scene, fov: f32, aspect: f32) -> f32 {
+    let size = scene.bounds.max - scene.bounds.min;
+    let tan_v = (fov * 0.5).tan();
+    let (half_h, half_w) = (size.y * 0.5 * 1.1, size.x * 0.5 * 1.1);
+    (half_h / tan_v).max(half_w / (tan_v * aspect)) + size.z * 0.5
 }
 
 impl LightArgs {

@@ -89,7 +89,7 @@ pub const TARGETS: [Target; 6] = [
 ];
 
 /// Every field, grouped by target.
-pub const FIELDS: [Field; 22] = [
+pub const FIELDS: [Field; 23] = [
     Field {
         name: "base_color_r",
         target: 0,
@@ -265,6 +265,14 @@ pub const FIELDS: [Field; 22] = [
         bits: 8,
         kind: FieldKind::Unorm,
         meaning: "emissive texture blue",
+    },
+    Field {
+        name: "emission_spare",
+        target: 5,
+        bit_offset: 24,
+        bits: 8,
+        kind: FieldKind::Unorm,
+        meaning: "reserved",
     },
 ];
 

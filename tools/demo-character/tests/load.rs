@@ -6,7 +6,10 @@ use sumi_gbuffer::scene::{self, LightKind, Limits, Projection, Scene, ToonModel}
 
 fn load() -> (Scene, usize) {
     let bytes = sumi_demo_character::build().expect("the generator runs");
-    let dir = std::env::temp_dir().join(format!("sumi-demo-load-{}", std::process::id()));
+    // One folder per call: tests run in parallel threads of one process.
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir = std::env::temp_dir().join(format!("sumi-demo-load-{}-{call}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("demo.glb");
     std::fs::write(&path, &bytes).unwrap();

@@ -146,10 +146,14 @@ fn load_gltf(path: &Path, limits: &Limits) -> Result<Scene, SceneError> {
         lights: placed.lights,
         heads,
         bounds: placed.bounds,
-        front: if root.extensions_used.iter().any(|e| e == "VRM") {
-            glam::Vec3::NEG_Z
-        } else {
-            glam::Vec3::Z
+        // VRM 0.x avatars face -Z; VRM 1.0 (read in preference when a file has both) +Z.
+        front: match &avatar {
+            Some(a) if matches!(a.version, crate::scene::VrmVersion::V0 { .. }) => {
+                glam::Vec3::NEG_Z
+            }
+            Some(_) => glam::Vec3::Z,
+            None if root.extensions_used.iter().any(|e| e == "VRM") => glam::Vec3::NEG_Z,
+            None => glam::Vec3::Z,
         },
         avatar,
         ignored_extensions,
