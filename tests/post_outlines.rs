@@ -461,7 +461,7 @@ fn edges_and_line_coverage_match_the_rust_twin() {
 
     // The line pass against the twin's coverage of the GPU's own segments.
     let reach = line_reach(
-        widest_line(&frame.materials, Some(&settings.outline), None),
+        widest_line(&frame.materials, 0.0, Some(&settings.outline), None),
         frame.height,
     );
     let mut worst = (0.0f32, 0usize);

@@ -39,12 +39,20 @@ fn display_transform_matches_the_rust_twin() {
         200,
     );
     let mut rig = PostRig::new(&device, &scene, &view, &LightRig::default());
-    for tonemap in [Tonemap::None, Tonemap::AcesFitted, Tonemap::AgX] {
+    let grey = Vec3::new(0.2, 0.3, 0.4);
+    for (tonemap, background) in [
+        (Tonemap::None, None),
+        (Tonemap::AcesFitted, None),
+        (Tonemap::AgX, None),
+        (Tonemap::None, Some(grey)),
+        (Tonemap::AgX, Some(grey)),
+    ] {
         for exposure in [-1.0, 0.0, 2.0, 4.0] {
             let mut settings = PostSettings::none();
             settings.output.enabled = true;
             settings.output.tonemap = tonemap;
             settings.output.exposure = exposure;
+            settings.output.background = background;
             let frame = rig.render(&settings, Chain::Fused, true);
             let display = frame.display.as_ref().expect("display image");
             let (mut worst, mut off) = (0u8, 0usize);
@@ -69,8 +77,13 @@ fn display_transform_matches_the_rust_twin() {
                 brightest > 150,
                 "{tonemap:?} {exposure} EV: max {brightest}"
             );
-            // Background keeps alpha 0, the quad alpha 1.
-            assert_eq!(display[0][3], 0);
+            // Background keeps alpha 0 (or is the background colour, opaque), the quad alpha 1.
+            match background {
+                None => assert_eq!(display[0][3], 0),
+                Some(_) => {
+                    assert_eq!(display[0], [124, 149, 170, 255], "sRGB of the grey");
+                }
+            }
             assert_eq!(display[frame.index(160, 100)][3], 255);
         }
     }

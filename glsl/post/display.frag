@@ -19,5 +19,11 @@ layout(location = 0) out vec4 o_color;
 void main() {
     vec4 hdr = texelFetch(u_input, ivec2(gl_FragCoord.xy), 0);
     vec3 linear = tonemap(max(hdr.rgb, vec3(0.0)) * pc.params.x, TONEMAP);
-    o_color = vec4(srgb_encode(clamp(linear, 0.0, 1.0)), clamp(hdr.a, 0.0, 1.0));
+    float alpha = clamp(hdr.a, 0.0, 1.0);
+    if (pc.mode.y != 0u) {
+        // Composite over the background colour (the HDR colour is premultiplied).
+        linear += (1.0 - alpha) * pc.params.yzw;
+        alpha = 1.0;
+    }
+    o_color = vec4(srgb_encode(clamp(linear, 0.0, 1.0)), alpha);
 }

@@ -31,7 +31,7 @@ pub fn add_eyebrow_pass<'a>(
     if !params.enabled {
         return hdr;
     }
-    let reach = line_reach(widest_line(&[], None, Some(params)), gbuffer.height);
+    let reach = line_reach(widest_line(&[], 0.0, None, Some(params)), gbuffer.height);
     let chain = LineChain {
         outline: None,
         eyebrow: Some(params),

@@ -55,9 +55,9 @@ gpu_struct! {
 gpu_struct! {
     /// Push constants of the display (output transform) pass (`glsl/post/display.frag`).
     DisplayConstants {
-        /// Tone-mapping curve (`TONEMAP_*`, informative: each curve is its own pipeline), unused, unused, unused.
+        /// Tone-mapping curve (`TONEMAP_*`, informative: each curve is its own pipeline), 1 = composite over the background colour, unused, unused.
         mode: uvec4,
-        /// Exposure multiplier (2^EV), unused, unused, unused.
+        /// Exposure multiplier (2^EV), background colour (linear display rgb).
         params: vec4,
     }
 }

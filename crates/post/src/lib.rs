@@ -80,7 +80,12 @@ pub fn add_post_passes<'a>(
         &settings.hair_shadow,
     );
     let reach = line_reach(
-        widest_line(&scene.material_params, outline, eyebrow),
+        widest_line(
+            &scene.material_params,
+            outline::metres_to_1080(scene),
+            outline,
+            eyebrow,
+        ),
         gbuffer.height,
     );
     let mut edges = None;

@@ -109,6 +109,7 @@ pub fn edge_constants(
 /// The widest line these settings can draw on `materials`, in pixels at 1080p.
 pub fn widest_line(
     materials: &[MaterialParams],
+    metres_to_1080: f32,
     outline: Option<&OutlineParams>,
     eyebrow: Option<&EyebrowParams>,
 ) -> f32 {
@@ -116,7 +117,8 @@ pub fn widest_line(
     if let Some(o) = outline.filter(|o| o.enabled) {
         for m in materials {
             let outlined = (m.ids[0] >> 4) & u32::from(FLAG_OUTLINE) != 0;
-            let width = m.outline[3].max(0.0);
+            let w = m.outline[3];
+            let width = if w >= 0.0 { w } else { -w * metres_to_1080 };
             if outlined {
                 for kind in [o.outer, o.inner] {
                     if kind.enabled {
@@ -157,6 +159,24 @@ pub fn line_reach(widest_at_1080: f32, height: u32) -> u32 {
         return 0;
     }
     (0.5 * width + 1.0).ceil() as u32
+}
+
+/// The most pixels at 1080p that one metre can cover in `scene`'s view: at the scene's
+/// nearest possible depth (its bounding sphere's near side, or the near plane). Bounds the
+/// widths of outlines given in metres (MToon `worldCoordinates`).
+pub fn metres_to_1080(scene: &GpuScene) -> f32 {
+    let view = &scene.view;
+    if scene.bounds.is_empty() {
+        return 0.0;
+    }
+    let perspective = view.proj.z_axis.w != 0.0;
+    let depth = if perspective {
+        let centre = view.view.transform_point3(scene.bounds.center());
+        (-centre.z - scene.bounds.radius()).max(view.near.max(1e-4))
+    } else {
+        1.0
+    };
+    0.5 * 1080.0 * view.proj.y_axis.y.abs() / depth
 }
 
 /// Adds the edge pass: the G-buffer's line segments (outer, inner and colour lines of
@@ -328,7 +348,12 @@ pub fn add_outline_pass<'a>(
     mut hdr: ImageHandle,
     params: &OutlineParams,
 ) -> ImageHandle {
-    let widest = widest_line(&scene.material_params, Some(params), None);
+    let widest = widest_line(
+        &scene.material_params,
+        metres_to_1080(scene),
+        Some(params),
+        None,
+    );
     let reach = line_reach(widest, gbuffer.height);
     if !params.enabled || reach == 0 {
         return hdr;

@@ -1,6 +1,6 @@
 //! The output transform: scene-linear HDR to display sRGB for PNG and previews (EXR output
-//! stays scene-linear). `display = srgb_encode(clamp(tonemap(max(hdr, 0) * 2^exposure)))`,
-//! alpha clamped. The functions here are the Rust twin of `glsl/post/display.frag`.
+//! stays scene-linear). `display = srgb_encode(clamp(tonemap(max(hdr, 0) * 2^exposure)
+//! [+ (1 - alpha) * background]))`, alpha clamped (1 over a background). The functions here are the Rust twin of `glsl/post/display.frag`.
 
 use crate::gpu_types::{DisplayConstants, TONEMAP_ACES_FITTED, TONEMAP_AGX, TONEMAP_NONE};
 use crate::pipelines::{PostPipelines, DISPLAY_FORMAT};
@@ -19,9 +19,10 @@ pub fn display_constants(params: &OutputParams) -> DisplayConstants {
         Tonemap::AcesFitted => TONEMAP_ACES_FITTED,
         Tonemap::AgX => TONEMAP_AGX,
     };
+    let bg = params.background.unwrap_or(Vec3::ZERO);
     DisplayConstants {
-        mode: [mode, 0, 0, 0],
-        params: [params.exposure.exp2(), 0.0, 0.0, 0.0],
+        mode: [mode, u32::from(params.background.is_some()), 0, 0],
+        params: [params.exposure.exp2(), bg.x, bg.y, bg.z],
     }
 }
 
@@ -141,12 +142,17 @@ pub fn srgb_encode(c: f32) -> f32 {
 /// The display value (sRGB-encoded, 0..1) of a scene-linear HDR pixel.
 pub fn display_transform(hdr: Vec4, params: &OutputParams) -> Vec4 {
     let exposure = params.exposure.exp2();
-    let linear = tonemap(hdr.truncate().max(Vec3::ZERO) * exposure, params.tonemap);
+    let mut linear = tonemap(hdr.truncate().max(Vec3::ZERO) * exposure, params.tonemap);
+    let mut alpha = hdr.w.clamp(0.0, 1.0);
+    if let Some(bg) = params.background {
+        linear += (1.0 - alpha) * bg;
+        alpha = 1.0;
+    }
     let c = linear
         .clamp(Vec3::ZERO, Vec3::ONE)
         .to_array()
         .map(srgb_encode);
-    Vec4::new(c[0], c[1], c[2], hdr.w.clamp(0.0, 1.0))
+    Vec4::new(c[0], c[1], c[2], alpha)
 }
 
 /// The RGBA8 bytes the display pass writes for a scene-linear HDR pixel (UNORM rounding).

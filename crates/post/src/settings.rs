@@ -153,6 +153,9 @@ pub struct OutputParams {
     pub exposure: f32,
     /// Display curve.
     pub tonemap: Tonemap,
+    /// Composite over this colour (linear, display-referred) after the curve, alpha 1;
+    /// `None` keeps the alpha (transparent background).
+    pub background: Option<Vec3>,
 }
 
 impl Default for OutputParams {
@@ -161,6 +164,7 @@ impl Default for OutputParams {
             enabled: true,
             exposure: 0.0,
             tonemap: Tonemap::None,
+            background: None,
         }
     }
 }

@@ -70,6 +70,10 @@ pub struct RenderArgs {
     /// Tone mapping of the display transform (PNG); EXR stays scene-linear.
     #[arg(long, value_enum, default_value = "none")]
     tonemap: TonemapArg,
+    /// Composite PNG output over this sRGB colour, `RRGGBB` hex (e.g. 808080); default: a
+    /// transparent background. EXR output keeps its alpha.
+    #[arg(long, value_parser = parse_hex_color)]
+    background: Option<glam::Vec3>,
     #[command(flatten)]
     features: FeatureArgs,
 }
@@ -130,6 +134,24 @@ impl FeatureArgs {
     }
 }
 
+/// An sRGB `RRGGBB` hex colour (an optional leading `#`), as a linear colour.
+fn parse_hex_color(text: &str) -> std::result::Result<glam::Vec3, String> {
+    let hex = text.trim().trim_start_matches('#');
+    let value = u32::from_str_radix(hex, 16)
+        .ok()
+        .filter(|_| hex.len() == 6)
+        .ok_or_else(|| format!("{text:?} is not an RRGGBB hex colour"))?;
+    let linear = |shift: u32| {
+        let c = ((value >> shift) & 255) as f32 / 255.0;
+        if c <= 0.04045 {
+            c / 12.92
+        } else {
+            ((c + 0.055) / 1.055).powf(2.4)
+        }
+    };
+    Ok(glam::Vec3::new(linear(16), linear(8), linear(0)))
+}
+
 fn check_output(args: &RenderArgs) -> Result<()> {
     let ext = args
         .output
@@ -186,7 +208,8 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     };
     aovs.sort();
     aovs.dedup();
-    let post = args.features.post(args.exposure, args.tonemap);
+    let mut post = args.features.post(args.exposure, args.tonemap);
+    post.output.background = args.background;
     let request = FrameRequest {
         gbuffer: !aovs.is_empty(),
         post,
