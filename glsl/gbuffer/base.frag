@@ -55,9 +55,22 @@ vec4 sample_slot(uvec4 ids, uint slot, sampler2D tex, vec4 fallback) {
 
 // The MToon channels of pixel `g` (normal already set): shade colour, shift sample and the
 // rim term before lighting (layout: crates/gbuffer/src/layout.rs, "MToon:" meanings).
-void mtoon_surface(inout GBuffer g, uint mi, uvec4 ids) {
-    vec3 shade = materials[mi].mtoon_shade.rgb * sample_slot(ids, SLOT_MTOON_SHADE_MULTIPLY, t_shadow_mask, vec4(1.0)).rgb;
+// `base_texel` is the base-colour texture sample (reused as the shade-multiply texture when
+// the material says they are the same).
+void mtoon_surface(inout GBuffer g, uint mi, uvec4 ids, vec3 base_texel) {
+    vec3 shade_texel = (ids.w & MATERIAL_SHADE_IS_BASE) != 0u
+        ? base_texel
+        : sample_slot(ids, SLOT_MTOON_SHADE_MULTIPLY, t_shadow_mask, vec4(1.0)).rgb;
+    vec3 shade = materials[mi].mtoon_shade.rgb * shade_texel;
     float shift_sample = sample_slot(ids, SLOT_MTOON_SHADING_SHIFT, t_toon_ao, vec4(0.0)).r;
+    vec4 mc = materials[mi].mtoon_matcap;
+    vec4 rc = materials[mi].mtoon_rim;
+    vec3 bound = mtoon_rim_bound(mc.rgb, rc.rgb);
+    if ((ids.w & MATERIAL_MTOON_RIM) == 0u) {
+        mtoon_store(g, shade, shift_sample, vec3(0.0), bound);
+        g.lines_mask = 0.0;
+        return;
+    }
     vec4 ndc = vec4(gl_FragCoord.xy * frame.viewport.zw * 2.0 - 1.0, gl_FragCoord.z, 1.0);
     vec4 world = frame.inv_view_proj * ndc;
     world /= world.w;
@@ -69,10 +82,8 @@ void mtoon_surface(inout GBuffer g, uint mi, uvec4 ids) {
         matcap = textureLod(t_face_sdf, muv, 0.0).rgb;
     }
     vec3 rim_multiply = sample_slot(ids, SLOT_MTOON_RIM_MULTIPLY, t_highlight_mask, vec4(1.0)).rgb;
-    vec4 mc = materials[mi].mtoon_matcap;
-    vec4 rc = materials[mi].mtoon_rim;
     vec3 rim = mtoon_rim_term(g.normal, v, matcap, mc.rgb, rc.rgb, rc.w, mc.w) * rim_multiply;
-    mtoon_store(g, shade, shift_sample, rim, mtoon_rim_bound(mc.rgb, rc.rgb));
+    mtoon_store(g, shade, shift_sample, rim, bound);
     g.lines_mask = 0.0;
 }
 
@@ -96,7 +107,8 @@ void main() {
         grads = UvGradients(r * grads.dx0, r * grads.dy0, r * grads.dx1, r * grads.dy1);
     }
     vec4 vertex_color = mtoon ? vec4(1.0) : v_color; // MToon ignores vertex colours
-    vec4 base = materials[mi].base_color * vertex_color * sample_slot(ids, SLOT_BASE_COLOR, t_base_color, vec4(1.0));
+    vec4 base_texel = sample_slot(ids, SLOT_BASE_COLOR, t_base_color, vec4(1.0));
+    vec4 base = materials[mi].base_color * vertex_color * base_texel;
     if (ALPHA_TEST && base.a < materials[mi].emissive_cutoff.w) {
         discard;
     }
@@ -128,7 +140,7 @@ void main() {
     g.hair_mask = rim_params.w;
     g.emission = sample_slot(ids, SLOT_EMISSIVE, t_emissive, vec4(1.0)).rgb;
     if (mtoon) {
-        mtoon_surface(g, mi, ids);
+        mtoon_surface(g, mi, ids, base_texel.rgb);
     } else {
         vec4 mr = sample_slot(ids, SLOT_METALLIC_ROUGHNESS, t_metallic_roughness, vec4(1.0));
         float occlusion = sample_slot(ids, SLOT_OCCLUSION, t_occlusion, vec4(1.0)).r;

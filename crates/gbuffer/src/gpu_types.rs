@@ -107,6 +107,13 @@ gpu_struct! {
 
 /// Bit of `MaterialParams::ids.w` set on MToon materials with UV animation.
 pub const MATERIAL_UV_ANIMATION: u32 = 1 << 24;
+/// Bit of `MaterialParams::ids.w` set on MToon materials whose shade-multiply texture is
+/// their base-colour texture (same texture, UV set and transform: VRoid exports and the 0.x
+/// migration do this): the base pass reuses the base-colour sample.
+pub const MATERIAL_SHADE_IS_BASE: u32 = 1 << 25;
+/// Bit of `MaterialParams::ids.w` set on MToon materials with a rim term (a matcap texture
+/// or a non-zero parametric rim colour); without it the base pass stores no rim.
+pub const MATERIAL_MTOON_RIM: u32 = 1 << 26;
 
 /// Stencil bit of face pixels.
 pub const STENCIL_FACE: u32 = 1;

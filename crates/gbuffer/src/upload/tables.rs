@@ -5,8 +5,9 @@ use crate::encoding::{
     ShadingModel, FLAG_CASTS_HAIR_SHADOW, FLAG_EYEBROW, FLAG_OUTLINE, FLAG_RECEIVES_HAIR_SHADOW,
 };
 use crate::gpu_types::{
-    InstanceData, MaterialParams, MATERIAL_UV_ANIMATION, STENCIL_EYEBROW, STENCIL_FACE,
-    STENCIL_HAIR, STENCIL_MTOON, STENCIL_TOON,
+    InstanceData, MaterialParams, MATERIAL_MTOON_RIM, MATERIAL_SHADE_IS_BASE,
+    MATERIAL_UV_ANIMATION, STENCIL_EYEBROW, STENCIL_FACE, STENCIL_HAIR, STENCIL_MTOON,
+    STENCIL_TOON,
 };
 use crate::scene::{
     AlphaMode, MToonMaterial, Material, OutlineWidthMode, Scene, TextureRef, TextureTransform,
@@ -19,12 +20,13 @@ use glam::{Mat4, Vec3};
 /// (see [`crate::gpu_types::MTOON_SLOTS`]).
 pub fn material_slots(m: &Material) -> [(Option<TextureRef>, bool); 10] {
     if let (None, Some(t)) = (&m.toon, &m.mtoon) {
+        let shade = t.shade_multiply_texture.filter(|_| !shade_is_base(m, t));
         return [
             (m.base_color_texture, true),
             (None, false),
             (m.normal_texture, false),
             (None, false),
-            (t.shade_multiply_texture, true),
+            (shade, true),
             (t.shading_shift_texture, false),
             (t.matcap_texture, true),
             (t.rim_multiply_texture, true),
@@ -183,7 +185,7 @@ pub fn material_params(scene: &Scene, m: &Material, atlas: &RampAtlas) -> Materi
         ];
         p.outline = v4(t.outline_color, t.outline_width);
     } else if let Some(t) = &m.mtoon {
-        mtoon_params(&mut p, t);
+        mtoon_params(&mut p, m, t);
     } else {
         p.rim_params = [1.0, 1.0, 0.0, 0.0];
     }
@@ -201,7 +203,13 @@ pub fn mtoon_outline_width(t: &MToonMaterial) -> f32 {
     }
 }
 
-fn mtoon_params(p: &mut MaterialParams, t: &MToonMaterial) {
+/// Whether an MToon material's shade-multiply texture is its base-colour texture (so the
+/// base pass reuses that sample).
+fn shade_is_base(m: &Material, t: &MToonMaterial) -> bool {
+    t.shade_multiply_texture.is_some() && t.shade_multiply_texture == m.base_color_texture
+}
+
+fn mtoon_params(p: &mut MaterialParams, m: &Material, t: &MToonMaterial) {
     let outline = t.outline_width_mode != OutlineWidthMode::None && t.outline_width > 0.0;
     p.rim_params = [1.0, 1.0, if outline { 1.0 / 255.0 } else { 0.0 }, 0.0];
     p.outline = v4(t.outline_color, mtoon_outline_width(t));
@@ -227,6 +235,12 @@ fn mtoon_params(p: &mut MaterialParams, t: &MToonMaterial) {
     ];
     if t.has_uv_animation() {
         p.ids[3] |= MATERIAL_UV_ANIMATION;
+    }
+    if shade_is_base(m, t) {
+        p.ids[3] |= MATERIAL_SHADE_IS_BASE;
+    }
+    if t.matcap_texture.is_some() || t.rim_color.max_element() > 0.0 {
+        p.ids[3] |= MATERIAL_MTOON_RIM;
     }
 }
 

@@ -149,7 +149,7 @@ pub fn edges(f: &FrameInputs, c: &EdgeConstants) -> Vec<[u32; 2]> {
                     .materials
                     .get(material as usize)
                     .map_or(0.0, |m| m.outline[3]);
-                let wpx = super::outline_pixels(&f.frame, width, f.depth[i]);
+                let wpx = super::outline_pixels(f.frame, width, f.depth[i]);
                 out[i] = [
                     (material & 0xffff) | kinds | if hidden_brow { SEGMENT_HIDDEN_BROW } else { 0 },
                     width_code(wpx * c.widths[0])
