@@ -1,5 +1,6 @@
-//! `sumi render` and `sumi info` on VRM avatars: a malformed avatar is refused with one line
-//! naming the file and the field and leaves no output; `info` prints the avatar's licence.
+//! `sumi render`, `sumi info` and `sumi inspect` on VRM and MToon files: a malformed avatar
+//! is refused with one line naming the file and the field and leaves no output; `info`
+//! prints the avatar's licence and MToon values; `inspect` decodes an MToon pixel.
 
 #[path = "../crates/gbuffer/tests/vrm_support/mod.rs"]
 mod vrm_support;
@@ -94,6 +95,40 @@ fn info_prints_the_avatar_and_its_licence() {
         "humanoid 45 bones",
         "expressions 17",
         "lookAt expression",
+    ] {
+        assert!(stdout.contains(needle), "{needle:?} in:\n{stdout}");
+    }
+}
+
+#[test]
+fn info_and_inspect_show_mtoon_materials_and_pixels() {
+    let Some(assets) = assets() else { return };
+    let model = assets.join("mtoon-cube/cube.gltf");
+    let model = model.to_string_lossy();
+    let info = sumi(&["info", &model]);
+    let stdout = String::from_utf8_lossy(&info.stdout);
+    assert!(
+        info.status.success(),
+        "{}",
+        String::from_utf8_lossy(&info.stderr)
+    );
+    assert!(stdout.contains("MToon"), "shading model in:\n{stdout}");
+    assert!(stdout.contains("toony 0.5"), "MToon values in:\n{stdout}");
+    let out = sumi(&[
+        "inspect", &model, "--pixel", "80,45", "--size", "160x90", "--fov", "30", "--fit", "box",
+    ]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for needle in [
+        "MToon",
+        "mtoon shade",
+        "mtoon shift",
+        "mtoon rim",
+        "lit value",
     ] {
         assert!(stdout.contains(needle), "{needle:?} in:\n{stdout}");
     }
