@@ -3,7 +3,7 @@
 use anyhow::{bail, Result};
 use glam::{Quat, Vec3};
 use sumi_gbuffer::camera::View;
-use sumi_gbuffer::scene::Scene;
+use sumi_gbuffer::scene::{HumanBone, Scene};
 use sumi_toon::{LightRig, RigLight, ShadowSettings};
 
 /// Where the camera is.
@@ -12,7 +12,8 @@ pub struct CameraArgs {
     /// A glTF camera of the file, by name or index (default: frame the model's bounds).
     #[arg(long)]
     pub camera: Option<String>,
-    /// Frame the head node (the look's or extension's head) and shoulders.
+    /// Frame the head node (the look's or extension's head, else a VRM humanoid head) and
+    /// shoulders.
     #[arg(long, conflicts_with = "camera")]
     pub portrait: bool,
     /// Orbit angle around the model in degrees (0 = in front of it: +Z for glTF, -Z for VRM
@@ -124,12 +125,27 @@ impl CameraArgs {
         let yaw = (self.yaw + front_yaw(scene) + turn * 360.0).to_radians();
         let pitch = self.pitch.to_radians();
         let (center, radius) = if self.portrait {
-            let Some(head) = scene.heads.first() else {
-                bail!("--portrait needs a head node (from SUMI_materials_toon or a look file)");
-            };
             let height = (scene.bounds.max.y - scene.bounds.min.y).max(1e-3);
-            let p = scene.nodes[head.node].world.transform_point3(Vec3::ZERO);
-            (p - Vec3::Y * height * 0.04, height * 0.16)
+            let humanoid_head = scene
+                .avatar
+                .as_ref()
+                .and_then(|a| a.humanoid.node(HumanBone::Head));
+            if let Some(head) = scene.heads.first() {
+                let p = scene.nodes[head.node].world.transform_point3(Vec3::ZERO);
+                (p - Vec3::Y * height * 0.04, height * 0.16)
+            } else if let Some(node) = humanoid_head {
+                // The humanoid head bone sits at the base of the head: frame from the top of
+                // the model down past the bone by a third of the head or 12 % of the height.
+                let p = scene.nodes[node].world.transform_point3(Vec3::ZERO);
+                let top = scene.bounds.max.y.max(p.y + 1e-3);
+                let bottom = p.y - (0.35 * (top - p.y)).max(0.12 * height);
+                (Vec3::new(p.x, (top + bottom) * 0.5, p.z), (top - bottom) * 0.55)
+            } else {
+                bail!(
+                    "--portrait needs a head node (a VRM humanoid head, SUMI_materials_toon or \
+                     a look file)"
+                );
+            }
         } else if scene.bounds.is_empty() {
             (Vec3::ZERO, 1.0)
         } else {
