@@ -10,12 +10,10 @@ use common::scenes::{horizontal_ramp, quad, scene_of, sphere};
 use glam::{Vec2, Vec3, Vec4};
 use sumi_gbuffer::camera::View;
 use sumi_gbuffer::encoding::mtoon_rim_bound;
-use sumi_gbuffer::scene::{
-    LightKind, MToonMaterial, Material, OutlineWidthMode, Scene, TextureRef,
-};
+use sumi_gbuffer::scene::{MToonMaterial, Material, OutlineWidthMode, Scene, TextureRef};
 use sumi_gbuffer::ShadingModel;
 use sumi_toon::twin::mtoon::{animate_uv, matcap_uv, rim_term};
-use sumi_toon::{LightRig, LightingVariant, RigLight, ShadowSettings};
+use sumi_toon::{LightRig, LightingVariant, ShadowSettings};
 
 /// Relative bound of GPU against twin. llvmpipe decodes the sRGB base-colour target about
 /// 0.15 % below the exact sRGB curve the twin uses (an unlit material shows it alone); MToon's
@@ -103,26 +101,7 @@ fn spheres() -> Scene {
 }
 
 fn three_lights() -> LightRig {
-    let mut rig = LightRig::single(Vec3::new(-0.4, -0.6, -0.7));
-    rig.lights.push(RigLight {
-        kind: LightKind::Point,
-        color: Vec3::new(1.0, 0.6, 0.3),
-        intensity: 4.0,
-        position: Vec3::new(1.5, 1.2, 1.5),
-        direction: Vec3::NEG_Z,
-        range: Some(8.0),
-    });
-    rig.lights.push(RigLight {
-        kind: LightKind::Spot {
-            inner_cone: 0.2,
-            outer_cone: 0.45,
-        },
-        color: Vec3::new(0.3, 0.5, 1.0),
-        intensity: 6.0,
-        position: Vec3::new(-2.0, 2.0, 2.0),
-        direction: Vec3::new(0.3, -0.7, -0.6).normalize(),
-        range: None,
-    });
+    let mut rig = common::lit::three_lights();
     rig.ambient = Vec3::new(0.3, 0.32, 0.35);
     rig.ambient_ground = Some(Vec3::new(0.05, 0.04, 0.03));
     rig

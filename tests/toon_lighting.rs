@@ -4,13 +4,13 @@
 
 mod common;
 
-use common::lit::render_lit;
+use common::lit::{render_lit, three_lights};
 use common::scenes::{horizontal_ramp, quad, scene_of, sphere};
 use glam::{Vec3, Vec4};
 use sumi_gbuffer::camera::View;
-use sumi_gbuffer::scene::{LightKind, Material, Scene, TextureRef, ToonMaterial, ToonModel};
+use sumi_gbuffer::scene::{Material, Scene, TextureRef, ToonMaterial, ToonModel};
 use sumi_gbuffer::ShadingModel;
-use sumi_toon::{LightRig, LightingVariant, RigLight, ShadowSettings};
+use sumi_toon::{LightingVariant, ShadowSettings};
 
 const BOUND: f32 = 2e-3;
 
@@ -67,31 +67,6 @@ fn spheres() -> Scene {
         ],
         vec![horizontal_ramp("face map", 64, 4)],
     )
-}
-
-fn three_lights() -> LightRig {
-    let mut rig = LightRig::single(Vec3::new(-0.4, -0.6, -0.7));
-    rig.lights.push(RigLight {
-        kind: LightKind::Point,
-        color: Vec3::new(1.0, 0.6, 0.3),
-        intensity: 4.0,
-        position: Vec3::new(1.5, 1.2, 1.5),
-        direction: Vec3::NEG_Z,
-        range: Some(8.0),
-    });
-    rig.lights.push(RigLight {
-        kind: LightKind::Spot {
-            inner_cone: 0.2,
-            outer_cone: 0.45,
-        },
-        color: Vec3::new(0.3, 0.5, 1.0),
-        intensity: 6.0,
-        position: Vec3::new(-2.0, 2.0, 2.0),
-        direction: Vec3::new(0.3, -0.7, -0.6).normalize(),
-        range: None,
-    });
-    rig.ambient = Vec3::splat(0.05);
-    rig
 }
 
 fn view() -> View {

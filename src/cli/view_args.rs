@@ -139,7 +139,10 @@ impl CameraArgs {
                 let p = scene.nodes[node].world.transform_point3(Vec3::ZERO);
                 let top = scene.bounds.max.y.max(p.y + 1e-3);
                 let bottom = p.y - (0.35 * (top - p.y)).max(0.12 * height);
-                (Vec3::new(p.x, (top + bottom) * 0.5, p.z), (top - bottom) * 0.55)
+                (
+                    Vec3::new(p.x, (top + bottom) * 0.5, p.z),
+                    (top - bottom) * 0.55,
+                )
             } else {
                 bail!(
                     "--portrait needs a head node (a VRM humanoid head, SUMI_materials_toon or \

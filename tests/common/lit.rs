@@ -8,12 +8,13 @@ use sumi_core::{vk, Device};
 use sumi_gbuffer::base_pass::{add_base_passes, BasePipelines};
 use sumi_gbuffer::camera::View;
 use sumi_gbuffer::gpu_types::MaterialParams;
+use sumi_gbuffer::scene::LightKind;
 use sumi_gbuffer::scene::Scene;
 use sumi_gbuffer::upload::{GpuScene, RampAtlas};
 use sumi_gbuffer::GBuffer;
 use sumi_toon::gpu_types::{LightData, LightingParams};
 use sumi_toon::twin::{shade_pixel, LightingInputs, ShadowMapView};
-use sumi_toon::{LightRig, LightingVariant, ToonLighting};
+use sumi_toon::{LightRig, LightingVariant, RigLight, ToonLighting};
 
 /// A lit frame and its inputs, read back.
 pub struct Lit {
@@ -173,4 +174,31 @@ impl Lit {
         }
         (worst, count, at)
     }
+}
+
+/// A directional main light, a warm point light and a cool spot light, ambient 0.05: every
+/// kind of light at once.
+pub fn three_lights() -> LightRig {
+    let mut rig = LightRig::single(Vec3::new(-0.4, -0.6, -0.7));
+    rig.lights.push(RigLight {
+        kind: LightKind::Point,
+        color: Vec3::new(1.0, 0.6, 0.3),
+        intensity: 4.0,
+        position: Vec3::new(1.5, 1.2, 1.5),
+        direction: Vec3::NEG_Z,
+        range: Some(8.0),
+    });
+    rig.lights.push(RigLight {
+        kind: LightKind::Spot {
+            inner_cone: 0.2,
+            outer_cone: 0.45,
+        },
+        color: Vec3::new(0.3, 0.5, 1.0),
+        intensity: 6.0,
+        position: Vec3::new(-2.0, 2.0, 2.0),
+        direction: Vec3::new(0.3, -0.7, -0.6).normalize(),
+        range: None,
+    });
+    rig.ambient = Vec3::splat(0.05);
+    rig
 }

@@ -6,6 +6,11 @@ use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+#[path = "../glb_frame/mod.rs"]
+mod glb_frame;
+#[allow(unused_imports)] // not every test file frames GLBs
+pub use glb_frame::glb;
+
 /// A temp folder removed on drop.
 pub struct TempDir(PathBuf);
 
@@ -80,32 +85,6 @@ pub fn base64(data: &[u8]) -> String {
                 out.push('=');
             }
         }
-    }
-    out
-}
-
-/// Frames `json` and `bin` as a GLB file.
-pub fn glb(json: &Value, bin: &[u8]) -> Vec<u8> {
-    let mut j = serde_json::to_vec(json).unwrap();
-    while j.len() % 4 != 0 {
-        j.push(b' ');
-    }
-    let mut b = bin.to_vec();
-    while b.len() % 4 != 0 {
-        b.push(0);
-    }
-    let total = 12 + 8 + j.len() + if b.is_empty() { 0 } else { 8 + b.len() };
-    let mut out = Vec::new();
-    out.extend(b"glTF");
-    out.extend(2u32.to_le_bytes());
-    out.extend((total as u32).to_le_bytes());
-    out.extend((j.len() as u32).to_le_bytes());
-    out.extend(0x4E4F_534Au32.to_le_bytes());
-    out.extend(j);
-    if !b.is_empty() {
-        out.extend((b.len() as u32).to_le_bytes());
-        out.extend(0x004E_4942u32.to_le_bytes());
-        out.extend(b);
     }
     out
 }

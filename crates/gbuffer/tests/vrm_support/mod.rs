@@ -5,6 +5,9 @@
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 
+#[path = "../glb_frame/mod.rs"]
+mod glb_frame;
+
 /// The VRM 0.x test avatar.
 pub const GODETTE: &str = "vrm0/Godette_vrm_v4.vrm";
 /// The VRM 1.0 test avatar.
@@ -40,38 +43,12 @@ pub fn read_glb(path: &Path) -> Glb {
     Glb { json, bin }
 }
 
-/// Frames `json` and `bin` as a GLB.
-pub fn pack_glb(json: &Value, bin: &[u8]) -> Vec<u8> {
-    let mut j = serde_json::to_vec(json).unwrap();
-    while j.len() % 4 != 0 {
-        j.push(b' ');
-    }
-    let mut b = bin.to_vec();
-    while b.len() % 4 != 0 {
-        b.push(0);
-    }
-    let total = 12 + 8 + j.len() + if b.is_empty() { 0 } else { 8 + b.len() };
-    let mut out = Vec::with_capacity(total);
-    out.extend(b"glTF");
-    out.extend(2u32.to_le_bytes());
-    out.extend((total as u32).to_le_bytes());
-    out.extend((j.len() as u32).to_le_bytes());
-    out.extend(0x4E4F_534Au32.to_le_bytes());
-    out.extend(j);
-    if !b.is_empty() {
-        out.extend((b.len() as u32).to_le_bytes());
-        out.extend(0x004E_4942u32.to_le_bytes());
-        out.extend(b);
-    }
-    out
-}
-
 /// Reads the GLB `source`, lets `edit` change its JSON, and writes it as `dir/name`.
 pub fn mutate_glb(source: &Path, dir: &Path, name: &str, edit: impl FnOnce(&mut Value)) -> PathBuf {
     let mut glb = read_glb(source);
     edit(&mut glb.json);
     let path = dir.join(name);
-    std::fs::write(&path, pack_glb(&glb.json, &glb.bin)).unwrap();
+    std::fs::write(&path, glb_frame::glb(&glb.json, &glb.bin)).unwrap();
     path
 }
 
