@@ -5,6 +5,8 @@
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 
+// Also reached through `scene_support` in the tests that use both helpers.
+#[allow(clippy::duplicate_mod)]
 #[path = "../glb_frame/mod.rs"]
 mod glb_frame;
 
