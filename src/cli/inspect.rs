@@ -85,6 +85,9 @@ fn print_mtoon(g: &GBuffer, t: &MToonMaterial) {
 pub fn run(args: &InspectArgs) -> Result<()> {
     let (w, h) = args.size;
     let (x, y) = args.pixel;
+    if x >= w || y >= h {
+        anyhow::bail!("--pixel {x},{y} is outside the {w}x{h} image (x 0..{w}, y 0..{h})");
+    }
     let device = Device::new(&DeviceOptions::default()).context("creating the Vulkan device")?;
     let mut renderer = Renderer::load(&device, &args.input, args.look.as_deref())?;
     let rig = args.light.rig(renderer.scene(), args.camera.yaw)?;

@@ -17,17 +17,18 @@ pub struct CameraArgs {
     #[arg(long, conflicts_with = "camera")]
     pub portrait: bool,
     /// Orbit angle around the model in degrees (0 = in front of it: +Z for glTF, -Z for VRM
-    /// 0.x avatars).
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    /// 0.x avatars), -3600..=3600.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true, value_parser = parse_yaw)]
     pub yaw: f32,
-    /// Elevation in degrees (positive looks down).
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    /// Elevation in degrees (positive looks down), -89..=89.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true, value_parser = parse_pitch)]
     pub pitch: f32,
-    /// Camera distance from the framed centre (default: fit the bounding sphere).
-    #[arg(long)]
+    /// Camera distance from the framed centre in scene units, 0.001..=1000000 (default: fit
+    /// the model).
+    #[arg(long, allow_hyphen_values = true, value_parser = parse_distance)]
     pub distance: Option<f32>,
-    /// Vertical field of view in degrees.
-    #[arg(long, default_value_t = 35.0)]
+    /// Vertical field of view in degrees, 1..=170.
+    #[arg(long, default_value_t = 35.0, value_parser = parse_fov)]
     pub fov: f32,
     /// How the default camera fits the model: its bounding sphere, or its bounding box seen
     /// from the front with a 1.1 margin (the three-vrm peer's framing).
@@ -75,8 +76,8 @@ pub struct LightArgs {
     /// Light setup.
     #[arg(long, value_enum, default_value = "auto")]
     pub lights: LightsArg,
-    /// Ambient intensity (overrides the setup's).
-    #[arg(long)]
+    /// Ambient intensity (overrides the setup's), 0..=1000.
+    #[arg(long, allow_hyphen_values = true, value_parser = parse_intensity)]
     pub ambient: Option<f32>,
     /// No shadow map for the main light.
     #[arg(long)]
@@ -85,12 +86,12 @@ pub struct LightArgs {
     #[arg(long)]
     pub rim_lit_side: bool,
     /// Turn every light around the vertical axis by this many degrees (positive moves
-    /// lights from the model's left towards its right, seen from the front).
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    /// lights from the model's left towards its right, seen from the front), -3600..=3600.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true, value_parser = parse_yaw)]
     pub light_yaw: f32,
-    /// Ground colour intensity of the ambient for MToon's GI (sky = --ambient); default:
-    /// the ambient itself (uniform).
-    #[arg(long, value_parser = parse_intensity)]
+    /// Ground colour intensity of the ambient for MToon's GI (sky = --ambient), 0..=1000;
+    /// default: the ambient itself (uniform).
+    #[arg(long, allow_hyphen_values = true, value_parser = parse_intensity)]
     pub ambient_ground: Option<f32>,
     /// MToon direct-light convention.
     #[arg(long, value_enum, default_value = "spec")]
@@ -101,6 +102,22 @@ fn parse_intensity(text: &str) -> std::result::Result<f32, String> {
     super::parse_ranged(text, 0.0, 1000.0)
 }
 
+fn parse_yaw(text: &str) -> std::result::Result<f32, String> {
+    super::parse_ranged(text, -3600.0, 3600.0)
+}
+
+fn parse_pitch(text: &str) -> std::result::Result<f32, String> {
+    super::parse_ranged(text, -89.0, 89.0)
+}
+
+fn parse_distance(text: &str) -> std::result::Result<f32, String> {
+    super::parse_ranged(text, 0.001, 1.0e6)
+}
+
+fn parse_fov(text: &str) -> std::result::Result<f32, String> {
+    super::parse_ranged(text, 1.0, 170.0)
+}
+
 /// The yaw, in degrees, that puts a camera in front of the model (0 for +Z, 180 for -Z).
 pub fn front_yaw(scene: &Scene) -> f32 {
     scene.front.x.atan2(scene.front.z).to_degrees()
@@ -109,7 +126,7 @@ pub fn front_yaw(scene: &Scene) -> f32 {
 impl CameraArgs {
     /// The view of frame `turn` (0..1 of a full turn added to the yaw) at `width` x `height`.
     pub fn view(&self, scene: &Scene, turn: f32, width: u32, height: u32) -> Result<View> {
-        let fov = self.fov.clamp(1.0, 170.0).to_radians();
+        let fov = self.fov.to_radians();
         if let Some(which) = &self.camera {
             let index = which
                 .parse::<usize>()
@@ -232,7 +249,7 @@ impl LightArgs {
             l.position = spin * l.position;
         }
         if let Some(a) = self.ambient {
-            rig.ambient = Vec3::splat(a.max(0.0));
+            rig.ambient = Vec3::splat(a);
         }
         rig.ambient_ground = self.ambient_ground.map(Vec3::splat);
         rig.direct_over_pi = self.light_convention == LightConvention::Threejs;

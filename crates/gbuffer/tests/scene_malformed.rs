@@ -185,6 +185,15 @@ fn unknown_key_in_toon_extension() {
         json!({"model": "face", "head": "nobody"});
     let path = write_json(&dir, "head.gltf", &doc);
     expect_error(load(&path), "head.gltf", &["nobody"]);
+    // Numbers out of range, named in the extension's camelCase.
+    doc["materials"][0]["extensions"]["SUMI_materials_toon"] =
+        json!({"model": "hair", "rimExponent": -1.0});
+    let path = write_json(&dir, "rim.gltf", &doc);
+    expect_error(load(&path), "rim.gltf", &["rimExponent is -1", "0..=1000"]);
+    doc["materials"][0]["extensions"]["SUMI_materials_toon"] =
+        json!({"model": "face", "outlineColor": [0.1, 0.2, 1e39]});
+    let path = write_json(&dir, "colour.gltf", &doc);
+    expect_error(load(&path), "colour.gltf", &["outlineColor[2] is inf"]);
     // A root head on a node that does not exist.
     doc["materials"][0]["extensions"]["SUMI_materials_toon"] = json!({"model": "face"});
     doc["extensions"] = json!({"SUMI_materials_toon": {"heads": [{"name": "h", "node": 9}]}});

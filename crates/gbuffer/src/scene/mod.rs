@@ -31,7 +31,7 @@ pub use material::{AlphaMode, Material, TextureRef, TextureTransform};
 pub use mtoon::{MToonMaterial, MToonSource, OutlineWidthMode};
 pub use nodes::{Camera, Head, Instance, Light, LightKind, Node, Projection};
 pub use texture::{Filter, ImageData, SamplerInfo, Texture, Wrap};
-pub use toon::{RampRef, ToonMaterial, ToonModel};
+pub use toon::{RampRef, ToonMaterial, ToonModel, ToonNumber};
 
 use std::path::PathBuf;
 

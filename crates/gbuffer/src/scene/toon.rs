@@ -109,3 +109,94 @@ impl ToonMaterial {
         }
     }
 }
+
+/// One numeric toon field as files spell it and the range it must lie in.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ToonNumber {
+    /// The look-file key (snake_case); `SUMI_materials_toon` spells it in camelCase.
+    pub key: &'static str,
+    /// The value (one component of a colour or pair).
+    pub value: f32,
+    /// Smallest allowed value.
+    pub min: f32,
+    /// Largest allowed value.
+    pub max: f32,
+}
+
+impl ToonNumber {
+    /// The key in `SUMI_materials_toon`'s camelCase spelling (`rim_color[1]` -> `rimColor[1]`).
+    pub fn camel_key(&self) -> String {
+        let mut out = String::with_capacity(self.key.len());
+        let mut upper = false;
+        for c in self.key.chars() {
+            if c == '_' {
+                upper = true;
+            } else if upper {
+                out.extend(c.to_uppercase());
+                upper = false;
+            } else {
+                out.push(c);
+            }
+        }
+        out
+    }
+
+    /// The problem with this value, if it is not finite or not in range.
+    pub fn problem(&self, key: &str) -> Option<String> {
+        if self.value.is_finite() && self.value >= self.min && self.value <= self.max {
+            return None;
+        }
+        Some(format!(
+            "{key} is {}, must be a finite number in {}..={}",
+            self.value, self.min, self.max
+        ))
+    }
+}
+
+impl ToonMaterial {
+    /// Every numeric field with its file key and allowed range (colours and pairs per
+    /// component).
+    pub fn numbers(&self) -> Vec<ToonNumber> {
+        let n = |key, value, min, max| ToonNumber {
+            key,
+            value,
+            min,
+            max,
+        };
+        let mut out = vec![
+            n("shadow_mask_alpha", self.shadow_mask_alpha, 0.0, 1.0),
+            n("ao_intensity", self.ao_intensity, 0.0, 1.0),
+            n("face_shadow_smoothing", self.sdf_smoothing, 0.0, 0.5),
+            n("highlight_intensity", self.highlight_intensity, 0.0, 100.0),
+            n("shininess", self.shininess, 0.0, 10000.0),
+            n("highlight_edges[0]", self.highlight_edges[0], 0.0, 1.0),
+            n("highlight_edges[1]", self.highlight_edges[1], 0.0, 1.0),
+            n("rim_exponent", self.rim_exponent, 0.0, 1000.0),
+            n("rim_threshold", self.rim_threshold, 0.0, 1.0),
+            n("outline_width", self.outline_width, 0.0, 64.0),
+        ];
+        const RIM: [&str; 3] = ["rim_color[0]", "rim_color[1]", "rim_color[2]"];
+        const OUTLINE: [&str; 3] = ["outline_color[0]", "outline_color[1]", "outline_color[2]"];
+        for i in 0..3 {
+            out.push(n(RIM[i], self.rim_color[i], 0.0, 1000.0));
+            out.push(n(OUTLINE[i], self.outline_color[i], 0.0, 1000.0));
+        }
+        out
+    }
+
+    /// The first numeric field that is not finite or out of range, as a message using the
+    /// look file's keys (`camel` = the glTF extension's camelCase keys).
+    pub fn check_numbers(&self, camel: bool) -> Result<(), String> {
+        for number in self.numbers() {
+            let key = if camel {
+                number.camel_key()
+            } else {
+                number.key.to_string()
+            };
+            if let Some(problem) = number.problem(&key) {
+                return Err(problem);
+            }
+        }
+        Ok(())
+    }
+}

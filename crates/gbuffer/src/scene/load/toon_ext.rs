@@ -178,6 +178,7 @@ pub(crate) fn material(
     set(&mut t.hair_mask, j.hair_mask);
     set(&mut t.receives_hair_shadow, j.receives_hair_shadow);
     set(&mut t.receives_shadows, j.receives_shadows);
+    t.check_numbers(true).map_err(err)?;
     Ok(t)
 }
 

@@ -322,5 +322,6 @@ fn apply_entry(
     set(&mut t.hair_mask, e.hair_mask);
     set(&mut t.receives_hair_shadow, e.receives_hair_shadow);
     set(&mut t.receives_shadows, e.receives_shadows);
+    t.check_numbers(false).map_err(Failure::Look)?;
     Ok(t)
 }
