@@ -4,7 +4,9 @@
 mod passes;
 mod pipelines;
 
-pub use passes::{add_base_passes, add_depth_pass, DepthPass, GBufferTargets};
+pub use passes::{
+    add_base_passes, add_base_passes_with, add_depth_pass, DepthPass, GBufferTargets,
+};
 pub use pipelines::{
     BasePipelines, CUSTOM_DEPTH_FORMAT, DEPTH_FORMAT, SLOT_BINDINGS, TABLE_BINDINGS,
 };

@@ -83,13 +83,29 @@ fn record_draws<'p>(
 }
 
 /// Adds the base pass and the two depth-only passes for `scene` at `width` x `height`
-/// (the view comes from [`GpuScene::set_view`]).
+/// (the view comes from [`GpuScene::set_view`]). Every G-buffer texel is defined: the
+/// background is cleared to 0 (what AOVs, debug views and read-backs need).
 pub fn add_base_passes<'a>(
     graph: &mut RenderGraph<'a>,
     scene: &'a GpuScene,
     pipelines: &'a BasePipelines,
     width: u32,
     height: u32,
+) -> GBufferTargets {
+    add_base_passes_with(graph, scene, pipelines, width, height, true)
+}
+
+/// [`add_base_passes`] with the choice of clearing the colour targets. Without the clear the
+/// colour targets are undefined where nothing is drawn (depth 1): the lighting and post passes
+/// never read them there (the depth test, or the depth checked first), and a 1080p frame saves
+/// six full-screen clears. Depth and stencil are always cleared.
+pub fn add_base_passes_with<'a>(
+    graph: &mut RenderGraph<'a>,
+    scene: &'a GpuScene,
+    pipelines: &'a BasePipelines,
+    width: u32,
+    height: u32,
+    clear_targets: bool,
 ) -> GBufferTargets {
     let image = |graph: &mut RenderGraph<'a>, name: &str, format| {
         graph.create_image(
@@ -110,7 +126,12 @@ pub fn add_base_passes<'a>(
 
     let mut pass = graph.add_pass("base pass", PassKind::Raster);
     for t in &mut targets {
-        pass.color(t, LoadOp::Clear(ClearValue::Color([0.0; 4])));
+        let load = if clear_targets {
+            LoadOp::Clear(ClearValue::Color([0.0; 4]))
+        } else {
+            LoadOp::DontCare
+        };
+        pass.color(t, load);
     }
     pass.depth(&mut depth, LoadOp::Clear(ClearValue::DepthStencil(1.0, 0)));
     pass.execute(move |ctx| {
