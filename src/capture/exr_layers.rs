@@ -130,11 +130,11 @@ pub fn write_exr_with_halves(
         ImageAttributes::new(IntegerBounds::from_dimensions(size)),
         layer,
     );
-    write_atomically(path, |tmp| {
+    write_atomically(path, |out| {
         image
             .write()
             .non_parallel()
-            .to_file(tmp)
+            .to_buffered(out)
             .with_context(|| format!("{}: cannot write OpenEXR", path.display()))
     })
 }

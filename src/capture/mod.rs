@@ -1,16 +1,20 @@
 //! Writing frames to disk: scene-linear OpenEXR and 8-bit PNG previews, atomically.
 //!
-//! Every file is written to a temporary sibling first and renamed into place, so a failed
-//! or interrupted write never leaves a half-written file under the requested name.
+//! Every file is written to a new temporary sibling (unique per process and per write)
+//! first, synced and renamed into place, so a failed or interrupted write never leaves a
+//! half-written file under the requested name, and two processes writing the same path
+//! leave one of their complete files.
 
 mod aov;
+mod atomic;
 mod exr_layers;
 
 pub use aov::{aov_layers, beauty_halves, downsample, layers, linear_depth, Aov, Layer};
+pub use atomic::{check_writable_folder, write_atomically};
 pub use exr_layers::{write_exr_layers, write_exr_with_halves, ExrCompression, ExrHeader};
 
 use anyhow::{bail, Context, Result};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// A scene-linear RGBA image in host memory, rows top to bottom.
 #[derive(Debug, Clone, PartialEq)]
@@ -48,34 +52,6 @@ impl RgbaImage {
     }
 }
 
-/// A sibling temporary path in the same folder (so the rename is atomic).
-fn temp_path(path: &Path) -> Result<PathBuf> {
-    let name = path
-        .file_name()
-        .with_context(|| format!("{}: not a file path", path.display()))?;
-    let mut tmp = name.to_os_string();
-    tmp.push(format!(".tmp-{}", std::process::id()));
-    Ok(path.with_file_name(tmp))
-}
-
-/// Runs `write` on a temporary sibling of `path`, then renames it into place; on failure
-/// the temporary file is removed and `path` is untouched.
-pub fn write_atomically(path: &Path, write: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
-    let tmp = temp_path(path)?;
-    let result = write(&tmp).and_then(|()| {
-        std::fs::rename(&tmp, path).with_context(|| {
-            format!(
-                "{}: cannot move the finished file into place",
-                path.display()
-            )
-        })
-    });
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
-}
-
 /// Writes `image` as a half-float RGBA OpenEXR file (scene-linear, ZIP compressed).
 pub fn write_exr(path: &Path, image: &RgbaImage) -> Result<()> {
     use exr::prelude::*;
@@ -95,19 +71,19 @@ pub fn write_exr(path: &Path, image: &RgbaImage) -> Result<()> {
         Encoding::SMALL_LOSSLESS,
         channels,
     );
-    write_atomically(path, |tmp| {
+    write_atomically(path, |out| {
         exr::prelude::Image::from_layer(layer)
             .write()
-            .to_file(tmp)
+            .to_buffered(out)
             .with_context(|| format!("{}: cannot write OpenEXR", path.display()))
     })
 }
 
 /// Writes 8-bit RGBA pixels as a PNG file.
 pub fn write_png(path: &Path, width: u32, height: u32, rgba8: &[u8]) -> Result<()> {
-    write_atomically(path, |tmp| {
-        image::save_buffer_with_format(
-            tmp,
+    write_atomically(path, |out| {
+        image::write_buffer_with_format(
+            out,
             rgba8,
             width,
             height,

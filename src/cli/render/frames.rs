@@ -12,7 +12,14 @@ pub struct FrameRange {
     pub last: u32,
 }
 
-/// Parses `A..B` (inclusive) or a single frame number.
+/// The largest frame number (frame times stay distinct in f32 seconds).
+pub const MAX_FRAME: u32 = 999_999;
+
+/// The most frames one render writes.
+pub const MAX_FRAMES: u32 = 100_000;
+
+/// Parses `A..B` (inclusive) or a single frame number: frame numbers `0..=MAX_FRAME`, at
+/// most `MAX_FRAMES` frames.
 pub fn parse_range(text: &str) -> Result<FrameRange, String> {
     let bad = || format!("{text:?} is not a frame range like 1..24");
     let (a, b) = match text.split_once("..") {
@@ -21,11 +28,14 @@ pub fn parse_range(text: &str) -> Result<FrameRange, String> {
     };
     let first: u32 = a.trim().parse().map_err(|_| bad())?;
     let last: u32 = b.trim().parse().map_err(|_| bad())?;
+    if last > MAX_FRAME {
+        return Err(format!("{text:?}: frame numbers must be in 0..={MAX_FRAME}"));
+    }
     if last < first {
         return Err(format!("{text:?}: the last frame comes before the first"));
     }
-    if last - first >= 100_000 {
-        return Err(format!("{text:?}: more than 100000 frames"));
+    if last - first >= MAX_FRAMES {
+        return Err(format!("{text:?}: more than {MAX_FRAMES} frames"));
     }
     Ok(FrameRange { first, last })
 }
@@ -68,6 +78,10 @@ mod tests {
         assert_eq!(parse_range("7"), Ok(FrameRange { first: 7, last: 7 }));
         assert!(parse_range("3..1").is_err());
         assert!(parse_range("a..b").is_err());
+        assert!(parse_range("-1..2").is_err());
+        assert!(parse_range("0..1000000").is_err());
+        assert!(parse_range("0..100000").is_err());
+        assert!(parse_range("0..99999").is_ok());
         let p = frame_path(Path::new("out/f_####.exr"), 12, 3).unwrap();
         assert_eq!(p, Path::new("out/f_0012.exr"));
         assert!(frame_path(Path::new("out/f.exr"), 1, 3).is_err());

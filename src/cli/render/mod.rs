@@ -1,14 +1,19 @@
 //! `sumi render`: frames of a model to EXR (multi-layer AOVs) or PNG, single stills, frame
 //! ranges and turntables, written on a background thread while the next frame renders.
+//! The output folder is probed before rendering; Ctrl-C stops a sequence after the frame in
+//! flight is written (exit code 130); `docs/faults.md` says what each fault does.
 
 mod frames;
+mod interrupt;
+mod output;
+mod values;
 pub(crate) mod writer;
 
 use super::view_args::{CameraArgs, LightArgs};
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use frames::{frame_path, parse_range, FrameRange};
 use std::io::IsTerminal;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use sumi::capture::{Aov, ExrCompression, ExrHeader};
 use sumi::{FrameRequest, Renderer};
 use sumi_core::{Device, DeviceOptions};
@@ -27,18 +32,19 @@ pub struct RenderArgs {
     /// `#` run in the name for the zero-padded frame number, e.g. `out/turn_###.exr`.
     #[arg(short, long)]
     output: PathBuf,
-    /// Image size.
+    /// Image size `WIDTHxHEIGHT`, each side 1..=16384 (times `--supersample` at most 16384).
     #[arg(long, default_value = "1920x1080", value_parser = super::parse_size)]
     size: (u32, u32),
     #[command(flatten)]
     camera: CameraArgs,
     #[command(flatten)]
     light: LightArgs,
-    /// Frames to render, `A..B` inclusive (frames of a turntable, or repeated stills).
-    #[arg(long, value_parser = parse_range)]
+    /// Frames to render, `A..B` inclusive or one frame `N` (frames of a turntable, or
+    /// repeated stills): frame numbers 0..=999999, at most 100000 frames.
+    #[arg(long, value_name = "A..B", value_parser = parse_range)]
     frames: Option<FrameRange>,
-    /// A turntable of N frames: the camera orbits a full turn (light rig fixed).
-    #[arg(long)]
+    /// A turntable of N frames, 1..=100000: the camera orbits a full turn (light rig fixed).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(values::TURNTABLE_FRAMES))]
     turntable: Option<u32>,
     /// Scene time of frame 0 in seconds (drives MToon UV animation), 0..=86400.
     #[arg(long, default_value_t = 0.0, value_parser = super::parse_time)]
@@ -52,8 +58,8 @@ pub struct RenderArgs {
     /// Every AOV.
     #[arg(long, conflicts_with = "aov")]
     all_aovs: bool,
-    /// Render N times larger and box-filter down (anti-aliased stills).
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=8))]
+    /// Render N times larger and box-filter down (anti-aliased stills), 1..=8.
+    #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u32).range(values::SUPERSAMPLE))]
     supersample: u32,
     /// 32-bit float EXR channels instead of half.
     #[arg(long)]
@@ -64,8 +70,8 @@ pub struct RenderArgs {
     /// Also write a PNG preview next to each EXR.
     #[arg(long)]
     preview: bool,
-    /// Exposure of the display transform (PNG), in stops.
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    /// Exposure of the display transform (PNG), in stops, -32..=32.
+    #[arg(long, value_name = "STOPS", default_value_t = 0.0, allow_hyphen_values = true, value_parser = values::parse_exposure)]
     exposure: f32,
     /// Tone mapping of the display transform (PNG); EXR stays scene-linear.
     #[arg(long, value_enum, default_value = "none")]
@@ -107,8 +113,8 @@ pub struct FeatureArgs {
     /// No hair shadow on the face.
     #[arg(long)]
     no_hair_shadow: bool,
-    /// Outline width multiplier.
-    #[arg(long, default_value_t = 1.0)]
+    /// Outline width multiplier, 0..=16.
+    #[arg(long, value_name = "X", default_value_t = 1.0, allow_hyphen_values = true, value_parser = values::parse_line_width)]
     line_width: f32,
 }
 
@@ -119,9 +125,9 @@ impl FeatureArgs {
         post.outline.enabled = !self.no_outlines;
         post.outline.inner.enabled = !self.no_inner_lines;
         post.outline.color_lines.enabled = !self.no_color_lines;
-        post.outline.outer.width_scale *= self.line_width.max(0.0);
-        post.outline.inner.width_scale *= self.line_width.max(0.0);
-        post.outline.color_lines.width_scale *= self.line_width.max(0.0);
+        post.outline.outer.width_scale *= self.line_width;
+        post.outline.inner.width_scale *= self.line_width;
+        post.outline.color_lines.width_scale *= self.line_width;
         post.eyebrow.enabled = !self.no_eyebrows;
         post.hair_shadow.enabled = !self.no_hair_shadow;
         post.output.exposure = exposure;
@@ -152,49 +158,67 @@ fn parse_hex_color(text: &str) -> std::result::Result<glam::Vec3, String> {
     Ok(glam::Vec3::new(linear(16), linear(8), linear(0)))
 }
 
-fn check_output(args: &RenderArgs) -> Result<()> {
-    let ext = args
-        .output
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    if !matches!(ext.as_deref(), Some("exr" | "png")) {
-        bail!(
-            "{}: the output must end in .exr or .png",
-            args.output.display()
+/// Renders the requested frames. A Ctrl-C stops after the frame in flight is written: the
+/// frames written are listed on stderr and the process exits with code 130.
+pub fn run(args: &RenderArgs) -> Result<()> {
+    output::check_output(&args.output, args.size, args.supersample)?;
+    let frames: Vec<u32> = match (args.frames, args.turntable) {
+        (Some(r), _) => (r.first..=r.last).collect(),
+        (None, Some(n)) => (0..n).collect(),
+        (None, None) => vec![0],
+    };
+    let paths = frames
+        .iter()
+        .map(|&f| frame_path(&args.output, f, frames.len()))
+        .collect::<Result<Vec<_>>>()?;
+    interrupt::install()?;
+    let start = std::time::Instant::now();
+    let written = render_frames(args, &frames, &paths)?;
+    let seconds = start.elapsed().as_secs_f64();
+    if interrupt::requested() {
+        eprintln!(
+            "sumi: interrupted: {}",
+            written_summary(&frames[..written], &paths[..written], paths.len())
         );
-    }
-    let folder = args
-        .output
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(std::path::Path::new("."));
-    if !folder.is_dir() {
-        bail!("{}: the output folder does not exist", folder.display());
+        std::process::exit(interrupt::EXIT_CODE);
     }
     let (w, h) = args.size;
-    if w * args.supersample > 16384 || h * args.supersample > 16384 {
-        bail!(
-            "--size {w}x{h} with --supersample {} exceeds 16384 pixels",
-            args.supersample
-        );
+    match paths.as_slice() {
+        [one] => eprintln!("wrote {} ({w}x{h}, {seconds:.2} s)", one.display()),
+        many => eprintln!(
+            "wrote {} frames to {} ({:.2} frames/s)",
+            many.len(),
+            folder_of(&args.output).display(),
+            many.len() as f64 / seconds
+        ),
     }
     Ok(())
 }
 
-/// Renders the requested frames.
-pub fn run(args: &RenderArgs) -> Result<()> {
-    check_output(args)?;
-    let frames: Vec<u32> = match (args.frames, args.turntable) {
-        (Some(r), _) => (r.first..=r.last).collect(),
-        (None, Some(n)) => (0..n.max(1)).collect(),
-        (None, None) => vec![0],
-    };
-    let count = frames.len();
-    let paths = frames
-        .iter()
-        .map(|&f| frame_path(&args.output, f, count))
-        .collect::<Result<Vec<_>>>()?;
+/// The folder an output path writes into.
+fn folder_of(path: &Path) -> &Path {
+    path.parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."))
+}
+
+/// `wrote 3 of 200 frames (0..2: out/f_000.exr .. out/f_002.exr)`, on one line.
+fn written_summary(frames: &[u32], paths: &[PathBuf], total: usize) -> String {
+    match (frames, paths) {
+        ([first, .., last], [first_path, .., last_path]) => format!(
+            "wrote {} of {total} frames ({first}..{last}: {} .. {})",
+            frames.len(),
+            first_path.display(),
+            last_path.display()
+        ),
+        ([one], [path]) => format!("wrote 1 of {total} frames ({one}: {})", path.display()),
+        _ => format!("wrote 0 of {total} frames"),
+    }
+}
+
+/// Renders and writes `frames` to `paths` in order, until done or interrupted; returns how
+/// many were written (every one of them complete).
+fn render_frames(args: &RenderArgs, frames: &[u32], paths: &[PathBuf]) -> Result<usize> {
     let device = Device::new(&DeviceOptions::default()).context("creating the Vulkan device")?;
     let mut renderer = Renderer::load(&device, &args.input, args.look.as_deref())?;
     let (w, h) = args.size;
@@ -220,8 +244,8 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         compression: args.compression,
         output: post.output,
     };
-    let progress = (count > 1 && std::io::stderr().is_terminal()).then(|| {
-        let bar = indicatif::ProgressBar::new(count as u64);
+    let progress = (frames.len() > 1 && std::io::stderr().is_terminal()).then(|| {
+        let bar = indicatif::ProgressBar::new(frames.len() as u64);
         bar.set_style(
             indicatif::ProgressStyle::with_template(
                 "{bar:40} {pos}/{len} frames {elapsed} eta {eta}",
@@ -230,11 +254,15 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         );
         bar
     });
-    let start = std::time::Instant::now();
     let mut writer = Writer::start(encoding);
-    for (frame, path) in frames.iter().zip(&paths) {
+    let mut queued = 0;
+    let result = (|| -> Result<()> {
+        for (frame, path) in frames.iter().zip(paths) {
+            if interrupt::requested() {
+                break;
+            }
         let turn = match args.turntable {
-            Some(t) => *frame as f32 / t.max(1) as f32,
+            Some(t) => *frame as f32 / t as f32,
             None => 0.0,
         };
         let mut view = args.camera.view(renderer.scene(), turn, w * n, h * n)?;
@@ -264,25 +292,15 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             header,
             preview: args.preview,
         })?;
-        if let Some(bar) = &progress {
-            bar.inc(1);
+            queued += 1;
+            if let Some(bar) = &progress {
+                bar.inc(1);
+            }
         }
-    }
-    writer.finish()?;
+        writer.finish()
+    })();
     if let Some(bar) = progress {
         bar.finish_and_clear();
     }
-    let seconds = start.elapsed().as_secs_f64();
-    match paths.as_slice() {
-        [one] => eprintln!("wrote {} ({w}x{h}, {seconds:.2} s)", one.display()),
-        many => eprintln!(
-            "wrote {} frames to {} ({:.2} frames/s)",
-            many.len(),
-            args.output
-                .parent()
-                .map_or(".".into(), |p| p.display().to_string()),
-            many.len() as f64 / seconds
-        ),
-    }
-    Ok(())
+    result.map(|()| queued)
 }

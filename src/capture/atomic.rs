@@ -1,0 +1,142 @@
+//! Atomic file writes: a temporary file next to the target, flushed, synced and renamed
+//! over it, and the probe that an output folder takes new files.
+
+use anyhow::{Context, Result};
+use std::fs::{self, File, OpenOptions};
+use std::io::{BufWriter, ErrorKind, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// How many names `create_unique` tries when a temporary name is taken (a stale file of an
+/// earlier process that had the same id).
+const NAME_TRIES: u32 = 16;
+
+/// `dir/.name.tmp-<pid>-<n>`: in the target's folder so the rename never crosses file
+/// systems, unique per process and per call so concurrent writers never share one.
+fn temp_path(path: &Path) -> Result<PathBuf> {
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let name = path
+        .file_name()
+        .with_context(|| format!("{}: not a file path", path.display()))?;
+    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+    Ok(path.with_file_name(format!(
+        ".{}.tmp-{}-{n}",
+        name.to_string_lossy(),
+        std::process::id()
+    )))
+}
+
+/// Creates a new temporary sibling of `path` (never opening an existing file).
+fn create_unique(path: &Path) -> Result<(PathBuf, File)> {
+    let mut tries = 0;
+    loop {
+        let tmp = temp_path(path)?;
+        match OpenOptions::new().write(true).create_new(true).open(&tmp) {
+            Ok(file) => return Ok((tmp, file)),
+            Err(e) if e.kind() == ErrorKind::AlreadyExists && tries < NAME_TRIES => tries += 1,
+            Err(e) => {
+                return Err(e).with_context(|| format!("{}: cannot create", tmp.display()));
+            }
+        }
+    }
+}
+
+/// Writes `path` atomically: `write` fills a new temporary file in the same folder, which
+/// is flushed, synced and renamed onto `path`. On failure the temporary file is removed and
+/// `path` is left as it was; readers only ever see the old or the new complete file.
+pub fn write_atomically(
+    path: &Path,
+    write: impl FnOnce(&mut BufWriter<File>) -> Result<()>,
+) -> Result<()> {
+    let (tmp, file) = create_unique(path)?;
+    let result = (|| {
+        let mut out = BufWriter::new(file);
+        write(&mut out)?;
+        let io = |e: std::io::Error| anyhow::Error::new(e).context(path.display().to_string());
+        out.flush().map_err(io)?;
+        let file = out.into_inner().map_err(|e| io(e.into_error()))?;
+        file.sync_all().map_err(io)?;
+        drop(file);
+        fs::rename(&tmp, path).with_context(|| {
+            format!(
+                "{}: cannot move the finished file into place",
+                path.display()
+            )
+        })
+    })();
+    if result.is_err() {
+        let _ = fs::remove_file(&tmp);
+    }
+    result
+}
+
+/// Checks that new files can be made in `folder` (it exists, is a folder, and a probe file
+/// can be created and removed there), so an unwritable output is refused before any work.
+pub fn check_writable_folder(folder: &Path) -> Result<()> {
+    let shown = if folder.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        folder
+    };
+    if !shown.exists() {
+        anyhow::bail!("{}: the output folder does not exist", shown.display());
+    }
+    if !shown.is_dir() {
+        anyhow::bail!("{}: the output folder is not a folder", shown.display());
+    }
+    let probe = temp_path(&shown.join("sumi-probe"))?;
+    let file = OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&probe)
+        .map_err(|e| {
+            anyhow::anyhow!("{}: the output folder is not writable: {e}", shown.display())
+        })?;
+    drop(file);
+    fs::remove_file(&probe).with_context(|| {
+        format!(
+            "{}: cannot remove the probe file {}",
+            shown.display(),
+            probe.display()
+        )
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn temporary_names_are_hidden_siblings_unique_per_call() {
+        let a = temp_path(Path::new("out/f.exr")).unwrap();
+        let b = temp_path(Path::new("out/f.exr")).unwrap();
+        assert_ne!(a, b);
+        assert_eq!(a.parent(), Some(Path::new("out")));
+        let name = a.file_name().unwrap().to_string_lossy().into_owned();
+        assert!(
+            name.starts_with(".f.exr.tmp-") && name.contains(&std::process::id().to_string()),
+            "{name}"
+        );
+    }
+
+    #[test]
+    fn a_failed_write_leaves_neither_the_target_nor_a_temporary_file() {
+        let dir = std::env::temp_dir().join(format!("sumi-atomic-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        fs::create_dir_all(&dir).unwrap();
+        let target = dir.join("x.bin");
+        let failed = write_atomically(&target, |out| {
+            out.write_all(b"half")?;
+            anyhow::bail!("stopped")
+        });
+        assert!(failed.is_err());
+        assert_eq!(fs::read_dir(&dir).unwrap().count(), 0);
+        write_atomically(&target, |out| Ok(out.write_all(b"whole")?)).unwrap();
+        assert_eq!(fs::read(&target).unwrap(), b"whole");
+        check_writable_folder(&dir).unwrap();
+        assert_eq!(fs::read_dir(&dir).unwrap().count(), 1);
+        assert!(check_writable_folder(&target).is_err());
+        assert!(check_writable_folder(&dir.join("missing")).is_err());
+        fs::remove_dir_all(&dir).unwrap();
+    }
+}
