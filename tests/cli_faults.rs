@@ -125,7 +125,11 @@ fn assert_valid_exr(path: &Path, width: usize, height: usize) {
 fn contiguous_frames(dir: &Path, size: usize) -> usize {
     let names = entries(dir);
     for (i, name) in names.iter().enumerate() {
-        assert_eq!(name, &format!("f_{i:03}.exr"), "only whole frames: {names:?}");
+        assert_eq!(
+            name,
+            &format!("f_{i:03}.exr"),
+            "only whole frames: {names:?}"
+        );
         assert_valid_exr(&dir.join(name), size, size);
     }
     names.len()
@@ -159,12 +163,22 @@ fn out_of_range_option_values_are_refused_with_one_line_naming_option_value_and_
         assert_eq!(result.status.code(), Some(2), "{extra:?}: {text}");
         let first = text.lines().next().unwrap_or_default();
         for needle in [option, extra[1], range] {
-            assert!(first.contains(needle), "{extra:?}: {first:?} names {needle:?}");
+            assert!(
+                first.contains(needle),
+                "{extra:?}: {first:?} names {needle:?}"
+            );
         }
     }
     let help = run(&["render", "--help"]);
     let text = String::from_utf8_lossy(&help.stdout);
-    for range in ["-32..=32", "0..=16", "1..=100000", "1..=8", "1..=16384", "0..=999999"] {
+    for range in [
+        "-32..=32",
+        "0..=16",
+        "1..=100000",
+        "1..=8",
+        "1..=16384",
+        "0..=999999",
+    ] {
         assert!(text.contains(range), "--help documents {range}:\n{text}");
     }
     assert_eq!(entries(&s.0), Vec::<String>::new(), "nothing written");
@@ -195,9 +209,10 @@ fn a_full_disk_mid_sequence_fails_naming_the_file_and_keeps_every_earlier_frame(
     let text = stderr(&out);
     assert_eq!(out.status.code(), Some(1), "{text}");
     assert_eq!(text.trim().lines().count(), 1, "one line: {text}");
-    assert!(
-        text.to_lowercase().contains("no space left"),
-        "says why: {text}"
+    assert_eq!(
+        text.to_lowercase().matches("no space left").count(),
+        1,
+        "says why, once: {text}"
     );
     let written = contiguous_frames(&disk, 64);
     assert!(
@@ -249,7 +264,11 @@ fn two_processes_writing_the_same_file_leave_one_complete_image() {
             let mut seen = 0;
             while !done.load(std::sync::atomic::Ordering::SeqCst) {
                 if let Ok(bytes) = std::fs::read(&shared) {
-                    assert!(bytes == a || bytes == b, "a torn file of {} bytes", bytes.len());
+                    assert!(
+                        bytes == a || bytes == b,
+                        "a torn file of {} bytes",
+                        bytes.len()
+                    );
                     seen += 1;
                 }
                 std::thread::sleep(Duration::from_millis(2));
@@ -303,7 +322,11 @@ fn an_unwritable_output_folder_is_refused_before_rendering() {
     // The folder is checked before the model is even loaded, so before any rendering.
     let text = refused(&pattern, &s.path("absent.glb"), &folder);
     assert!(!text.contains("absent.glb"), "{text}");
-    assert!(entries(&ro).is_empty(), "nothing written: {:?}", entries(&ro));
+    assert!(
+        entries(&ro).is_empty(),
+        "nothing written: {:?}",
+        entries(&ro)
+    );
 }
 
 #[test]

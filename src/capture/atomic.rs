@@ -35,7 +35,13 @@ fn create_unique(path: &Path) -> Result<(PathBuf, File)> {
             Ok(file) => return Ok((tmp, file)),
             Err(e) if e.kind() == ErrorKind::AlreadyExists && tries < NAME_TRIES => tries += 1,
             Err(e) => {
-                return Err(e).with_context(|| format!("{}: cannot create", tmp.display()));
+                return Err(e).with_context(|| {
+                    format!(
+                        "{}: cannot create the temporary file {}",
+                        path.display(),
+                        tmp.display()
+                    )
+                });
             }
         }
     }
@@ -90,7 +96,10 @@ pub fn check_writable_folder(folder: &Path) -> Result<()> {
         .create_new(true)
         .open(&probe)
         .map_err(|e| {
-            anyhow::anyhow!("{}: the output folder is not writable: {e}", shown.display())
+            anyhow::anyhow!(
+                "{}: the output folder is not writable: {e}",
+                shown.display()
+            )
         })?;
     drop(file);
     fs::remove_file(&probe).with_context(|| {

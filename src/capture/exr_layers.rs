@@ -135,6 +135,7 @@ pub fn write_exr_with_halves(
             .write()
             .non_parallel()
             .to_buffered(out)
+            .map_err(super::exr_error)
             .with_context(|| format!("{}: cannot write OpenEXR", path.display()))
     })
 }

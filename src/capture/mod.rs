@@ -52,6 +52,15 @@ impl RgbaImage {
     }
 }
 
+/// An EXR error as the error chain: an I/O error once ("No space left on device"), not
+/// twice (the crate's error shows its I/O cause and also gives it as its source).
+fn exr_error(e: exr::error::Error) -> anyhow::Error {
+    match e {
+        exr::error::Error::Io(io) => anyhow::Error::new(io),
+        other => anyhow::Error::new(other),
+    }
+}
+
 /// Writes `image` as a half-float RGBA OpenEXR file (scene-linear, ZIP compressed).
 pub fn write_exr(path: &Path, image: &RgbaImage) -> Result<()> {
     use exr::prelude::*;
@@ -75,6 +84,7 @@ pub fn write_exr(path: &Path, image: &RgbaImage) -> Result<()> {
         exr::prelude::Image::from_layer(layer)
             .write()
             .to_buffered(out)
+            .map_err(exr_error)
             .with_context(|| format!("{}: cannot write OpenEXR", path.display()))
     })
 }
@@ -90,6 +100,10 @@ pub fn write_png(path: &Path, width: u32, height: u32, rgba8: &[u8]) -> Result<(
             image::ExtendedColorType::Rgba8,
             image::ImageFormat::Png,
         )
+        .map_err(|e| match e {
+            image::ImageError::IoError(io) => anyhow::Error::new(io),
+            other => anyhow::Error::new(other),
+        })
         .with_context(|| format!("{}: cannot write PNG", path.display()))
     })
 }

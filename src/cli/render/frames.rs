@@ -29,7 +29,9 @@ pub fn parse_range(text: &str) -> Result<FrameRange, String> {
     let first: u32 = a.trim().parse().map_err(|_| bad())?;
     let last: u32 = b.trim().parse().map_err(|_| bad())?;
     if last > MAX_FRAME {
-        return Err(format!("{text:?}: frame numbers must be in 0..={MAX_FRAME}"));
+        return Err(format!(
+            "{text:?}: frame numbers must be in 0..={MAX_FRAME}"
+        ));
     }
     if last < first {
         return Err(format!("{text:?}: the last frame comes before the first"));

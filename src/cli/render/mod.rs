@@ -178,7 +178,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     if interrupt::requested() {
         eprintln!(
             "sumi: interrupted: {}",
-            written_summary(&frames[..written], &paths[..written], paths.len())
+            interrupt::summary(&frames[..written], &paths[..written], paths.len())
         );
         std::process::exit(interrupt::EXIT_CODE);
     }
@@ -200,20 +200,6 @@ fn folder_of(path: &Path) -> &Path {
     path.parent()
         .filter(|p| !p.as_os_str().is_empty())
         .unwrap_or(Path::new("."))
-}
-
-/// `wrote 3 of 200 frames (0..2: out/f_000.exr .. out/f_002.exr)`, on one line.
-fn written_summary(frames: &[u32], paths: &[PathBuf], total: usize) -> String {
-    match (frames, paths) {
-        ([first, .., last], [first_path, .., last_path]) => format!(
-            "wrote {} of {total} frames ({first}..{last}: {} .. {})",
-            frames.len(),
-            first_path.display(),
-            last_path.display()
-        ),
-        ([one], [path]) => format!("wrote 1 of {total} frames ({one}: {})", path.display()),
-        _ => format!("wrote 0 of {total} frames"),
-    }
 }
 
 /// Renders and writes `frames` to `paths` in order, until done or interrupted; returns how
@@ -261,15 +247,15 @@ fn render_frames(args: &RenderArgs, frames: &[u32], paths: &[PathBuf]) -> Result
             if interrupt::requested() {
                 break;
             }
-        let turn = match args.turntable {
-            Some(t) => *frame as f32 / t as f32,
-            None => 0.0,
-        };
-        let mut view = args.camera.view(renderer.scene(), turn, w * n, h * n)?;
-        view.time = args.time + *frame as f32 / args.fps;
-        renderer.set_view(&view)?;
-        let rendered = renderer.render(&request)?;
-        let header = ExrHeader {
+            let turn = match args.turntable {
+                Some(t) => *frame as f32 / t as f32,
+                None => 0.0,
+            };
+            let mut view = args.camera.view(renderer.scene(), turn, w * n, h * n)?;
+            view.time = args.time + *frame as f32 / args.fps;
+            renderer.set_view(&view)?;
+            let rendered = renderer.render(&request)?;
+            let header = ExrHeader {
             world_to_camera: view.view.to_cols_array(),
             world_to_ndc: view.view_proj().to_cols_array(),
             settings: format!(
@@ -284,14 +270,14 @@ fn render_frames(args: &RenderArgs, frames: &[u32], paths: &[PathBuf]) -> Result
                 args.camera.fov
             ),
         };
-        writer.push(WriteJob {
-            path: path.clone(),
-            frame: rendered,
-            aovs: aovs.clone(),
-            supersample: n,
-            header,
-            preview: args.preview,
-        })?;
+            writer.push(WriteJob {
+                path: path.clone(),
+                frame: rendered,
+                aovs: aovs.clone(),
+                supersample: n,
+                header,
+                preview: args.preview,
+            })?;
             queued += 1;
             if let Some(bar) = &progress {
                 bar.inc(1);
