@@ -129,6 +129,52 @@ mod tests {
     }
 
     #[test]
+    fn concurrent_writes_of_one_path_never_show_a_torn_file() {
+        let dir = std::env::temp_dir().join(format!("sumi-atomic-race-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        fs::create_dir_all(&dir).unwrap();
+        let target = dir.join("shared.bin");
+        let contents = [vec![b'a'; 256 << 10], vec![b'b'; 256 << 10]];
+        let done = std::sync::atomic::AtomicBool::new(false);
+        std::thread::scope(|scope| {
+            let writers: Vec<_> = contents
+                .iter()
+                .map(|content| {
+                    let target = &target;
+                    scope.spawn(move || {
+                        for _ in 0..6 {
+                            write_atomically(target, |out| {
+                                for chunk in content.chunks(32 << 10) {
+                                    out.write_all(chunk)?;
+                                    out.flush()?;
+                                    std::thread::sleep(std::time::Duration::from_millis(1));
+                                }
+                                Ok(())
+                            })
+                            .unwrap();
+                        }
+                    })
+                })
+                .collect();
+            let reader = scope.spawn(|| {
+                while !done.load(Ordering::SeqCst) {
+                    if let Ok(bytes) = fs::read(&target) {
+                        assert!(contents.contains(&bytes), "torn: {} bytes", bytes.len());
+                    }
+                }
+            });
+            for writer in writers {
+                writer.join().unwrap();
+            }
+            done.store(true, Ordering::SeqCst);
+            reader.join().unwrap();
+        });
+        assert!(contents.contains(&fs::read(&target).unwrap()));
+        assert_eq!(fs::read_dir(&dir).unwrap().count(), 1, "no temporary file");
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
     fn a_failed_write_leaves_neither_the_target_nor_a_temporary_file() {
         let dir = std::env::temp_dir().join(format!("sumi-atomic-{}", std::process::id()));
         let _ = fs::remove_dir_all(&dir);
