@@ -29,11 +29,21 @@ pub struct Buffer {
 }
 
 impl Buffer {
-    /// Creates a named buffer.
+    /// Creates a named buffer. Errors name the buffer, its size, and the Vulkan result or
+    /// allocator message.
     pub fn new(device: &Device, name: &str, desc: BufferDesc) -> Result<Buffer> {
         if desc.size == 0 {
             return Err(CoreError::Invalid(format!("buffer {name:?} has size 0")));
         }
+        Buffer::create(device, name, desc).map_err(|e| {
+            e.within(format!(
+                "buffer {name:?} ({})",
+                crate::budget::size_text(desc.size)
+            ))
+        })
+    }
+
+    fn create(device: &Device, name: &str, desc: BufferDesc) -> Result<Buffer> {
         let info = vk::BufferCreateInfo::default()
             .size(desc.size)
             .usage(desc.usage)
@@ -56,12 +66,14 @@ impl Buffer {
             Err(e) => {
                 // SAFETY: unbound, unused buffer.
                 unsafe { device.raw.destroy_buffer(raw, None) };
+                device.count_destroyed();
                 return Err(CoreError::Allocation {
                     name: name.into(),
                     reason: e.to_string(),
                 });
             }
         };
+        device.count_allocated(allocation.size());
         let buffer = Buffer {
             device: device.shared().clone(),
             raw,
@@ -153,6 +165,11 @@ impl Buffer {
         Ok(())
     }
 
+    /// Bytes of device memory bound to the buffer.
+    pub fn memory_size(&self) -> u64 {
+        self.allocation.as_ref().map_or(0, Allocation::size)
+    }
+
     fn allocation(&self) -> Result<&Allocation> {
         self.allocation
             .as_ref()
@@ -164,7 +181,9 @@ impl Drop for Buffer {
     fn drop(&mut self) {
         // SAFETY: the owner guarantees the GPU no longer uses the buffer.
         unsafe { self.device.raw.destroy_buffer(self.raw, None) };
+        self.device.count_destroyed();
         if let Some(a) = self.allocation.take() {
+            self.device.count_freed(a.size());
             let _ = self.device.allocator().free(a);
         }
     }

@@ -1,5 +1,7 @@
-//! The logical device: queue, allocator, debug names, object counter, one-shot submissions.
+//! The logical device: queue, allocator, debug names, object and memory counters, memory
+//! limits, one-shot submissions.
 
+use crate::budget::{query_limits, MemoryLimits};
 use crate::error::{CoreError, Result, VkContext};
 use crate::instance::{create_instance, load_entry, InstanceParts};
 use crate::physical::{choose, inspect, DeviceSelector, REQUIRED_EXTENSIONS};
@@ -97,6 +99,10 @@ pub struct DeviceShared {
     allocator: ManuallyDrop<Mutex<Allocator>>,
     log: Arc<ValidationLog>,
     created: AtomicU64,
+    destroyed: AtomicU64,
+    allocated: AtomicU64,
+    memory_budget_ext: bool,
+    heap_bytes: u64,
     one_shot_pool: Mutex<vk::CommandPool>,
     queue_lock: Mutex<()>,
 }
@@ -224,6 +230,11 @@ impl Device {
         // SAFETY: the family was requested at device creation.
         let queue = queue.unwrap_or_else(|| unsafe { raw.get_device_queue(queue_family, 0) });
         let push_descriptor = ash::khr::push_descriptor::Device::new(instance, &raw);
+        // SAFETY: `physical` comes from this instance.
+        let memory_budget_ext = unsafe { instance.enumerate_device_extension_properties(physical) }
+            .unwrap_or_default()
+            .iter()
+            .any(|e| e.extension_name_as_c_str().ok() == Some(ash::ext::memory_budget::NAME));
         let debug_utils = instance_parts
             .debug_utils
             .as_ref()
@@ -240,6 +251,7 @@ impl Device {
             name: "allocator".into(),
             reason: e.to_string(),
         })?;
+        let heap_bytes = query_limits(instance, physical, &properties, false).heap_bytes;
         let pool_info = vk::CommandPoolCreateInfo::default()
             .queue_family_index(queue_family)
             .flags(vk::CommandPoolCreateFlags::TRANSIENT);
@@ -261,6 +273,10 @@ impl Device {
                 allocator: ManuallyDrop::new(Mutex::new(allocator)),
                 log,
                 created: AtomicU64::new(0),
+                destroyed: AtomicU64::new(0),
+                allocated: AtomicU64::new(0),
+                memory_budget_ext,
+                heap_bytes,
                 one_shot_pool: Mutex::new(pool),
                 queue_lock: Mutex::new(()),
             }),
@@ -359,6 +375,59 @@ impl DeviceShared {
     /// Counts one created Vulkan object (every `vkCreate*` in sumi calls this).
     pub(crate) fn count_created(&self) {
         self.created.fetch_add(1, Ordering::Relaxed);
+    }
+
+    /// Number of Vulkan objects sumi has destroyed on this device so far.
+    pub fn objects_destroyed(&self) -> u64 {
+        self.destroyed.load(Ordering::Relaxed)
+    }
+
+    /// Number of Vulkan objects sumi created on this device and has not destroyed yet.
+    pub fn objects_live(&self) -> u64 {
+        self.objects_created()
+            .saturating_sub(self.objects_destroyed())
+    }
+
+    /// Counts one destroyed Vulkan object (every `vkDestroy*` of a counted object calls this).
+    pub(crate) fn count_destroyed(&self) {
+        self.destroyed.fetch_add(1, Ordering::Relaxed);
+    }
+
+    /// Bytes of device memory sumi's images and buffers hold now (their allocations' sizes).
+    pub fn allocated_bytes(&self) -> u64 {
+        self.allocated.load(Ordering::Relaxed)
+    }
+
+    /// Counts `bytes` of memory bound to a new image or buffer.
+    pub(crate) fn count_allocated(&self, bytes: u64) {
+        self.allocated.fetch_add(bytes, Ordering::Relaxed);
+    }
+
+    /// Counts `bytes` of memory freed with an image or buffer.
+    pub(crate) fn count_freed(&self, bytes: u64) {
+        self.allocated.fetch_sub(bytes, Ordering::Relaxed);
+    }
+
+    /// The device's largest image side and device-local heap, and the heap's budget for
+    /// this process where the device has `VK_EXT_memory_budget` (read now: it changes).
+    pub fn memory_limits(&self) -> MemoryLimits {
+        query_limits(
+            self.instance(),
+            self.physical,
+            &self.properties,
+            self.memory_budget_ext,
+        )
+    }
+
+    /// Size of the largest device-local heap, in bytes (read once at device creation).
+    pub fn memory_heap_bytes(&self) -> u64 {
+        self.heap_bytes
+    }
+
+    /// gpu-allocator's figures: bytes allocated and bytes of the memory blocks it holds.
+    pub fn allocator_totals(&self) -> (u64, u64) {
+        let report = self.allocator().generate_report();
+        (report.total_allocated_bytes, report.total_capacity_bytes)
     }
 
     /// Gives a Vulkan object a debug name (shown in validation messages and tools).

@@ -57,6 +57,34 @@ pub enum CoreError {
     /// A request that the API does not support (bad size, format, range...).
     #[error("invalid request: {0}")]
     Invalid(String),
+    /// An error of a named resource or pass (`image "gbuffer color" (1920x1080 ...)`,
+    /// `pass "base pass"`, `the frame's submission`).
+    #[error("{what}: {inner}")]
+    Within {
+        /// The resource, pass or step that failed.
+        what: String,
+        /// What went wrong there.
+        inner: Box<CoreError>,
+    },
+}
+
+impl CoreError {
+    /// This error, said to have happened in `what` (a resource or pass).
+    pub fn within(self, what: impl Into<String>) -> CoreError {
+        CoreError::Within {
+            what: what.into(),
+            inner: Box::new(self),
+        }
+    }
+
+    /// The Vulkan result behind this error, if a Vulkan call failed.
+    pub fn vk_result(&self) -> Option<vk::Result> {
+        match self {
+            CoreError::Vulkan { result, .. } => Some(*result),
+            CoreError::Within { inner, .. } => inner.vk_result(),
+            _ => None,
+        }
+    }
 }
 
 /// Result alias for `sumi-core`.

@@ -64,13 +64,22 @@ pub struct Image {
 }
 
 impl Image {
-    /// Creates a named image and its default view.
+    /// Creates a named image and its default view. Errors name the image, its size and
+    /// format, and the Vulkan result or allocator message.
     pub fn new(device: &Device, name: &str, desc: ImageDesc) -> Result<Image> {
+        Image::create(device, name, desc).map_err(|e| {
+            e.within(format!(
+                "image {name:?} ({}x{} {:?})",
+                desc.width, desc.height, desc.format
+            ))
+        })
+    }
+
+    fn create(device: &Device, name: &str, desc: ImageDesc) -> Result<Image> {
         let limit = device.properties.limits.max_image_dimension2_d;
         if desc.width == 0 || desc.height == 0 || desc.width > limit || desc.height > limit {
             return Err(CoreError::Invalid(format!(
-                "image {name:?} size {}x{} outside 1..={limit}",
-                desc.width, desc.height
+                "size outside 1..={limit} (maxImageDimension2D)"
             )));
         }
         let info = vk::ImageCreateInfo::default()
@@ -101,6 +110,17 @@ impl Image {
         };
         // SAFETY: `raw` was just created on this device.
         let requirements = unsafe { device.raw.get_image_memory_requirements(raw) };
+        let heap = device.memory_heap_bytes();
+        if requirements.size > heap {
+            return Err(CoreError::Allocation {
+                name: name.into(),
+                reason: format!(
+                    "it needs {}, more than the device's {} heap",
+                    crate::budget::size_text(requirements.size),
+                    crate::budget::size_text(heap)
+                ),
+            });
+        }
         let allocation = device
             .allocator()
             .allocate(&AllocationCreateDesc {
@@ -114,14 +134,12 @@ impl Image {
                 name: name.into(),
                 reason: e.to_string(),
             })?;
-        // SAFETY: memory made for these requirements.
-        unsafe {
-            device
-                .raw
-                .bind_image_memory(raw, allocation.memory(), allocation.offset())
-        }
-        .vk("vkBindImageMemory")?;
+        // SAFETY: the memory stays alive while the allocation is held (until drop).
+        let (memory, offset) = (unsafe { allocation.memory() }, allocation.offset());
+        device.count_allocated(allocation.size());
         image.allocation = Some(allocation);
+        // SAFETY: memory made for these requirements.
+        unsafe { device.raw.bind_image_memory(raw, memory, offset) }.vk("vkBindImageMemory")?;
         let view_info = vk::ImageViewCreateInfo::default()
             .image(raw)
             .view_type(vk::ImageViewType::TYPE_2D)
@@ -213,6 +231,11 @@ impl Image {
         unsafe { self.device.raw.cmd_pipeline_barrier2(cmd, &dep) };
     }
 
+    /// Bytes of device memory bound to the image.
+    pub fn memory_size(&self) -> u64 {
+        self.allocation.as_ref().map_or(0, Allocation::size)
+    }
+
     /// The subresource range of every aspect and mip.
     pub fn full_range(&self) -> vk::ImageSubresourceRange {
         full_range(&self.desc)
@@ -252,10 +275,13 @@ impl Drop for Image {
         unsafe {
             if self.view != vk::ImageView::null() {
                 self.device.raw.destroy_image_view(self.view, None);
+                self.device.count_destroyed();
             }
             self.device.raw.destroy_image(self.raw, None);
         }
+        self.device.count_destroyed();
         if let Some(a) = self.allocation.take() {
+            self.device.count_freed(a.size());
             let _ = self.device.allocator().free(a);
         }
     }

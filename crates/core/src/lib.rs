@@ -2,6 +2,7 @@
 //! that the rest of sumi builds on.
 #![warn(missing_docs)]
 
+pub mod budget;
 pub mod buffer;
 pub mod demo;
 pub mod device;
@@ -26,6 +27,7 @@ pub mod shaders {
 
 pub use ash;
 pub use ash::vk;
+pub use budget::{check_budget, BudgetError, MemoryEstimate, MemoryLimits};
 pub use buffer::{Buffer, BufferDesc, MemoryLocation};
 pub use device::{Device, DeviceOptions, ExternalDevice};
 pub use error::{CoreError, Result};

@@ -80,5 +80,6 @@ impl Drop for Sampler {
     fn drop(&mut self) {
         // SAFETY: the owner guarantees the GPU no longer uses the sampler.
         unsafe { self.device.raw.destroy_sampler(self.raw, None) };
+        self.device.count_destroyed();
     }
 }

@@ -48,6 +48,7 @@ impl Drop for Fence {
     fn drop(&mut self) {
         // SAFETY: nothing waits on the fence any more.
         unsafe { self.device.raw.destroy_fence(self.raw, None) };
+        self.device.count_destroyed();
     }
 }
 

@@ -117,6 +117,7 @@ impl GraphExecutor {
             Err(result) => {
                 // SAFETY: unused pool.
                 unsafe { device.raw.destroy_command_pool(command_pool, None) };
+                device.count_destroyed();
                 return Err(CoreError::Vulkan {
                     call: "vkAllocateCommandBuffers",
                     result,
@@ -176,31 +177,48 @@ impl GraphExecutor {
         if self.queries != vk::QueryPool::null() {
             // SAFETY: no frame is in flight between runs.
             unsafe { self.device.raw.destroy_query_pool(self.queries, None) };
+            self.device.count_destroyed();
         }
         self.queries = pool;
         self.query_capacity = capacity;
         Ok(())
     }
 
+    /// Bytes of device memory the pooled transient images and buffers hold.
+    pub fn pooled_bytes(&self) -> u64 {
+        self.pool.memory_bytes()
+    }
+
     /// Compiles and runs `graph`, waits for it, and returns its timings and readbacks.
+    /// Errors (out of device or host memory, a lost device) name the image, buffer or pass
+    /// they come from; those of the submission and the wait name the frame's passes.
     pub fn run(&mut self, mut graph: RenderGraph<'_>) -> Result<FrameOutput<'_>> {
         let start = std::time::Instant::now();
         let compiled = compile(&graph)?;
         let compiled_at = std::time::Instant::now();
-        self.ensure_queries(compiled.passes.len() as u32)?;
+        self.ensure_queries(compiled.passes.len() as u32)
+            .map_err(|e| e.within("the frame's timestamp queries"))?;
         self.pool.begin_frame();
         self.acquire_resources(&graph, &compiled)?;
         self.record(&mut graph, &compiled)?;
         let recorded_at = std::time::Instant::now();
-        self.fence.reset()?;
-        self.device.submit(self.cmd, self.fence.raw)?;
-        self.fence.wait()?;
+        let frame = || frame_description(&graph, &compiled);
+        self.fence
+            .reset()
+            .map_err(|e| e.within(format!("resetting the fence of {}", frame())))?;
+        self.device
+            .submit(self.cmd, self.fence.raw)
+            .map_err(|e| e.within(format!("submitting {}", frame())))?;
+        self.fence
+            .wait()
+            .map_err(|e| e.within(format!("waiting for {}", frame())))?;
         self.cpu_times = FrameCpuTimes {
             compile: compiled_at - start,
             record: recorded_at - compiled_at,
             submit_wait: recorded_at.elapsed(),
         };
-        self.read_timings(&graph, &compiled)?;
+        self.read_timings(&graph, &compiled)
+            .map_err(|e| e.within(format!("reading the timestamps of {}", frame())))?;
         Ok(FrameOutput { executor: self })
     }
 
@@ -262,7 +280,12 @@ impl GraphExecutor {
                 }
                 _ => 0,
             };
-            let slot = self.pool.acquire_readback(&self.device, size.max(1))?;
+            let slot = self
+                .pool
+                .acquire_readback(&self.device, size.max(1))
+                .map_err(|e| {
+                    e.within(format!("readback of {:?}", graph.resource_name(resource)))
+                })?;
             self.readbacks.push(slot);
             self.readback_regions.push(region);
         }
@@ -272,18 +295,21 @@ impl GraphExecutor {
     fn record(&mut self, graph: &mut RenderGraph<'_>, compiled: &CompiledGraph) -> Result<()> {
         let device = self.device.clone();
         let cmd = self.cmd;
+        let command_buffer = |e: CoreError| e.within("the frame's command buffer");
         // SAFETY: the previous frame finished (its fence was waited on).
         unsafe {
             device
                 .raw
                 .reset_command_pool(self.command_pool, vk::CommandPoolResetFlags::empty())
-                .vk("vkResetCommandPool")?;
+                .vk("vkResetCommandPool")
+                .map_err(command_buffer)?;
             let begin = vk::CommandBufferBeginInfo::default()
                 .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
             device
                 .raw
                 .begin_command_buffer(cmd, &begin)
-                .vk("vkBeginCommandBuffer")?;
+                .vk("vkBeginCommandBuffer")
+                .map_err(command_buffer)?;
             device
                 .raw
                 .cmd_reset_query_pool(cmd, self.queries, 0, self.query_capacity * 2);
@@ -301,7 +327,9 @@ impl GraphExecutor {
                     slot as u32 * 2,
                 )
             };
-            let extent = self.begin_rendering(node)?;
+            let extent = self
+                .begin_rendering(node)
+                .map_err(|e| e.within(format!("pass {:?}", node.name)))?;
             if let Some(id) = node.readback {
                 self.record_readback(id, node.uses[0].resource.0 as usize);
             }
@@ -314,7 +342,7 @@ impl GraphExecutor {
                     &node.name,
                     extent,
                 );
-                record(&mut ctx)?;
+                record(&mut ctx).map_err(|e| e.within(format!("pass {:?}", node.name)))?;
             }
             if node.kind == PassKind::Raster {
                 // SAFETY: rendering was begun above.
@@ -336,7 +364,9 @@ impl GraphExecutor {
             crate::sync::transfer_to_host_barrier(&device.raw, cmd);
         }
         // SAFETY: recording.
-        unsafe { device.raw.end_command_buffer(cmd) }.vk("vkEndCommandBuffer")
+        unsafe { device.raw.end_command_buffer(cmd) }
+            .vk("vkEndCommandBuffer")
+            .map_err(command_buffer)
     }
 
     fn emit_barriers(&self, barriers: &[Barrier]) {
@@ -558,11 +588,26 @@ impl Drop for GraphExecutor {
                 .raw
                 .destroy_command_pool(self.command_pool, None);
         }
+        self.device.count_destroyed();
+        if self.queries != vk::QueryPool::null() {
+            self.device.count_destroyed();
+        }
     }
 }
 
+/// "the frame of 3 passes (a, b, c)": what a submission or wait error names, since the GPU
+/// does not say which pass of a command buffer failed.
+fn frame_description(graph: &RenderGraph<'_>, compiled: &CompiledGraph) -> String {
+    let names: Vec<&str> = compiled
+        .passes
+        .iter()
+        .map(|p| graph.pass_name(p.index))
+        .collect();
+    format!("the frame of {} passes ({})", names.len(), names.join(", "))
+}
+
 /// Bytes of a region readback, or `None` when the region or aspect does not fit the image.
-fn readback_region_size(desc: &ImageDesc, r: &ReadbackRegion) -> Option<u64> {
+pub(crate) fn readback_region_size(desc: &ImageDesc, r: &ReadbackRegion) -> Option<u64> {
     let inside = r.extent[0] > 0
         && r.extent[1] > 0
         && r.offset[0].checked_add(r.extent[0])? <= desc.width

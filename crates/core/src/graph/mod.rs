@@ -5,6 +5,7 @@ mod access;
 mod builder;
 mod compile;
 mod context;
+mod estimate;
 mod execute;
 mod handle;
 mod pool;
@@ -59,5 +60,7 @@ pub enum GraphError {
     },
 }
 
+#[cfg(test)]
+mod failure_tests;
 #[cfg(test)]
 mod tests;

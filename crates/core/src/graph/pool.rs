@@ -90,6 +90,23 @@ impl TransientPool {
         &self.buffers[&slot.key][slot.index].item
     }
 
+    /// Bytes of device memory the pooled images and buffers hold.
+    pub fn memory_bytes(&self) -> u64 {
+        let images: u64 = self
+            .images
+            .values()
+            .flatten()
+            .map(|p| p.item.memory_size())
+            .sum();
+        let buffers: u64 = self
+            .buffers
+            .values()
+            .flatten()
+            .map(|p| p.item.memory_size())
+            .sum();
+        images + buffers
+    }
+
     /// Number of images the pool holds.
     pub fn image_count(&self) -> usize {
         self.images.values().map(Vec::len).sum()

@@ -181,6 +181,7 @@ impl PipelineLayout {
             Err(result) => {
                 // SAFETY: unused set layout.
                 unsafe { device.raw.destroy_descriptor_set_layout(set_layout, None) };
+                device.count_destroyed();
                 return Err(CoreError::Vulkan {
                     call: "vkCreatePipelineLayout",
                     result,
@@ -214,6 +215,8 @@ impl Drop for PipelineLayout {
                 .raw
                 .destroy_descriptor_set_layout(self.set_layout, None);
         }
+        self.device.count_destroyed();
+        self.device.count_destroyed();
     }
 }
 

@@ -148,6 +148,7 @@ impl Drop for Modules<'_> {
         for &m in &self.raw {
             // SAFETY: modules are only needed during pipeline creation.
             unsafe { self.device.raw.destroy_shader_module(m, None) };
+            self.device.count_destroyed();
         }
     }
 }
@@ -387,5 +388,6 @@ impl Drop for Pipeline {
     fn drop(&mut self) {
         // SAFETY: the owner guarantees the GPU no longer uses the pipeline.
         unsafe { self.device.raw.destroy_pipeline(self.raw, None) };
+        self.device.count_destroyed();
     }
 }
