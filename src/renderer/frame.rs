@@ -22,6 +22,9 @@ pub struct FrameRequest {
     pub hair_shadow_light_fixed: bool,
     /// Also read back the G-buffer and depth (for AOVs and the inspector).
     pub gbuffer: bool,
+    /// How many times larger than the output `width` and `height` are (supersampling);
+    /// only for messages, such as a refused frame's size.
+    pub supersample: u32,
 }
 
 impl FrameRequest {
@@ -34,6 +37,7 @@ impl FrameRequest {
             post: PostSettings::default(),
             hair_shadow_light_fixed: false,
             gbuffer: false,
+            supersample: 1,
         }
     }
 }

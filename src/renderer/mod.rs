@@ -1,9 +1,12 @@
 //! `Renderer`: the whole toon pipeline over one loaded scene — upload, base pass, custom
 //! depths, the main light's shadow map, deferred toon lighting — behind one type, for hosts
-//! that do not assemble the passes themselves.
+//! that do not assemble the passes themselves. Every frame is checked against the device's
+//! memory and image-size limits before anything of it is allocated (`budget`).
 
+mod budget;
 mod frame;
 
+pub use budget::size_label;
 pub use frame::{add_frame_passes, FramePasses, FramePipelines, FrameRequest};
 
 use anyhow::{Context, Result};
@@ -12,8 +15,10 @@ use sumi_core::graph::{
     Access, ExternalState, GraphExecutor, ImportedImage, PassKind, ReadbackRegion, RenderGraph,
 };
 use sumi_core::vk;
+use sumi_core::graph::ReadbackId;
 use sumi_core::Device;
 use sumi_core::ImageDesc;
+use sumi_core::MemoryEstimate;
 use sumi_gbuffer::base_pass::BasePipelines;
 use sumi_gbuffer::camera::View;
 use sumi_gbuffer::inspect::{add_pixel_readback, PixelInfo};
@@ -48,6 +53,47 @@ impl GpuState {
             post: &self.post,
         };
         add_frame_passes(graph, &self.gpu, pipelines, request)
+    }
+}
+
+/// The readbacks of [`Renderer::render`]'s graph.
+struct RenderReadbacks {
+    beauty: ReadbackId,
+    display: Option<ReadbackId>,
+    gbuffer: Option<(Vec<ReadbackId>, ReadbackId, ReadbackId)>,
+}
+
+impl GpuState {
+    /// The graph of [`Renderer::render`]: the frame and its readbacks.
+    fn render_graph(&self, request: &FrameRequest) -> (RenderGraph<'_>, RenderReadbacks) {
+        let mut graph = RenderGraph::new();
+        let passes = self.passes(&mut graph, request);
+        let beauty = graph.readback(&passes.beauty);
+        let display = passes.display.as_ref().map(|d| graph.readback(d));
+        let gbuffer = request.gbuffer.then(|| {
+            let full = |aspect| ReadbackRegion {
+                aspect,
+                offset: [0, 0],
+                extent: [request.width, request.height],
+            };
+            let targets: Vec<_> = passes
+                .gbuffer
+                .targets
+                .iter()
+                .map(|t| graph.readback(t))
+                .collect();
+            let depth =
+                graph.readback_region(&passes.gbuffer.depth, full(vk::ImageAspectFlags::DEPTH));
+            let stencil =
+                graph.readback_region(&passes.gbuffer.depth, full(vk::ImageAspectFlags::STENCIL));
+            (targets, depth, stencil)
+        });
+        let ids = RenderReadbacks {
+            beauty,
+            display,
+            gbuffer,
+        };
+        (graph, ids)
     }
 }
 
@@ -213,33 +259,23 @@ impl Renderer {
         Ok(self.state.lighting.set_lights(rig, &self.scene.bounds)?)
     }
 
+    /// The estimated device memory of a frame of `request` as [`Renderer::render`] runs
+    /// it: its transient images (G-buffer, depths, shadow map, HDR and post images) and
+    /// readback buffers at the rendered size. Allocates nothing.
+    pub fn estimate_frame_memory(&self, request: &FrameRequest) -> Result<MemoryEstimate> {
+        let (graph, _) = self.state.render_graph(request);
+        Ok(graph.memory_estimate()?)
+    }
+
     /// Renders one frame of `request` and reads the beauty (and the G-buffer if asked) back.
+    /// A frame that cannot fit the device is refused before anything is allocated.
     pub fn render(&mut self, request: &FrameRequest) -> Result<Frame> {
-        let mut graph = RenderGraph::new();
-        let passes = self.state.passes(&mut graph, request);
-        let beauty_id = graph.readback(&passes.beauty);
-        let display_id = passes.display.as_ref().map(|d| graph.readback(d));
-        let gbuffer_ids = request.gbuffer.then(|| {
-            let full = |aspect| ReadbackRegion {
-                aspect,
-                offset: [0, 0],
-                extent: [request.width, request.height],
-            };
-            let targets: Vec<_> = passes
-                .gbuffer
-                .targets
-                .iter()
-                .map(|t| graph.readback(t))
-                .collect();
-            let depth =
-                graph.readback_region(&passes.gbuffer.depth, full(vk::ImageAspectFlags::DEPTH));
-            let stencil =
-                graph.readback_region(&passes.gbuffer.depth, full(vk::ImageAspectFlags::STENCIL));
-            (targets, depth, stencil)
-        });
+        let (graph, ids) = self.state.render_graph(request);
+        budget::check(&self.device, &self.executor, &graph, request)?;
         let out = self.executor.run(graph)?;
+        let (beauty_id, display_id) = (ids.beauty, ids.display);
         let beauty_rgba16f = out.readback(beauty_id).to_vec();
-        let gbuffer = gbuffer_ids.map(|(targets, depth, stencil)| GBufferData {
+        let gbuffer = ids.gbuffer.map(|(targets, depth, stencil)| GBufferData {
             targets: targets
                 .iter()
                 .map(|&id| out.readback(id).to_vec())
@@ -281,6 +317,7 @@ impl Renderer {
                 extent: [1, 1],
             },
         );
+        budget::check(&self.device, &self.executor, &graph, request)?;
         let out = self.executor.run(graph)?;
         let info = pixel.decode(&out, &self.state.gpu);
         let bytes = out.readback(lit);
@@ -357,6 +394,7 @@ impl Renderer {
             Ok(())
         });
         graph.export_image(&host, target.after);
+        budget::check(&self.device, &self.executor, &graph, request)?;
         self.executor.run(graph)?;
         Ok(())
     }
@@ -372,6 +410,7 @@ impl Renderer {
         let mut graph = RenderGraph::new();
         let passes = self.state.passes(&mut graph, request);
         graph.readback(&passes.beauty);
+        budget::check(&self.device, &self.executor, &graph, request)?;
         let out = self.executor.run(graph)?;
         let timings = out
             .timings()

@@ -33,7 +33,8 @@ fn job(path: std::path::PathBuf, frame: sumi::Frame) -> WriteJob {
     }
 }
 
-fn turntable_view(renderer: &Renderer, frame: usize, frames: usize, w: u32, h: u32) -> View {
+/// The view of frame `frame` of a `frames`-frame turntable around the model's front.
+pub(super) fn turntable_view(renderer: &Renderer, frame: usize, frames: usize, w: u32, h: u32) -> View {
     let front = renderer.scene().front;
     let yaw = front.x.atan2(front.z) + frame as f32 / frames.max(1) as f32 * std::f32::consts::TAU;
     View::framing(
@@ -54,7 +55,7 @@ pub fn run(
     frames: usize,
     compression: ExrCompression,
 ) -> Result<Vec<Row>> {
-    let (w, h) = args.size;
+    let (w, h) = args.frame_size();
     let dir = std::env::temp_dir().join(format!("sumi-bench-capture-{}", std::process::id()));
     std::fs::create_dir_all(&dir).with_context(|| format!("{}: cannot create", dir.display()))?;
     let encoding = Encoding {

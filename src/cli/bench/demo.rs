@@ -45,7 +45,7 @@ fn chain_graph<'a>(pipeline: &'a Pipeline) -> (RenderGraph<'a>, ImageHandle) {
 
 /// Measures the demo graph.
 pub fn run(args: &BenchArgs) -> Result<Report> {
-    let (width, height) = args.size;
+    let (width, height) = args.frame_size();
     let device = Device::new(&DeviceOptions::default()).context("creating the Vulkan device")?;
     let demo = DemoGraph::new(&device)?;
     let mut executor = GraphExecutor::new(&device)?;

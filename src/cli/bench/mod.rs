@@ -1,9 +1,11 @@
 //! `sumi bench`: per-pass GPU time (timestamps) and frame wall time, as a table or JSON —
-//! of a model's whole toon pipeline (`--model`), or of the core demo graph.
+//! of a model's whole toon pipeline (`--model`), or of the core demo graph; `--soak N`: a
+//! long turntable that shows whether memory, Vulkan objects and frame time stay flat.
 
 mod capture;
 mod demo;
 mod scene;
+mod soak;
 
 use anyhow::Result;
 use serde::Serialize;
@@ -30,9 +32,9 @@ pub struct BenchArgs {
     /// A look file for the model.
     #[arg(long, requires = "model")]
     look: Option<PathBuf>,
-    /// Frame size.
-    #[arg(long, default_value = "1920x1080", value_parser = super::parse_size)]
-    size: (u32, u32),
+    /// Frame size [default: 1920x1080; 960x540 with --soak].
+    #[arg(long, value_parser = super::parse_size)]
+    size: Option<(u32, u32)>,
     /// The camera, as `sumi render` takes it (e.g. `--fov 30` for the peer's framing).
     #[command(flatten)]
     camera: super::view_args::CameraArgs,
@@ -61,9 +63,22 @@ pub struct BenchArgs {
     /// EXR compression of the capture measurement.
     #[arg(long, value_enum, default_value = "zip")]
     compression: sumi::capture::ExrCompression,
+    /// Soak: an N-frame turntable of --model (default assets/demo.glb) with one shadowed
+    /// light and every post pass; records RSS, live Vulkan objects, allocated device memory
+    /// and frame time after each frame, and reports them at frames 100, N/2 and N with
+    /// their slopes per 1000 frames after frame 100.
+    #[arg(long, value_name = "N", conflicts_with = "capture")]
+    soak: Option<usize>,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
+}
+
+impl BenchArgs {
+    /// The frame size: `--size`, else 1920x1080.
+    fn frame_size(&self) -> (u32, u32) {
+        self.size.unwrap_or((1920, 1080))
+    }
 }
 
 /// One measured figure: its name and the median over the measured frames, in ms.
@@ -110,6 +125,9 @@ fn ms(d: Duration) -> f64 {
 
 /// Runs the benchmark and prints its table or JSON.
 pub fn run(args: &BenchArgs) -> Result<()> {
+    if let Some(frames) = args.soak {
+        return soak::run(args, frames);
+    }
     let mut report = match &args.model {
         Some(model) => scene::run(args, model)?,
         None => demo::run(args)?,

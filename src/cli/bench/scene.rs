@@ -11,7 +11,7 @@ use sumi_gbuffer::scene::LightKind;
 use sumi_toon::{LightRig, LightingVariant, RigLight, ShadowSettings};
 
 /// One directional light, plus point lights on a ring around the model for `count > 1`.
-fn rig(count: usize, shadows: bool, bounds: &sumi_gbuffer::scene::Aabb) -> LightRig {
+pub(super) fn rig(count: usize, shadows: bool, bounds: &sumi_gbuffer::scene::Aabb) -> LightRig {
     let mut rig = LightRig::single(Vec3::new(-0.4, -0.5, -0.75));
     let (center, radius) = (bounds.center(), bounds.radius().max(0.1));
     for i in 1..count {
@@ -32,7 +32,7 @@ fn rig(count: usize, shadows: bool, bounds: &sumi_gbuffer::scene::Aabb) -> Light
 
 /// Measures `model`'s pipeline.
 pub fn run(args: &BenchArgs, model: &Path) -> Result<Report> {
-    let (width, height) = args.size;
+    let (width, height) = args.frame_size();
     let device = Device::new(&DeviceOptions::default()).context("creating the Vulkan device")?;
     let mut renderer = Renderer::load(&device, model, args.look.as_deref())?;
     let bounds = renderer.scene().bounds;
@@ -49,6 +49,7 @@ pub fn run(args: &BenchArgs, model: &Path) -> Result<Report> {
         post,
         hair_shadow_light_fixed: false,
         gbuffer: false,
+        supersample: 1,
         lighting: match args.lighting {
             LightingArg::Fullscreen => LightingVariant::Fullscreen,
             LightingArg::Unified => LightingVariant::FullscreenUnified,
