@@ -74,7 +74,10 @@ fn the_inspector_and_the_benchmark_are_refused_too() {
         "8,8",
     ]);
     let line = refusal(&output);
-    assert!(line.contains("16384x16384: the frame needs an estimated"), "{line}");
+    assert!(
+        line.contains("16384x16384: the frame needs an estimated"),
+        "{line}"
+    );
     let (output, _) = sumi(&[
         "bench",
         "--model",
@@ -105,7 +108,10 @@ fn a_side_above_max_image_dimension_is_refused() {
         &out.to_string_lossy(),
     ]);
     let line = refusal(&output);
-    assert!(line.contains("8192x8192") && line.contains("16384"), "{line}");
+    assert!(
+        line.contains("8192x8192") && line.contains("16384"),
+        "{line}"
+    );
     assert!(took < Duration::from_secs(60), "refused after {took:?}");
     assert!(!out.exists(), "nothing is written");
     let _ = std::fs::remove_dir_all(&dir);

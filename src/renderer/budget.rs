@@ -64,9 +64,9 @@ mod tests {
         let names: Vec<_> = estimate.images.iter().map(|i| i.name.as_str()).collect();
         let pixels = w * h;
         // G-buffer 6 x RGBA8, scene depth D32S8 (8), eyebrow and hair depth D32 (4 + 4),
-        // lit HDR and hair-shadowed HDR RGBA16F (8 + 8), edge segments R32G32 (8),
-        // display RGBA8 (4).
-        let per_pixel = 6 * 4 + 8 + 4 + 4 + 8 + 8 + 8 + 4;
+        // HDR RGBA16F (8; the post passes draw into it in place), edge segments R32G32 (8),
+        // display RGBA8 (4); plus R8 line tiles of 8x8 pixels and the D32 shadow map.
+        let per_pixel = 6 * 4 + 8 + 4 + 4 + 8 + 8 + 4;
         let tiles = w.div_ceil(8) * h.div_ceil(8);
         let shadow = 2048 * 2048 * 4;
         assert_eq!(
@@ -77,7 +77,10 @@ mod tests {
         // The beauty (RGBA16F) and the display image (RGBA8) are read back.
         assert_eq!(estimate.readback_bytes, pixels * (8 + 4));
         let formats = |f| estimate.images.iter().filter(|i| i.format == f).count();
-        assert_eq!(formats(vk::Format::R8G8B8A8_UNORM) + formats(vk::Format::R8G8B8A8_SRGB), 7);
+        assert_eq!(
+            formats(vk::Format::R8G8B8A8_UNORM) + formats(vk::Format::R8G8B8A8_SRGB),
+            7
+        );
         assert_eq!(formats(vk::Format::D32_SFLOAT), 3, "{names:?}");
     }
 
@@ -92,11 +95,20 @@ mod tests {
         let err = renderer.render(&request).err().expect("over the heap");
         let text = format!("{err:#}");
         assert!(
-            text.starts_with("1920x1080 x supersample 8 (15360x8640): the frame needs an estimated"),
+            text.starts_with(
+                "1920x1080 x supersample 8 (15360x8640): the frame needs an estimated"
+            ),
             "{text}"
         );
-        assert!(text.contains("GiB of device memory; the device heap holds"), "{text}");
-        assert_eq!(renderer.device().objects_created(), created, "nothing was allocated");
+        assert!(
+            text.contains("GiB of device memory; the device heap holds"),
+            "{text}"
+        );
+        assert_eq!(
+            renderer.device().objects_created(),
+            created,
+            "nothing was allocated"
+        );
         let small = renderer.render(&FrameRequest::new(64, 36));
         assert!(small.is_ok(), "the renderer still renders");
     }

@@ -11,11 +11,11 @@ pub use frame::{add_frame_passes, FramePasses, FramePipelines, FrameRequest};
 
 use anyhow::{Context, Result};
 use std::path::Path;
+use sumi_core::graph::ReadbackId;
 use sumi_core::graph::{
     Access, ExternalState, GraphExecutor, ImportedImage, PassKind, ReadbackRegion, RenderGraph,
 };
 use sumi_core::vk;
-use sumi_core::graph::ReadbackId;
 use sumi_core::Device;
 use sumi_core::ImageDesc;
 use sumi_core::MemoryEstimate;

@@ -34,7 +34,13 @@ fn job(path: std::path::PathBuf, frame: sumi::Frame) -> WriteJob {
 }
 
 /// The view of frame `frame` of a `frames`-frame turntable around the model's front.
-pub(super) fn turntable_view(renderer: &Renderer, frame: usize, frames: usize, w: u32, h: u32) -> View {
+pub(super) fn turntable_view(
+    renderer: &Renderer,
+    frame: usize,
+    frames: usize,
+    w: u32,
+    h: u32,
+) -> View {
     let front = renderer.scene().front;
     let yaw = front.x.atan2(front.z) + frame as f32 / frames.max(1) as f32 * std::f32::consts::TAU;
     View::framing(

@@ -64,10 +64,16 @@ pub struct SoakReport {
     /// Slopes after the warm-up frame.
     slopes_per_1000_frames: Slopes,
     frame_ms_median: f64,
+    /// Least and most resident memory after the warm-up frame, KiB.
+    rss_kib_range: [u64; 2],
+    /// Least and most live Vulkan objects after the warm-up frame.
+    live_objects_range: [u64; 2],
+    /// Least and most allocated device memory after the warm-up frame, bytes.
+    allocated_bytes_range: [u64; 2],
     /// Vulkan objects created after the warm-up frame (steady state: must be 0).
     steady_state_objects_created: u64,
-    /// No object created or leaked, no device memory growth, RSS slope under 1 MiB per
-    /// 1000 frames.
+    /// No object created or leaked and no device memory change after the warm-up, and an
+    /// RSS slope under 1 MiB per 1000 frames.
     flat: bool,
 }
 
@@ -88,9 +94,10 @@ pub fn slope(points: &[(f64, f64)]) -> f64 {
     if points.len() < 2 {
         return 0.0;
     }
-    let (mx, my) = points
+    let (sx, sy) = points
         .iter()
-        .fold((0.0, 0.0), |(a, b), (x, y)| (a + x / n, b + y / n));
+        .fold((0.0, 0.0), |(a, b), (x, y)| (a + x, b + y));
+    let (mx, my) = (sx / n, sy / n);
     let (num, den) = points.iter().fold((0.0, 0.0), |(num, den), (x, y)| {
         (num + (x - mx) * (y - my), den + (x - mx) * (x - mx))
     });
@@ -183,9 +190,18 @@ fn report(
         .map(|&f| samples[f.clamp(1, frames) - 1])
         .collect();
     checkpoints.dedup_by_key(|s| s.frame);
+    let range = |f: fn(&Sample) -> u64| {
+        let values = steady.iter().map(f);
+        [values.clone().min().unwrap_or(0), values.max().unwrap_or(0)]
+    };
+    let (rss, live, allocated) = (
+        range(|s| s.rss_kib),
+        range(|s| s.live_objects),
+        range(|s| s.allocated_bytes),
+    );
     let flat = created == 0
-        && slopes.live_objects == 0.0
-        && slopes.allocated_bytes == 0.0
+        && live[0] == live[1]
+        && allocated[0] == allocated[1]
         && slopes.rss_kib.abs() <= FLAT_RSS_KIB_PER_1000;
     SoakReport {
         device: device.name.clone(),
@@ -196,6 +212,9 @@ fn report(
         checkpoints,
         slopes_per_1000_frames: slopes,
         frame_ms_median: median(steady.iter().map(|s| s.frame_ms).collect()),
+        rss_kib_range: rss,
+        live_objects_range: live,
+        allocated_bytes_range: allocated,
         steady_state_objects_created: created,
         flat,
     }
@@ -228,8 +247,15 @@ fn print(r: &SoakReport) {
         r.warm_frame, s.rss_kib, s.live_objects, s.allocated_bytes, s.frame_ms
     );
     println!(
-        "frame time median after frame {}: {:.2} ms",
-        r.warm_frame, r.frame_ms_median
+        "after frame {}: frame time median {:.2} ms; RSS {:.1}..{:.1} MiB; live objects {}..{}; allocated {:.1}..{:.1} MiB",
+        r.warm_frame,
+        r.frame_ms_median,
+        r.rss_kib_range[0] as f64 / 1024.0,
+        r.rss_kib_range[1] as f64 / 1024.0,
+        r.live_objects_range[0],
+        r.live_objects_range[1],
+        mib(r.allocated_bytes_range[0]),
+        mib(r.allocated_bytes_range[1])
     );
     println!(
         "Vulkan objects created after frame {}: {}",
