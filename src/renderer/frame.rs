@@ -1,7 +1,7 @@
 //! The passes of one frame, as free functions of the crates, chained in a render graph.
 
 use sumi_core::graph::{ImageHandle, RenderGraph};
-use sumi_gbuffer::base_pass::{add_base_passes, BasePipelines, GBufferTargets};
+use sumi_gbuffer::base_pass::{add_base_passes_with, BasePipelines, GBufferTargets};
 use sumi_gbuffer::upload::GpuScene;
 use sumi_post::{add_post_passes, PostPipelines, PostSettings};
 use sumi_toon::{LightingVariant, ToonLighting};
@@ -73,7 +73,15 @@ pub fn add_frame_passes<'a>(
 ) -> FramePasses {
     let lighting = pipelines.lighting;
     let shadow_map = lighting.add_shadow_pass(graph, scene, pipelines.base);
-    let gbuffer = add_base_passes(graph, scene, pipelines.base, request.width, request.height);
+    // The colour targets are read outside drawn pixels only when the G-buffer is read back.
+    let gbuffer = add_base_passes_with(
+        graph,
+        scene,
+        pipelines.base,
+        request.width,
+        request.height,
+        request.gbuffer,
+    );
     let lit = lighting.add_lighting_pass(
         graph,
         scene,

@@ -32,7 +32,8 @@ pub struct RenderArgs {
     /// `#` run in the name for the zero-padded frame number, e.g. `out/turn_###.exr`.
     #[arg(short, long)]
     output: PathBuf,
-    /// Image size `WIDTHxHEIGHT`, each side 1..=16384 (times `--supersample` at most 16384).
+    /// Image size `WIDTHxHEIGHT`, each side 1..=16384 (times `--supersample` within the
+    /// device's largest image, 16384 on lavapipe, and its memory).
     #[arg(long, default_value = "1920x1080", value_parser = super::parse_size)]
     size: (u32, u32),
     #[command(flatten)]
@@ -161,7 +162,7 @@ fn parse_hex_color(text: &str) -> std::result::Result<glam::Vec3, String> {
 /// Renders the requested frames. A Ctrl-C stops after the frame in flight is written: the
 /// frames written are listed on stderr and the process exits with code 130.
 pub fn run(args: &RenderArgs) -> Result<()> {
-    output::check_output(&args.output, args.size, args.supersample)?;
+    output::check_output(&args.output)?;
     let frames: Vec<u32> = match (args.frames, args.turntable) {
         (Some(r), _) => (r.first..=r.last).collect(),
         (None, Some(n)) => (0..n).collect(),
@@ -223,6 +224,7 @@ fn render_frames(args: &RenderArgs, frames: &[u32], paths: &[PathBuf]) -> Result
     let request = FrameRequest {
         gbuffer: !aovs.is_empty(),
         post,
+        supersample: n,
         ..FrameRequest::new(w * n, h * n)
     };
     let encoding = Encoding {

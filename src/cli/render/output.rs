@@ -1,14 +1,14 @@
-//! Checks of the output path made before any rendering: the file type, the folder (which
-//! must take new files) and the supersampled size.
+//! Checks of the output path made before any rendering: the file type and the folder (which
+//! must take new files). The supersampled size is checked against the device's limits and
+//! memory by the renderer, before the first frame.
 
 use anyhow::{bail, Result};
 use std::path::Path;
 use sumi::capture::check_writable_folder;
 
 /// Refuses an output that cannot be written: not `.exr`/`.png`, a folder that is missing,
-/// not a folder or not writable (probed by creating and removing a file there), or a
-/// supersampled size over 16384 pixels a side.
-pub fn check_output(output: &Path, size: (u32, u32), supersample: u32) -> Result<()> {
+/// not a folder or not writable (probed by creating and removing a file there).
+pub fn check_output(output: &Path) -> Result<()> {
     let ext = output
         .extension()
         .and_then(|e| e.to_str())
@@ -21,9 +21,5 @@ pub fn check_output(output: &Path, size: (u32, u32), supersample: u32) -> Result
         .filter(|p| !p.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
     check_writable_folder(folder)?;
-    let (w, h) = size;
-    if w.saturating_mul(supersample) > 16384 || h.saturating_mul(supersample) > 16384 {
-        bail!("--size {w}x{h} with --supersample {supersample} exceeds 16384 pixels");
-    }
     Ok(())
 }

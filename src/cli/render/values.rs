@@ -10,7 +10,8 @@ pub const LINE_WIDTH: (f32, f32) = (0.0, 16.0);
 /// `--turntable`: frames in the turn, 1..=100000.
 pub const TURNTABLE_FRAMES: std::ops::RangeInclusive<i64> = 1..=100_000;
 
-/// `--supersample`: factor, 1..=8 (the supersampled size must stay within 16384 per side).
+/// `--supersample`: factor, 1..=8 (the supersampled size must fit the device: its largest
+/// image side and its memory, checked by the renderer before the first frame).
 pub const SUPERSAMPLE: std::ops::RangeInclusive<i64> = 1..=8;
 
 /// Parses `--exposure`.
