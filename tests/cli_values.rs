@@ -109,3 +109,21 @@ fn look_file_numbers_out_of_range_are_refused() {
         refused(&args, &out, &["bad.look.toml", needle]);
     }
 }
+
+#[test]
+fn bench_counts_out_of_range_are_refused() {
+    let s = scratch("bench");
+    let none = s.0.join("nothing");
+    let cases: [(&[&str], &[&str]); 5] = [
+        (&["--frames", "0"], &["--frames", "1..=100000"]),
+        (&["--warmup", "-1"], &["--warmup"]),
+        (&["--lights", "0"], &["--lights", "1..=64"]),
+        (&["--lights", "65"], &["--lights", "1..=64"]),
+        (&["--soak", "0"], &["--soak", "1..=1000000"]),
+    ];
+    for (extra, needles) in cases {
+        let mut args = vec!["bench"];
+        args.extend_from_slice(extra);
+        refused(&args, &none, needles);
+    }
+}

@@ -70,6 +70,15 @@ pub(crate) fn parse_ranged(text: &str, min: f32, max: f32) -> Result<f32, String
     Ok(v)
 }
 
+/// A whole number in `min..=max`, for clap value parsers.
+pub(crate) fn parse_count(text: &str, min: usize, max: usize) -> Result<usize, String> {
+    text.trim()
+        .parse::<usize>()
+        .ok()
+        .filter(|v| (min..=max).contains(v))
+        .ok_or_else(|| format!("{text:?}: must be a whole number in {min}..={max}"))
+}
+
 /// `--time`: seconds, 0..=86400.
 pub(crate) fn parse_time(text: &str) -> Result<f32, String> {
     parse_ranged(text, 0.0, 86400.0)

@@ -38,14 +38,14 @@ pub struct BenchArgs {
     /// The camera, as `sumi render` takes it (e.g. `--fov 30` for the peer's framing).
     #[command(flatten)]
     camera: super::view_args::CameraArgs,
-    /// Measured frames (after warm-up).
-    #[arg(long, default_value_t = 20)]
+    /// Measured frames (after warm-up), 1..=100000.
+    #[arg(long, default_value_t = 20, value_parser = parse_frames)]
     frames: usize,
-    /// Warm-up frames, not measured.
-    #[arg(long, default_value_t = 3)]
+    /// Warm-up frames, not measured, 0..=10000.
+    #[arg(long, default_value_t = 3, allow_hyphen_values = true, value_parser = parse_warmup)]
     warmup: usize,
-    /// Number of lights (1 = one directional light; more adds point lights).
-    #[arg(long, default_value_t = 1)]
+    /// Number of lights (1 = one directional light; more adds point lights), 1..=64.
+    #[arg(long, default_value_t = 1, value_parser = parse_lights)]
     lights: usize,
     /// Shadow map for the main light.
     #[arg(long)]
@@ -57,8 +57,8 @@ pub struct BenchArgs {
     #[arg(long, value_enum, default_value = "fullscreen")]
     lighting: LightingArg,
     /// Also measure capture throughput: a turntable of N frames rendered, then rendered and
-    /// written to EXR (needs --model).
-    #[arg(long, requires = "model")]
+    /// written to EXR (needs --model), 1..=100000.
+    #[arg(long, requires = "model", value_parser = parse_frames)]
     capture: Option<usize>,
     /// EXR compression of the capture measurement.
     #[arg(long, value_enum, default_value = "zip")]
@@ -66,8 +66,8 @@ pub struct BenchArgs {
     /// Soak: an N-frame turntable of --model (default assets/demo.glb) with one shadowed
     /// light and every post pass; records RSS, live Vulkan objects, allocated device memory
     /// and frame time after each frame, and reports them at frames 100, N/2 and N with
-    /// their slopes per 1000 frames after frame 100.
-    #[arg(long, value_name = "N", conflicts_with = "capture")]
+    /// their slopes per 1000 frames after frame 100. N in 1..=1000000.
+    #[arg(long, value_name = "N", conflicts_with = "capture", value_parser = parse_soak)]
     soak: Option<usize>,
     /// Print JSON instead of a table.
     #[arg(long)]
@@ -160,4 +160,20 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         report.steady_state_objects_created
     );
     Ok(())
+}
+
+fn parse_frames(text: &str) -> Result<usize, String> {
+    super::parse_count(text, 1, 100_000)
+}
+
+fn parse_warmup(text: &str) -> Result<usize, String> {
+    super::parse_count(text, 0, 10_000)
+}
+
+fn parse_lights(text: &str) -> Result<usize, String> {
+    super::parse_count(text, 1, sumi_toon::gpu_types::MAX_LIGHTS)
+}
+
+fn parse_soak(text: &str) -> Result<usize, String> {
+    super::parse_count(text, 1, 1_000_000)
 }
