@@ -1,0 +1,93 @@
+//! `sumi-fuzz --seconds N [--seed S] [--out DIR] [--corpus DIR] [--shared DIR] [--demo FILE]
+//! [--execs N]`: fuzzes the scene loader, saves findings under the corpus folder and writes
+//! `summary.json` to the output folder. See `docs/fuzzing.md`.
+
+use std::path::PathBuf;
+use std::time::Duration;
+use sumi_fuzz::run::{fuzz, Config};
+
+#[global_allocator]
+static ALLOC: sumi_fuzz::alloc::Counting = sumi_fuzz::alloc::Counting;
+
+const USAGE: &str = "usage: sumi-fuzz --seconds N [--seed S] [--out DIR] [--corpus DIR] \
+                     [--shared DIR|none] [--demo FILE] [--execs N] [--check-seeds]";
+
+fn main() {
+    let mut seconds = None;
+    let mut execs = None;
+    let mut seed = 1u64;
+    let mut out = PathBuf::from("target/fuzz");
+    let mut corpus = PathBuf::from("tests/fuzz_corpus");
+    let mut shared = Some(PathBuf::from("../shared/assets"));
+    let mut demo = PathBuf::from("assets/demo.glb");
+    let mut check_seeds = false;
+    let mut args = std::env::args().skip(1);
+    while let Some(arg) = args.next() {
+        let mut value = || args.next().unwrap_or_else(|| fail(&format!("{arg} needs a value")));
+        match arg.as_str() {
+            "--seconds" => seconds = Some(value().parse().unwrap_or_else(|_| fail("bad --seconds"))),
+            "--execs" => execs = Some(value().parse().unwrap_or_else(|_| fail("bad --execs"))),
+            "--seed" => seed = value().parse().unwrap_or_else(|_| fail("bad --seed")),
+            "--out" => out = PathBuf::from(value()),
+            "--corpus" => corpus = PathBuf::from(value()),
+            "--shared" => {
+                let v = value();
+                shared = (v != "none").then(|| PathBuf::from(v));
+            }
+            "--demo" => demo = PathBuf::from(value()),
+            "--check-seeds" => check_seeds = true,
+            "-h" | "--help" => {
+                println!("{USAGE}");
+                return;
+            }
+            other => fail(&format!("unknown argument {other}")),
+        }
+    }
+    if seconds.is_none() && execs.is_none() && !check_seeds {
+        fail("give --seconds or --execs");
+    }
+    let shared = shared.filter(|s| {
+        let ok = s.is_dir();
+        if !ok {
+            eprintln!("note: shared assets {} not found; generated seeds only", s.display());
+        }
+        ok
+    });
+    let demo = demo.is_file().then_some(demo);
+    let seeds = sumi_fuzz::seeds::load(demo.as_deref(), shared.as_deref(), Some(&corpus));
+    eprintln!("sumi-fuzz: {} seeds, seed {seed}", seeds.len());
+    let config = Config {
+        seconds,
+        max_execs: execs,
+        seed,
+        scratch: out.join("scratch"),
+        save: corpus,
+        large: out.join("large-findings"),
+        max_save_bytes: 64 << 10,
+        demo,
+        hang_after: Duration::from_secs(10),
+        limits: Default::default(),
+        verbose: true,
+    };
+    if check_seeds {
+        let mut runner = sumi_fuzz::run::Runner::new(config.clone());
+        for (i, seed) in seeds.iter().enumerate() {
+            let case = sumi_fuzz::case::Case { seed: i, mutations: Vec::new() };
+            let exec = runner.run(&sumi_fuzz::case::build(&seeds, &case));
+            println!("{}: {:?}", seed.name, exec.outcome);
+        }
+        return;
+    }
+    let summary = fuzz(&config, &seeds);
+    print!("{}", summary.text());
+    std::fs::create_dir_all(&out).expect("creating the output folder");
+    let path = out.join(format!("summary-seed{seed}.json"));
+    let text = serde_json::to_string_pretty(&summary.json()).expect("summary as JSON");
+    std::fs::write(&path, text).expect("writing the summary");
+    eprintln!("summary written to {}", path.display());
+}
+
+fn fail(message: &str) -> ! {
+    eprintln!("sumi-fuzz: {message}\n{USAGE}");
+    std::process::exit(2);
+}
