@@ -32,6 +32,8 @@ pub enum Kind {
     Toml,
     /// Look file text.
     TomlText,
+    /// An array (JSON) or `[[heads]]`/`[[materials]]` (look) repeated thousands of times.
+    Inflate,
 }
 
 impl Kind {
@@ -39,6 +41,7 @@ impl Kind {
     fn stage(self) -> u8 {
         match self {
             Kind::Json | Kind::Targeted | Kind::Extension | Kind::Hierarchy | Kind::DataUri => 0,
+            Kind::Inflate => 0,
             Kind::Bin | Kind::Image | Kind::Toml => 1,
             Kind::Framing | Kind::TomlText => 2,
         }
@@ -57,6 +60,7 @@ impl Kind {
             Kind::Framing => "framing",
             Kind::Toml => "toml",
             Kind::TomlText => "toml-text",
+            Kind::Inflate => "inflate",
         }
     }
 }
@@ -103,8 +107,9 @@ pub fn plan(rng: &mut Rng, seeds: &[Seed]) -> Case {
             (Kind::Bin, 2),
             (Kind::Image, 2),
             (Kind::Framing, 1),
+            (Kind::Inflate, 1),
         ],
-        Body::Look { .. } => &[(Kind::Toml, 6), (Kind::TomlText, 1)],
+        Body::Look { .. } => &[(Kind::Toml, 12), (Kind::TomlText, 2), (Kind::Inflate, 1)],
     };
     let total: usize = kinds.iter().map(|k| k.1).sum();
     let count = rng.range(1, 4);
@@ -203,6 +208,7 @@ pub fn build(seeds: &[Seed], case: &Case) -> Files {
                     Kind::Extension => mj::mutate_extension(rng, &mut json),
                     Kind::Hierarchy => mj::mutate_hierarchy(rng, &mut json),
                     Kind::DataUri => mj::mutate_data_uri(rng, &mut json),
+                    Kind::Inflate => mj::mutate_inflate(rng, &mut json),
                     Kind::Bin => {
                         let target = if *glb { bin.as_mut() } else {
                             sidecars.iter_mut().find(|(n, _)| n.ends_with(".bin")).map(|s| &mut s.1)
@@ -238,6 +244,10 @@ pub fn build(seeds: &[Seed], case: &Case) -> Files {
                 let rng = &mut Rng::new(m.seed);
                 match m.kind {
                     Kind::TomlText => mutate_text(rng, &mut text),
+                    Kind::Inflate => {
+                        let s = String::from_utf8_lossy(&text).into_owned();
+                        text = crate::mutate_toml::inflate_look(rng, &s).into_bytes();
+                    }
                     _ => {
                         let s = String::from_utf8_lossy(&text).into_owned();
                         text = crate::mutate_toml::mutate_look(rng, &s).into_bytes();

@@ -70,6 +70,14 @@ pub fn get_mut<'a>(v: &'a mut Value, path: &[Step]) -> Option<&'a mut Value> {
     })
 }
 
+/// The value at `path`, shared.
+pub fn get<'a>(v: &'a Value, path: &[Step]) -> Option<&'a Value> {
+    path.iter().try_fold(v, |v, step| match step {
+        Step::Key(k) => v.get(k.as_str()),
+        Step::Index(i) => v.get(*i),
+    })
+}
+
 /// A boundary number: 0, -1, 1e39 (overflows f32), 2^31, 2^32-1, u64::MAX, tiny, huge...
 pub fn boundary_number(rng: &mut Rng, near: Option<f64>) -> Value {
     let fixed: &[fn() -> Value] = &[
@@ -451,4 +459,32 @@ pub fn mutate_data_uri(rng: &mut Rng, root: &mut Value) {
         },
         _ => format!("{header},{payload}{payload}"),
     };
+}
+
+/// Inflation: one element of an array repeated thousands of times, its `name` made unique
+/// per copy, to find work that grows faster than the input (quadratic look-ups).
+pub fn mutate_inflate(rng: &mut Rng, root: &mut Value) {
+    let all = paths(root, 200_000);
+    let arrays: Vec<&Vec<Step>> = all
+        .iter()
+        .filter(|p| get(root, p).is_some_and(|v| v.as_array().is_some_and(|a| !a.is_empty())))
+        .collect();
+    if arrays.is_empty() {
+        return;
+    }
+    let path = (*rng.pick(&arrays)).clone();
+    let Some(Value::Array(a)) = get_mut(root, &path) else { return };
+    let element = a[rng.below(a.len())].clone();
+    let size = serde_json::to_vec(&element).map_or(1, |v| v.len().max(1));
+    let wanted = *rng.pick(&[2_000usize, 20_000, 100_000, 250_000]);
+    let copies = wanted.min((32 << 20) / size);
+    let name = element.get("name").and_then(Value::as_str).map(str::to_string);
+    a.reserve(copies);
+    for k in 0..copies {
+        let mut copy = element.clone();
+        if let (Some(name), Some(m)) = (&name, copy.as_object_mut()) {
+            m.insert("name".into(), json!(format!("{name}#{k}")));
+        }
+        a.push(copy);
+    }
 }

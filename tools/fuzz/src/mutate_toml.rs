@@ -153,3 +153,34 @@ pub fn mutate_look(rng: &mut Rng, text: &str) -> String {
     mutate_table(rng, &mut table);
     toml::to_string(&table).unwrap_or_else(|_| text.to_string())
 }
+
+/// Inflation: one `[[heads]]` or `[[materials]]` entry repeated thousands of times (heads
+/// renamed per copy), to find work that grows faster than the look file.
+pub fn inflate_look(rng: &mut Rng, text: &str) -> String {
+    let Ok(mut table) = text.parse::<Table>() else {
+        return text.to_string();
+    };
+    let key = if rng.chance(1, 2) { "heads" } else { "materials" };
+    let entry = match table.get(key).and_then(Value::as_array).and_then(|a| a.first()) {
+        Some(e) => e.clone(),
+        None => {
+            let mut head = Table::new();
+            head.insert("node".into(), Value::String("Head".into()));
+            Value::Table(head)
+        }
+    };
+    let copies = *rng.pick(&[2_000usize, 20_000, 100_000, 200_000]);
+    let list = table
+        .entry(key.to_string())
+        .or_insert_with(|| Value::Array(Vec::new()));
+    if let Value::Array(a) = list {
+        for k in 0..copies {
+            let mut copy = entry.clone();
+            if let (Value::Table(t), "heads") = (&mut copy, key) {
+                t.insert("name".into(), Value::String(format!("head{k}")));
+            }
+            a.push(copy);
+        }
+    }
+    toml::to_string(&table).unwrap_or_else(|_| text.to_string())
+}
