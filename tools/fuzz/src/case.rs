@@ -99,17 +99,18 @@ pub fn plan(rng: &mut Rng, seeds: &[Seed]) -> Case {
     let seed = rng.below(seeds.len());
     let kinds: &[(Kind, usize)] = match &seeds[seed].body {
         Body::Model { .. } => &[
-            (Kind::Json, 4),
-            (Kind::Targeted, 6),
-            (Kind::Extension, 3),
-            (Kind::Hierarchy, 1),
-            (Kind::DataUri, 1),
-            (Kind::Bin, 2),
-            (Kind::Image, 2),
-            (Kind::Framing, 1),
+            (Kind::Json, 8),
+            (Kind::Targeted, 12),
+            (Kind::Extension, 6),
+            (Kind::Hierarchy, 2),
+            (Kind::DataUri, 2),
+            (Kind::Bin, 4),
+            (Kind::Image, 4),
+            (Kind::Framing, 2),
             (Kind::Inflate, 1),
         ],
-        Body::Look { .. } => &[(Kind::Toml, 12), (Kind::TomlText, 2), (Kind::Inflate, 1)],
+        // Inflation is rare: its inputs are megabytes and slow to write and parse.
+        Body::Look { .. } => &[(Kind::Toml, 24), (Kind::TomlText, 4), (Kind::Inflate, 1)],
     };
     let total: usize = kinds.iter().map(|k| k.1).sum();
     let count = rng.range(1, 4);

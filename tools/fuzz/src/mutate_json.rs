@@ -476,8 +476,8 @@ pub fn mutate_inflate(rng: &mut Rng, root: &mut Value) {
     let Some(Value::Array(a)) = get_mut(root, &path) else { return };
     let element = a[rng.below(a.len())].clone();
     let size = serde_json::to_vec(&element).map_or(1, |v| v.len().max(1));
-    let wanted = *rng.pick(&[2_000usize, 20_000, 100_000, 250_000]);
-    let copies = wanted.min((32 << 20) / size);
+    let wanted = *rng.pick(&[1_000usize, 10_000, 60_000, 150_000]);
+    let copies = wanted.min((4 << 20) / size);
     let name = element.get("name").and_then(Value::as_str).map(str::to_string);
     a.reserve(copies);
     for k in 0..copies {

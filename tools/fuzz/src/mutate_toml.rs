@@ -169,7 +169,8 @@ pub fn inflate_look(rng: &mut Rng, text: &str) -> String {
             Value::Table(head)
         }
     };
-    let copies = *rng.pick(&[2_000usize, 20_000, 100_000, 200_000]);
+    let size = toml::to_string(&entry).map_or(16, |t| t.len().max(16));
+    let copies = (*rng.pick(&[1_000usize, 10_000, 60_000, 150_000])).min((6 << 20) / size);
     let list = table
         .entry(key.to_string())
         .or_insert_with(|| Value::Array(Vec::new()));

@@ -213,6 +213,8 @@ pub(crate) fn heads(root: &json::Root, ctx: &Ctx) -> Result<Vec<Head>, SceneErro
     let err = |problem: String| ctx.content(format!("document {EXTENSION}: {problem}"));
     let parsed = RootJson::deserialize(value).map_err(|e| err(e.to_string()))?;
     let mut out: Vec<Head> = Vec::with_capacity(parsed.heads.len());
+    // Names seen so far: a set, so that many heads cost linear time, not quadratic.
+    let mut names = std::collections::HashSet::with_capacity(parsed.heads.len());
     for (i, h) in parsed.heads.into_iter().enumerate() {
         let node = root.nodes.get(h.node).ok_or_else(|| {
             err(format!(
@@ -225,7 +227,7 @@ pub(crate) fn heads(root: &json::Root, ctx: &Ctx) -> Result<Vec<Head>, SceneErro
             .name
             .or_else(|| node.name.clone())
             .unwrap_or_else(|| label("node", h.node, None));
-        if out.iter().any(|o| o.name == name) {
+        if !names.insert(name.clone()) {
             return Err(err(format!("heads[{i}]: a second head named {name:?}")));
         }
         let (local_front, local_right) = check_head_vectors(

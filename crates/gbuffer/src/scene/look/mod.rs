@@ -16,6 +16,14 @@ use std::path::{Path, PathBuf};
 /// How many material names an error about a glob lists.
 const NAMES_SHOWN: usize = 8;
 
+/// Most `[[heads]]` and most `[[materials]]` entries a look file may have: every material
+/// entry's glob is matched against every material, so the count is capped.
+pub(crate) const MAX_LOOK_ENTRIES: usize = 4096;
+
+/// Largest look file, in bytes: look files are hand-written, and parsed TOML takes about a
+/// hundred times its text in memory, so the general `max_file_bytes` cap is too loose here.
+pub(crate) const MAX_LOOK_BYTES: u64 = 4 << 20;
+
 /// Applies the look file at `look_path` to `scene`: head frames, then toon inputs on every
 /// material a `[[materials]]` glob matches (later entries override earlier keys; a material
 /// that already has toon data from the glTF starts from it). Images the look names are
@@ -25,16 +33,51 @@ pub fn apply_look(scene: &mut Scene, look_path: &Path, limits: &Limits) -> Resul
         path: look_path.to_path_buf(),
         problem,
     };
-    let bytes = uri::read_capped(look_path, limits, None)?;
+    let look_limits = Limits {
+        max_file_bytes: limits.max_file_bytes.min(MAX_LOOK_BYTES),
+        ..*limits
+    };
+    let bytes = uri::read_capped(look_path, &look_limits, None).map_err(|e| match e {
+        SceneError::TooLarge { .. } => look_err(format!(
+            "the file is over the look-file cap of {MAX_LOOK_BYTES} bytes"
+        )),
+        other => other,
+    })?;
     let text = String::from_utf8(bytes).map_err(|_| look_err("the file is not UTF-8".into()))?;
     let look: LookFile = toml::from_str(&text).map_err(|e| look_err(toml_message(&e, &text)))?;
     let origin = uri::Origin::of(look_path)?;
+    for (key, count) in [("heads", look.heads.len()), ("materials", look.materials.len())] {
+        if count > MAX_LOOK_ENTRIES {
+            return Err(look_err(format!(
+                "{count} [[{key}]] entries, more than the cap of {MAX_LOOK_ENTRIES}"
+            )));
+        }
+    }
 
+    // Maps built once, so that many heads and nodes cost linear time, not quadratic.
+    let mut node_names: HashMap<&str, usize> = HashMap::with_capacity(scene.nodes.len());
+    for (i, n) in scene.nodes.iter().enumerate() {
+        node_names.entry(n.name.as_str()).or_insert(i);
+    }
+    let mut resolved = Vec::with_capacity(look.heads.len());
     for (i, h) in look.heads.iter().enumerate() {
-        let head = resolve_head(scene, h).map_err(|p| look_err(format!("heads[{i}]: {p}")))?;
-        match scene.heads.iter_mut().find(|o| o.name == head.name) {
-            Some(existing) => *existing = head,
-            None => scene.heads.push(head),
+        let head = resolve_head(scene, &node_names, h)
+            .map_err(|p| look_err(format!("heads[{i}]: {p}")))?;
+        resolved.push(head);
+    }
+    let mut head_at: HashMap<String, usize> = scene
+        .heads
+        .iter()
+        .enumerate()
+        .map(|(i, h)| (h.name.clone(), i))
+        .collect();
+    for head in resolved {
+        match head_at.get(&head.name) {
+            Some(&at) => scene.heads[at] = head,
+            None => {
+                head_at.insert(head.name.clone(), scene.heads.len());
+                scene.heads.push(head);
+            }
         }
     }
 
@@ -122,8 +165,12 @@ fn material_names(scene: &Scene) -> String {
     }
 }
 
-fn resolve_head(scene: &Scene, h: &schema::LookHead) -> Result<Head, String> {
-    let node = scene.node_by_name(&h.node).ok_or_else(|| {
+fn resolve_head(
+    scene: &Scene,
+    node_names: &HashMap<&str, usize>,
+    h: &schema::LookHead,
+) -> Result<Head, String> {
+    let node = node_names.get(h.node.as_str()).copied().ok_or_else(|| {
         let similar: Vec<&str> = scene
             .nodes
             .iter()

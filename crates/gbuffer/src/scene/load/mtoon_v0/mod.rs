@@ -15,6 +15,7 @@ use gltf::json;
 use mtoon::RenderMode;
 use props::Entry;
 use queue::QueueMap;
+use std::collections::HashMap;
 use std::path::Path;
 
 /// Applies the file's `VRM.materialProperties`, if any, to `materials` (the glTF materials,
@@ -107,15 +108,26 @@ fn match_entries(
     path: &Path,
 ) -> Vec<Option<usize>> {
     let file = path.display();
-    let count = |names: &[Option<&str>], n: &str| names.iter().filter(|&&x| x == Some(n)).count();
+    // Name counts and first positions, computed once: linear in the lists, not quadratic.
+    fn tally<'n>(names: &[Option<&'n str>]) -> HashMap<&'n str, (usize, usize)> {
+        let mut map: HashMap<&str, (usize, usize)> = HashMap::new();
+        for (i, n) in names.iter().enumerate() {
+            if let Some(n) = n {
+                map.entry(*n).or_insert((0, i)).0 += 1;
+            }
+        }
+        map
+    }
+    let (in_gltf, in_entries) = (tally(gltf), tally(entries));
+    let unique = |map: &HashMap<&str, (usize, usize)>, n: &str| map.get(n).is_some_and(|c| c.0 == 1);
     let by_name = !entries.is_empty()
         && entries
             .iter()
-            .all(|e| e.is_some_and(|n| count(gltf, n) == 1 && count(entries, n) == 1));
+            .all(|e| e.is_some_and(|n| unique(&in_gltf, n) && unique(&in_entries, n)));
     if by_name {
         let targets: Vec<Option<usize>> = entries
             .iter()
-            .map(|e| gltf.iter().position(|g| g == e))
+            .map(|e| e.and_then(|n| in_gltf.get(n)).map(|c| c.1))
             .collect();
         if targets.iter().enumerate().any(|(i, t)| *t != Some(i)) {
             tracing::warn!(

@@ -9,6 +9,7 @@ use crate::scene::{
     SceneError, TextureTransformBind,
 };
 use glam::{Vec2, Vec4};
+use std::collections::HashMap;
 use gltf::json::Root;
 
 /// The colour bind of a 0.x MToon property name.
@@ -27,6 +28,13 @@ fn color_type(property: &str) -> Option<MaterialColorType> {
 pub(crate) fn read(b: &Obj, root: &Root) -> Result<Vec<Expression>, SceneError> {
     let mut budget = Budget::default();
     let mut out: Vec<Expression> = Vec::new();
+    // The first material of each name, looked up once per bind: linear, not quadratic.
+    let mut material_by_name: HashMap<&str, usize> = HashMap::with_capacity(root.materials.len());
+    for (i, m) in root.materials.iter().enumerate() {
+        if let Some(name) = m.name.as_deref() {
+            material_by_name.entry(name).or_insert(i);
+        }
+    }
     for g in b.list("blendShapeGroups", MAX_EXPRESSIONS)? {
         let name: String = g.opt("name")?.unwrap_or_default();
         let preset = match g.opt::<String>("presetName")? {
@@ -60,10 +68,9 @@ pub(crate) fn read(b: &Obj, root: &Root) -> Result<Vec<Expression>, SceneError> 
         }
         for v in g.list("materialValues", super::MAX_BINDS)? {
             let material_name: String = v.req("materialName")?;
-            let material = root
-                .materials
-                .iter()
-                .position(|m| m.name.as_deref() == Some(material_name.as_str()))
+            let material = material_by_name
+                .get(material_name.as_str())
+                .copied()
                 .ok_or_else(|| {
                     v.fail(
                         "materialName",
