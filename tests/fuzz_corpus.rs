@@ -75,11 +75,61 @@ fn every_corpus_input_loads_or_fails_cleanly() {
     assert!(inputs > 0, "the corpus is empty");
 }
 
+/// A temp folder for one test, emptied first.
+fn temp(tag: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("sumi-fuzz-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("temp folder");
+    dir
+}
+
+fn write_json(path: &Path, doc: &serde_json::Value) {
+    std::fs::write(path, serde_json::to_vec(doc).expect("JSON")).expect("writing a regression");
+}
+
+/// Regressions too large to store (megabytes): inputs whose cost grew quadratically with
+/// a list (found by the fuzzer's inflation mutation, or by review while fixing it).
+#[test]
+fn generated_regressions_finish() {
+    use serde_json::json;
+    let dir = temp("regressions");
+    // 200 000 toon head frames: the duplicate-name check was quadratic (minutes).
+    let heads: Vec<_> = (0..200_000).map(|i| json!({"name": format!("h{i}"), "node": 0})).collect();
+    let path = dir.join("heads.gltf");
+    write_json(&path, &json!({
+        "asset": {"version": "2.0"},
+        "nodes": [{"name": "n"}],
+        "scenes": [{"nodes": [0]}],
+        "extensions": {"SUMI_materials_toon": {"heads": heads}}
+    }));
+    assert!(load_bounded(&path, None, 20), "200k distinct heads are valid");
+    // 40 000 materials and VRM 0.x materialProperties matched by name: quadratic counts.
+    let n = 40_000;
+    let path = dir.join("matprops.gltf");
+    write_json(&path, &json!({
+        "asset": {"version": "2.0"},
+        "extensionsUsed": ["VRM"],
+        "materials": (0..n).map(|i| json!({"name": format!("m{i}")})).collect::<Vec<_>>(),
+        "extensions": {"VRM": {"materialProperties": (0..n)
+            .map(|i| json!({"name": format!("m{i}"), "shader": "VRM_USE_GLTFSHADER"}))
+            .collect::<Vec<_>>()}}
+    }));
+    load_bounded(&path, None, 20);
+    // Look files: over the entry cap, and over the size cap.
+    let look = dir.join("many-heads.look.toml");
+    let text: String = (0..5000).map(|i| format!("[[heads]]\nname = \"h{i}\"\nnode = \"Head\"\n")).collect();
+    std::fs::write(&look, text).expect("look");
+    assert!(!load_bounded(&demo(), Some(&look), 20), "over the cap of look entries");
+    let look = dir.join("huge.look.toml");
+    std::fs::write(&look, format!("# {}\n", "x".repeat(5 << 20))).expect("look");
+    assert!(!load_bounded(&demo(), Some(&look), 20), "over the look-file size cap");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// 300 inputs from seed 7 over the generated seeds and the demo model's looks.
 #[test]
 fn the_mutation_engine_runs_without_findings() {
-    let dir = std::env::temp_dir().join(format!("sumi-fuzz-test-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let dir = temp("engine");
     let demo = demo();
     let seeds = sumi_fuzz::seeds::load(Some(&demo), None, None);
     let config = sumi_fuzz::run::Config {
@@ -107,4 +157,38 @@ fn the_mutation_engine_runs_without_findings() {
         summary.findings
     );
     assert!(summary.accepted > 0 && summary.refused > 0, "{}", summary.text());
+}
+
+/// Godette (VRM 0.x) with 40 000 more materials and one expression binding each by name:
+/// the name look-up per bind was a scan of every material. Skipped without the shared assets.
+#[test]
+fn vrm0_material_binds_by_name_finish() {
+    use serde_json::json;
+    let godette = root().join("../shared/assets/vrm0/Godette_vrm_v4.vrm");
+    let Ok(data) = std::fs::read(&godette) else {
+        eprintln!("skipping: {} not found", godette.display());
+        return;
+    };
+    let (json_bytes, bin) = sumi_fuzz::bytes::split_glb(&data).expect("Godette is GLB");
+    let mut doc: serde_json::Value = serde_json::from_slice(json_bytes).expect("Godette JSON");
+    let n = 40_000;
+    let materials = doc["materials"].as_array_mut().expect("materials");
+    materials.extend((0..n).map(|i| json!({"name": format!("fz{i}")})));
+    let groups = doc
+        .pointer_mut("/extensions/VRM/blendShapeMaster/blendShapeGroups")
+        .and_then(serde_json::Value::as_array_mut)
+        .expect("blendShapeGroups");
+    groups.push(json!({
+        "name": "fuzz",
+        "presetName": "unknown",
+        "binds": [],
+        "materialValues": (0..n).map(|i| json!({
+            "materialName": format!("fz{i}"), "propertyName": "_Color", "targetValue": [1, 1, 1, 1]
+        })).collect::<Vec<_>>()
+    }));
+    let dir = temp("vrm0-binds");
+    let path = dir.join("godette-binds.vrm");
+    std::fs::write(&path, sumi_fuzz::seeds::glb_bytes(&doc, bin)).expect("writing");
+    assert!(load_bounded(&path, None, 20), "the model stays valid");
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -10,7 +10,7 @@ use sumi_fuzz::run::{fuzz, Config};
 static ALLOC: sumi_fuzz::alloc::Counting = sumi_fuzz::alloc::Counting;
 
 const USAGE: &str = "usage: sumi-fuzz --seconds N [--seed S] [--out DIR] [--corpus DIR] \
-                     [--shared DIR|none] [--demo FILE] [--execs N] [--check-seeds]";
+                     [--shared DIR|none] [--demo FILE] [--execs N] [--check-seeds] [--sample DIR]";
 
 fn main() {
     let mut seconds = None;
@@ -21,6 +21,7 @@ fn main() {
     let mut shared = Some(PathBuf::from("../shared/assets"));
     let mut demo = PathBuf::from("assets/demo.glb");
     let mut check_seeds = false;
+    let mut sample = None;
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
         let mut value = || args.next().unwrap_or_else(|| fail(&format!("{arg} needs a value")));
@@ -36,6 +37,7 @@ fn main() {
             }
             "--demo" => demo = PathBuf::from(value()),
             "--check-seeds" => check_seeds = true,
+            "--sample" => sample = Some(PathBuf::from(value())),
             "-h" | "--help" => {
                 println!("{USAGE}");
                 return;
@@ -43,7 +45,7 @@ fn main() {
             other => fail(&format!("unknown argument {other}")),
         }
     }
-    if seconds.is_none() && execs.is_none() && !check_seeds {
+    if seconds.is_none() && execs.is_none() && !check_seeds && sample.is_none() {
         fail("give --seconds or --execs");
     }
     let shared = shared.filter(|s| {
@@ -69,6 +71,13 @@ fn main() {
         limits: Default::default(),
         verbose: true,
     };
+    if let Some(dir) = sample {
+        let mut runner = sumi_fuzz::run::Runner::new(config.clone());
+        for path in sumi_fuzz::run::write_samples(&mut runner, &seeds, &dir) {
+            println!("{}", path.display());
+        }
+        return;
+    }
     if check_seeds {
         let mut runner = sumi_fuzz::run::Runner::new(config.clone());
         for (i, seed) in seeds.iter().enumerate() {

@@ -270,6 +270,37 @@ fn save_finding(config: &Config, files: &Files, name: &str) -> PathBuf {
     }
 }
 
+/// Writes one small refused input per mutation kind (on the generated GLB seed, or the
+/// first look seed for look kinds) under `dir` as `sample-KIND`: corpus entries that keep
+/// each hostile-input path of the loader exercised by `tests/fuzz_corpus.rs`.
+pub fn write_samples(runner: &mut Runner, seeds: &[Seed], dir: &Path) -> Vec<PathBuf> {
+    use crate::case::{Kind, Mutation};
+    use crate::seeds::Body;
+    let model = seeds.iter().position(|s| s.name == "gen-embedded.glb");
+    let look = seeds.iter().position(|s| matches!(s.body, Body::Look { .. }));
+    let kinds = [
+        Kind::Json, Kind::Targeted, Kind::Extension, Kind::Hierarchy, Kind::DataUri, Kind::Bin,
+        Kind::Image, Kind::Framing, Kind::Toml, Kind::TomlText,
+    ];
+    let mut out = Vec::new();
+    for kind in kinds {
+        let seed = if matches!(kind, Kind::Toml | Kind::TomlText) { look } else { model };
+        let Some(seed) = seed else { continue };
+        for sub in 0..200u64 {
+            let case = Case { seed, mutations: vec![Mutation { kind, seed: sub }] };
+            let files = case::build(seeds, &case);
+            let total: usize = files.files.iter().map(|f| f.1.len()).sum();
+            let refused = matches!(runner.run(&files).outcome, Outcome::Refused(_));
+            if refused && total <= 16 << 10 {
+                let config = Config { save: dir.to_path_buf(), max_save_bytes: usize::MAX, ..runner.config.clone() };
+                out.push(save_finding(&config, &files, &format!("sample-{}", kind.name())));
+                break;
+            }
+        }
+    }
+    out
+}
+
 /// Runs the fuzzer with `config` over `seeds`.
 pub fn fuzz(config: &Config, seeds: &[Seed]) -> Summary {
     assert!(!seeds.is_empty(), "no seeds");
