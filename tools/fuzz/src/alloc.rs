@@ -17,6 +17,18 @@ static INSTALLED: AtomicBool = AtomicBool::new(false);
 /// a hostile input take the machine down; the input is then left in the scratch folder.
 pub const HARD_CAP: usize = 8 << 30;
 
+/// A request that would take the live heap over this is refused too: the machine is shared,
+/// and an input that decodes without bound must abort the fuzzer, not exhaust memory.
+pub const LIVE_CAP: usize = 10 << 30;
+
+fn refused(size: usize) -> bool {
+    if size > HARD_CAP || LIVE.load(Ordering::Relaxed).saturating_add(size) > LIVE_CAP {
+        LARGEST.fetch_max(size, Ordering::Relaxed);
+        return true;
+    }
+    false
+}
+
 /// The counting allocator (a wrapper of the system allocator).
 pub struct Counting;
 
@@ -30,8 +42,7 @@ fn grew(size: usize) {
 // SAFETY: every call is forwarded to `System` with the same layout; the counters are atomics.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if layout.size() > HARD_CAP {
-            LARGEST.fetch_max(layout.size(), Ordering::Relaxed);
+        if refused(layout.size()) {
             return std::ptr::null_mut();
         }
         let p = System.alloc(layout);
@@ -42,8 +53,7 @@ unsafe impl GlobalAlloc for Counting {
     }
 
     unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        if layout.size() > HARD_CAP {
-            LARGEST.fetch_max(layout.size(), Ordering::Relaxed);
+        if refused(layout.size()) {
             return std::ptr::null_mut();
         }
         let p = System.alloc_zeroed(layout);
@@ -59,8 +69,7 @@ unsafe impl GlobalAlloc for Counting {
     }
 
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        if new_size > HARD_CAP {
-            LARGEST.fetch_max(new_size, Ordering::Relaxed);
+        if refused(new_size.saturating_sub(layout.size())) || new_size > HARD_CAP {
             return std::ptr::null_mut();
         }
         let p = System.realloc(ptr, layout, new_size);

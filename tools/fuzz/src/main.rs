@@ -10,7 +10,7 @@ use sumi_fuzz::run::{fuzz, Config};
 static ALLOC: sumi_fuzz::alloc::Counting = sumi_fuzz::alloc::Counting;
 
 const USAGE: &str = "usage: sumi-fuzz --seconds N [--seed S] [--out DIR] [--corpus DIR] \
-                     [--shared DIR|none] [--demo FILE] [--execs N] [--check-seeds] [--sample DIR]";
+                     [--shared DIR|none] [--demo FILE] [--execs N] [--check-seeds] [--sample DIR] [--replay FILE]...";
 
 fn main() {
     let mut seconds = None;
@@ -22,6 +22,7 @@ fn main() {
     let mut demo = PathBuf::from("assets/demo.glb");
     let mut check_seeds = false;
     let mut sample = None;
+    let mut replay = Vec::new();
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
         let mut value = || args.next().unwrap_or_else(|| fail(&format!("{arg} needs a value")));
@@ -38,6 +39,7 @@ fn main() {
             "--demo" => demo = PathBuf::from(value()),
             "--check-seeds" => check_seeds = true,
             "--sample" => sample = Some(PathBuf::from(value())),
+            "--replay" => replay.push(PathBuf::from(value())),
             "-h" | "--help" => {
                 println!("{USAGE}");
                 return;
@@ -45,7 +47,7 @@ fn main() {
             other => fail(&format!("unknown argument {other}")),
         }
     }
-    if seconds.is_none() && execs.is_none() && !check_seeds && sample.is_none() {
+    if seconds.is_none() && execs.is_none() && !check_seeds && sample.is_none() && replay.is_empty() {
         fail("give --seconds or --execs");
     }
     let shared = shared.filter(|s| {
@@ -56,21 +58,26 @@ fn main() {
         ok
     });
     let demo = demo.is_file().then_some(demo);
+    if !replay.is_empty() {
+        let mut config = config_for(seconds, execs, seed, &out, &corpus, demo.clone());
+        config.scratch = out.join("replay-scratch");
+        let mut runner = sumi_fuzz::run::Runner::new(config);
+        for path in &replay {
+            let exec = runner.replay(path);
+            println!(
+                "{}: {:?} in {:.2} s, peak {} bytes, largest allocation {} bytes",
+                path.display(),
+                exec.outcome,
+                exec.elapsed.as_secs_f64(),
+                exec.usage.peak,
+                exec.usage.largest
+            );
+        }
+        return;
+    }
     let seeds = sumi_fuzz::seeds::load(demo.as_deref(), shared.as_deref(), Some(&corpus));
     eprintln!("sumi-fuzz: {} seeds, seed {seed}", seeds.len());
-    let config = Config {
-        seconds,
-        max_execs: execs,
-        seed,
-        scratch: out.join("scratch"),
-        save: corpus,
-        large: out.join("large-findings"),
-        max_save_bytes: 64 << 10,
-        demo,
-        hang_after: Duration::from_secs(10),
-        limits: Default::default(),
-        verbose: true,
-    };
+    let config = config_for(seconds, execs, seed, &out, &corpus, demo);
     if let Some(dir) = sample {
         let mut runner = sumi_fuzz::run::Runner::new(config.clone());
         for path in sumi_fuzz::run::write_samples(&mut runner, &seeds, &dir) {
@@ -87,6 +94,19 @@ fn main() {
         }
         return;
     }
+    // Seeds that do not load unmutated (corpus findings, samples) are dropped: their
+    // mutations would only ever reach the same error.
+    let mut runner = sumi_fuzz::run::Runner::new(config.clone());
+    let keep: Vec<bool> = (0..seeds.len())
+        .map(|i| {
+            let case = sumi_fuzz::case::Case { seed: i, mutations: Vec::new() };
+            let exec = runner.run(&sumi_fuzz::case::build(&seeds, &case));
+            exec.outcome == sumi_fuzz::run::Outcome::Accepted
+        })
+        .collect();
+    drop(runner);
+    let seeds: Vec<_> = seeds.into_iter().zip(keep).filter(|(_, k)| *k).map(|(s, _)| s).collect();
+    eprintln!("sumi-fuzz: {} seeds load unmutated and are used", seeds.len());
     let summary = fuzz(&config, &seeds);
     print!("{}", summary.text());
     std::fs::create_dir_all(&out).expect("creating the output folder");
@@ -94,6 +114,29 @@ fn main() {
     let text = serde_json::to_string_pretty(&summary.json()).expect("summary as JSON");
     std::fs::write(&path, text).expect("writing the summary");
     eprintln!("summary written to {}", path.display());
+}
+
+fn config_for(
+    seconds: Option<f64>,
+    execs: Option<u64>,
+    seed: u64,
+    out: &std::path::Path,
+    corpus: &std::path::Path,
+    demo: Option<PathBuf>,
+) -> Config {
+    Config {
+        seconds,
+        max_execs: execs,
+        seed,
+        scratch: out.join("scratch"),
+        save: corpus.to_path_buf(),
+        large: out.join("large-findings"),
+        max_save_bytes: 64 << 10,
+        demo,
+        hang_after: Duration::from_secs(10),
+        limits: Default::default(),
+        verbose: true,
+    }
 }
 
 fn fail(message: &str) -> ! {

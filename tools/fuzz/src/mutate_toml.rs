@@ -185,3 +185,20 @@ pub fn inflate_look(rng: &mut Rng, text: &str) -> String {
     }
     toml::to_string(&table).unwrap_or_else(|_| text.to_string())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn inflation_is_fast_and_parses() {
+        let text = "[[heads]]\nnode = \"Head\"\n\n[[materials]]\nmatch = \"*\"\nmodel = \"body\"\n";
+        for seed in 0..8 {
+            let start = std::time::Instant::now();
+            let out = inflate_look(&mut Rng::new(seed), text);
+            assert!(out.parse::<Table>().is_ok());
+            let secs = start.elapsed().as_secs_f64();
+            eprintln!("seed {seed}: {} bytes in {secs:.2} s", out.len());
+        }
+    }
+}

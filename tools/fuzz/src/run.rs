@@ -175,6 +175,16 @@ impl Runner {
         Runner { config, worker: Worker::spawn() }
     }
 
+    /// Loads the file at `path` as it is (a `.toml` as a look on the demo model).
+    pub fn replay(&mut self, path: &Path) -> Exec {
+        let look = path.extension().is_some_and(|e| e == "toml");
+        let (model, look) = match (&self.config.demo, look) {
+            (Some(demo), true) => (demo.clone(), Some(path.to_path_buf())),
+            _ => (path.to_path_buf(), None),
+        };
+        self.submit(Job { model, look, limits: self.config.limits })
+    }
+
     /// Writes `files` to the scratch folder and loads them.
     pub fn run(&mut self, files: &Files) -> Exec {
         let dir = self.config.scratch.join("current");
@@ -185,7 +195,10 @@ impl Runner {
             (Some(demo), true) => (demo.clone(), Some(main)),
             _ => (main, None),
         };
-        let job = Job { model, look, limits: self.config.limits };
+        self.submit(Job { model, look, limits: self.config.limits })
+    }
+
+    fn submit(&mut self, job: Job) -> Exec {
         if self.worker.jobs.send(job).is_err() {
             self.worker = Worker::spawn();
             return Exec { outcome: Outcome::Panicked("worker thread died".into()), elapsed: Duration::ZERO, usage: Usage::default() };

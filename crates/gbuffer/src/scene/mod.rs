@@ -42,6 +42,9 @@ pub struct Limits {
     pub max_file_bytes: u64,
     /// Largest decoded image side, in texels.
     pub max_image_side: u32,
+    /// Most decoded image bytes (RGBA8) of all images together, look images included: one
+    /// compressed image named by many image entries must not decode without bound.
+    pub max_image_bytes: u64,
     /// Most vertices in all primitives together.
     pub max_vertices: u64,
     /// Most indices in all primitives together.
@@ -53,6 +56,7 @@ impl Default for Limits {
         Limits {
             max_file_bytes: 512 << 20,
             max_image_side: 8192,
+            max_image_bytes: 4 << 30,
             max_vertices: 16 << 20,
             max_indices: 64 << 20,
         }

@@ -8,11 +8,14 @@ use std::io::Cursor;
 use std::path::Path;
 
 /// Decodes `bytes` (PNG or JPEG) named `name`; `holder` is the file that holds or names it.
+/// `decoded` is the RGBA8 bytes of the images decoded before it, checked with this one's
+/// against `limits.max_image_bytes` before decoding.
 pub(crate) fn decode(
     bytes: &[u8],
     name: &str,
     holder: &Path,
     limits: &Limits,
+    decoded: u64,
 ) -> Result<ImageData, SceneError> {
     let image_error = |problem: String| SceneError::Image {
         path: holder.to_path_buf(),
@@ -42,6 +45,17 @@ pub(crate) fn decode(
             ),
         });
     }
+    let total = (u64::from(width) * u64::from(height) * 4).saturating_add(decoded);
+    if total > limits.max_image_bytes {
+        return Err(SceneError::TooLarge {
+            path: holder.to_path_buf(),
+            problem: format!(
+                "{name} ({width}x{height}) brings the decoded images to {total} bytes, the \
+                 limit (max_image_bytes) is {}",
+                limits.max_image_bytes
+            ),
+        });
+    }
     if width == 0 || height == 0 {
         return Err(image_error(format!("empty image ({width}x{height})")));
     }
@@ -67,6 +81,7 @@ pub(crate) fn decode_gltf_images(
     ctx: &Ctx,
 ) -> Result<Vec<ImageData>, SceneError> {
     let mut out = Vec::with_capacity(root.images.len());
+    let mut decoded = 0u64;
     for (i, image) in root.images.iter().enumerate() {
         let shown = image.name.clone().or_else(|| {
             image
@@ -83,7 +98,9 @@ pub(crate) fn decode_gltf_images(
                 return Err(ctx.content(format!("{name} has neither a uri nor a bufferView")))
             }
         };
-        out.push(decode(&bytes, &name, ctx.path, ctx.limits)?);
+        let image = decode(&bytes, &name, ctx.path, ctx.limits, decoded)?;
+        decoded += image.rgba8.len() as u64;
+        out.push(image);
     }
     Ok(out)
 }

@@ -102,6 +102,7 @@ pub fn apply_look(scene: &mut Scene, look_path: &Path, limits: &Limits) -> Resul
         limits,
         images: HashMap::new(),
         textures: HashMap::new(),
+        decoded: scene.images.iter().map(|i| i.rgba8.len() as u64).sum(),
     };
     for m in 0..scene.materials.len() {
         let name = scene.materials[m].name.clone();
@@ -217,6 +218,8 @@ struct Loader<'a> {
     images: HashMap<PathBuf, usize>,
     /// (canonical path, is a ramp) -> index into `Scene::textures`.
     textures: HashMap<(PathBuf, bool), usize>,
+    /// RGBA8 bytes of every image of the scene so far (for `Limits::max_image_bytes`).
+    decoded: u64,
 }
 
 /// How ramps are sampled: linear along the ramp, clamped, no mipmaps.
@@ -245,7 +248,9 @@ impl Loader<'_> {
                 let bytes =
                     uri::read_capped(&path, self.limits, Some((self.look_path, reference)))?;
                 let name = format!("look image {reference}");
-                let decoded = image::decode(&bytes, &name, self.look_path, self.limits)?;
+                let decoded =
+                    image::decode(&bytes, &name, self.look_path, self.limits, self.decoded)?;
+                self.decoded += decoded.rgba8.len() as u64;
                 scene.images.push(decoded);
                 self.images.insert(path.clone(), scene.images.len() - 1);
                 scene.images.len() - 1
