@@ -21,24 +21,36 @@ fn demo() -> PathBuf {
 /// Loads on a thread; fails the test on a panic or after `secs` seconds. Returns whether it
 /// loaded.
 fn load_bounded(model: &Path, look: Option<&Path>, secs: u64) -> bool {
+    load_bounded_with(model, look, secs, Limits::default()).is_ok()
+}
+
+/// [`load_bounded`] with `limits`, returning the error message.
+fn load_bounded_with(
+    model: &Path,
+    look: Option<&Path>,
+    secs: u64,
+    limits: Limits,
+) -> Result<(), String> {
     let (tx, rx) = mpsc::channel();
     let (m, l) = (model.to_path_buf(), look.map(Path::to_path_buf));
     std::thread::spawn(move || {
-        let result = std::panic::catch_unwind(|| {
-            scene::load(&m, l.as_deref(), &Limits::default()).map(|_| ())
-        });
+        let result =
+            std::panic::catch_unwind(|| scene::load(&m, l.as_deref(), &limits).map(|_| ()));
         let _ = tx.send(result.map(|r| r.map_err(|e| e.to_string())));
     });
     let shown = format!("{} (look {look:?})", model.display());
     match rx.recv_timeout(Duration::from_secs(secs)) {
-        Ok(Ok(result)) => result.is_ok(),
+        Ok(Ok(result)) => result,
         Ok(Err(_)) => panic!("{shown}: the loader panicked"),
         Err(_) => panic!("{shown}: the loader did not finish in {secs} s"),
     }
 }
 
 fn is_model(p: &Path) -> bool {
-    matches!(p.extension().and_then(|e| e.to_str()), Some("glb" | "gltf" | "vrm"))
+    matches!(
+        p.extension().and_then(|e| e.to_str()),
+        Some("glb" | "gltf" | "vrm")
+    )
 }
 
 fn is_look(p: &Path) -> bool {
@@ -61,7 +73,11 @@ fn every_corpus_input_loads_or_fails_cleanly() {
     let corpus = root().join("tests/fuzz_corpus");
     let mut inputs = 0;
     for entry in sorted(&corpus) {
-        let files = if entry.is_dir() { sorted(&entry) } else { vec![entry] };
+        let files = if entry.is_dir() {
+            sorted(&entry)
+        } else {
+            vec![entry]
+        };
         for file in files {
             if is_model(&file) {
                 load_bounded(&file, None, 20);
@@ -94,44 +110,91 @@ fn generated_regressions_finish() {
     use serde_json::json;
     let dir = temp("regressions");
     // 200 000 toon head frames: the duplicate-name check was quadratic (minutes).
-    let heads: Vec<_> = (0..200_000).map(|i| json!({"name": format!("h{i}"), "node": 0})).collect();
+    let heads: Vec<_> = (0..200_000)
+        .map(|i| json!({"name": format!("h{i}"), "node": 0}))
+        .collect();
     let path = dir.join("heads.gltf");
-    write_json(&path, &json!({
-        "asset": {"version": "2.0"},
-        "nodes": [{"name": "n"}],
-        "scenes": [{"nodes": [0]}],
-        "extensions": {"SUMI_materials_toon": {"heads": heads}}
-    }));
-    assert!(load_bounded(&path, None, 20), "200k distinct heads are valid");
+    write_json(
+        &path,
+        &json!({
+            "asset": {"version": "2.0"},
+            "nodes": [{"name": "n"}],
+            "scenes": [{"nodes": [0]}],
+            "extensions": {"SUMI_materials_toon": {"heads": heads}}
+        }),
+    );
+    assert!(
+        load_bounded(&path, None, 20),
+        "200k distinct heads are valid"
+    );
     // 40 000 materials and VRM 0.x materialProperties matched by name: quadratic counts.
     let n = 40_000;
     let path = dir.join("matprops.gltf");
-    write_json(&path, &json!({
-        "asset": {"version": "2.0"},
-        "extensionsUsed": ["VRM"],
-        "materials": (0..n).map(|i| json!({"name": format!("m{i}")})).collect::<Vec<_>>(),
-        "extensions": {"VRM": {"materialProperties": (0..n)
-            .map(|i| json!({"name": format!("m{i}"), "shader": "VRM_USE_GLTFSHADER"}))
-            .collect::<Vec<_>>()}}
-    }));
+    write_json(
+        &path,
+        &json!({
+            "asset": {"version": "2.0"},
+            "extensionsUsed": ["VRM"],
+            "materials": (0..n).map(|i| json!({"name": format!("m{i}")})).collect::<Vec<_>>(),
+            "extensions": {"VRM": {"materialProperties": (0..n)
+                .map(|i| json!({"name": format!("m{i}"), "shader": "VRM_USE_GLTFSHADER"}))
+                .collect::<Vec<_>>()}}
+        }),
+    );
     load_bounded(&path, None, 20);
     // Look files: over the entry cap, and over the size cap.
     let look = dir.join("many-heads.look.toml");
-    let text: String = (0..5000).map(|i| format!("[[heads]]\nname = \"h{i}\"\nnode = \"Head\"\n")).collect();
+    let text: String = (0..5000)
+        .map(|i| format!("[[heads]]\nname = \"h{i}\"\nnode = \"Head\"\n"))
+        .collect();
     std::fs::write(&look, text).expect("look");
-    assert!(!load_bounded(&demo(), Some(&look), 20), "over the cap of look entries");
+    assert!(
+        !load_bounded(&demo(), Some(&look), 20),
+        "over the cap of look entries"
+    );
     let look = dir.join("huge.look.toml");
     std::fs::write(&look, format!("# {}\n", "x".repeat(5 << 20))).expect("look");
-    assert!(!load_bounded(&demo(), Some(&look), 20), "over the look-file size cap");
+    assert!(
+        !load_bounded(&demo(), Some(&look), 20),
+        "over the look-file size cap"
+    );
+    // One small PNG named by 100 image entries: each decodes on its own, so the decoded
+    // bytes of all images together are capped (max_image_bytes).
+    std::fs::write(
+        dir.join("tile.png"),
+        sumi_fuzz::seeds::png(64, 64, [9, 9, 9, 255]),
+    )
+    .expect("png");
+    let path = dir.join("many-images.gltf");
+    write_json(
+        &path,
+        &json!({
+            "asset": {"version": "2.0"},
+            "images": (0..100).map(|_| json!({"uri": "tile.png"})).collect::<Vec<_>>()
+        }),
+    );
+    let limits = Limits {
+        max_image_bytes: 64 * 64 * 4 * 10,
+        ..Limits::default()
+    };
+    let error = load_bounded_with(&path, None, 20, limits).expect_err("over max_image_bytes");
+    assert!(error.contains("max_image_bytes"), "{error}");
+    assert!(load_bounded(&path, None, 20), "within the default cap");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// 300 inputs from seed 7 over the generated seeds and the demo model's looks.
+/// 300 inputs from seed 7 over the generated models and a look of the demo model.
 #[test]
 fn the_mutation_engine_runs_without_findings() {
     let dir = temp("engine");
     let demo = demo();
-    let seeds = sumi_fuzz::seeds::load(Some(&demo), None, None);
+    // The demo model is left out as a seed, and one look of four kept: a debug build loads
+    // the demo model slowly (every look input loads it), and the release fuzzer covers it.
+    let seeds: Vec<_> = sumi_fuzz::seeds::load(Some(&demo), None, None)
+        .into_iter()
+        .filter(|s| s.name.starts_with("gen-") || s.name == "look-1.toml")
+        .collect();
+    assert_eq!(seeds.len(), 5);
     let config = sumi_fuzz::run::Config {
         seconds: None,
         max_execs: Some(300),
@@ -156,7 +219,11 @@ fn the_mutation_engine_runs_without_findings() {
         "findings: {:?}",
         summary.findings
     );
-    assert!(summary.accepted > 0 && summary.refused > 0, "{}", summary.text());
+    assert!(
+        summary.accepted > 0 && summary.refused > 0,
+        "{}",
+        summary.text()
+    );
 }
 
 /// Godette (VRM 0.x) with 40 000 more materials and one expression binding each by name:

@@ -1,12 +1,12 @@
 //! An input: a seed plus 1–4 mutations, each with its own sub-seed, so that an input is
 //! rebuilt exactly from (seed, mutations) and a mutation can be dropped when minimising.
 
+use crate::bytes::{base64_decode, base64_encode, frame_glb};
 use crate::mutate_glb::{mutate_bin, mutate_framing, mutate_text};
 use crate::mutate_image::mutate_image;
 use crate::mutate_json as mj;
 use crate::rng::Rng;
 use crate::seeds::{Body, Seed};
-use crate::bytes::{base64_decode, base64_encode, frame_glb};
 use serde_json::{json, Value};
 
 /// What a mutation changes.
@@ -128,7 +128,10 @@ pub fn plan(rng: &mut Rng, seeds: &[Seed]) -> Case {
                     }
                 })
                 .map_or(Kind::Json, |k| k.0);
-            Mutation { kind, seed: rng.fork() }
+            Mutation {
+                kind,
+                seed: rng.fork(),
+            }
         })
         .collect();
     Case { seed, mutations }
@@ -137,7 +140,11 @@ pub fn plan(rng: &mut Rng, seeds: &[Seed]) -> Case {
 /// Where an image of a model lives.
 enum ImageSlot {
     Sidecar(usize),
-    BinView { start: usize, len: usize, image: usize },
+    BinView {
+        start: usize,
+        len: usize,
+        image: usize,
+    },
     DataUri(usize),
 }
 
@@ -145,25 +152,44 @@ fn image_slots(json: &Value, bin: Option<&[u8]>, sidecars: &[(String, Vec<u8>)])
     let mut out: Vec<ImageSlot> = sidecars
         .iter()
         .enumerate()
-        .filter(|(_, (n, _))| [".png", ".jpg", ".jpeg"].iter().any(|e| n.to_ascii_lowercase().ends_with(e)))
+        .filter(|(_, (n, _))| {
+            [".png", ".jpg", ".jpeg"]
+                .iter()
+                .any(|e| n.to_ascii_lowercase().ends_with(e))
+        })
         .map(|(i, _)| ImageSlot::Sidecar(i))
         .collect();
     for (i, image) in json["images"].as_array().into_iter().flatten().enumerate() {
-        if image["uri"].as_str().is_some_and(|u| u.starts_with("data:")) {
+        if image["uri"]
+            .as_str()
+            .is_some_and(|u| u.starts_with("data:"))
+        {
             out.push(ImageSlot::DataUri(i));
         } else if let Some(view) = image["bufferView"].as_u64() {
             let v = &json["bufferViews"][view as usize];
-            let (start, len) = (v["byteOffset"].as_u64().unwrap_or(0), v["byteLength"].as_u64().unwrap_or(0));
+            let (start, len) = (
+                v["byteOffset"].as_u64().unwrap_or(0),
+                v["byteLength"].as_u64().unwrap_or(0),
+            );
             let fits = bin.is_some_and(|b| start.saturating_add(len) <= b.len() as u64);
             if fits && v["buffer"].as_u64() == Some(0) {
-                out.push(ImageSlot::BinView { start: start as usize, len: len as usize, image: i });
+                out.push(ImageSlot::BinView {
+                    start: start as usize,
+                    len: len as usize,
+                    image: i,
+                });
             }
         }
     }
     out
 }
 
-fn mutate_model_image(rng: &mut Rng, json: &mut Value, bin: &mut Option<Vec<u8>>, sidecars: &mut [(String, Vec<u8>)]) {
+fn mutate_model_image(
+    rng: &mut Rng,
+    json: &mut Value,
+    bin: &mut Option<Vec<u8>>,
+    sidecars: &mut [(String, Vec<u8>)],
+) {
     let slots = image_slots(json, bin.as_deref(), sidecars);
     if slots.is_empty() {
         return;
@@ -182,11 +208,15 @@ fn mutate_model_image(rng: &mut Rng, json: &mut Value, bin: &mut Option<Vec<u8>>
             }
         }
         ImageSlot::DataUri(i) => {
-            let uri = json["images"][*i]["uri"].as_str().unwrap_or_default().to_string();
+            let uri = json["images"][*i]["uri"]
+                .as_str()
+                .unwrap_or_default()
+                .to_string();
             if let Some((header, payload)) = uri.split_once(',') {
                 if let Some(mut bytes) = base64_decode(payload) {
                     mutate_image(rng, &mut bytes);
-                    json["images"][*i]["uri"] = json!(format!("{header},{}", base64_encode(&bytes)));
+                    json["images"][*i]["uri"] =
+                        json!(format!("{header},{}", base64_encode(&bytes)));
                 }
             }
         }
@@ -198,7 +228,12 @@ pub fn build(seeds: &[Seed], case: &Case) -> Files {
     let mut order = case.mutations.clone();
     order.sort_by_key(|m| m.kind.stage());
     match &seeds[case.seed].body {
-        Body::Model { json, bin, glb, sidecars } => {
+        Body::Model {
+            json,
+            bin,
+            glb,
+            sidecars,
+        } => {
             let (mut json, mut bin, mut sidecars) = (json.clone(), bin.clone(), sidecars.clone());
             let mut framing = Vec::new();
             for m in &order {
@@ -211,8 +246,13 @@ pub fn build(seeds: &[Seed], case: &Case) -> Files {
                     Kind::DataUri => mj::mutate_data_uri(rng, &mut json),
                     Kind::Inflate => mj::mutate_inflate(rng, &mut json),
                     Kind::Bin => {
-                        let target = if *glb { bin.as_mut() } else {
-                            sidecars.iter_mut().find(|(n, _)| n.ends_with(".bin")).map(|s| &mut s.1)
+                        let target = if *glb {
+                            bin.as_mut()
+                        } else {
+                            sidecars
+                                .iter_mut()
+                                .find(|(n, _)| n.ends_with(".bin"))
+                                .map(|s| &mut s.1)
                         };
                         if let Some(b) = target {
                             mutate_bin(rng, &json, b);
@@ -237,7 +277,11 @@ pub fn build(seeds: &[Seed], case: &Case) -> Files {
                 }
             }
             sidecars.insert(0, (main.to_string(), bytes));
-            Files { main: main.into(), files: sidecars, look: false }
+            Files {
+                main: main.into(),
+                files: sidecars,
+                look: false,
+            }
         }
         Body::Look { text, sidecars } => {
             let mut text = text.clone().into_bytes();
@@ -257,7 +301,11 @@ pub fn build(seeds: &[Seed], case: &Case) -> Files {
             }
             let mut files = sidecars.clone();
             files.insert(0, ("look.toml".to_string(), text));
-            Files { main: "look.toml".into(), files, look: true }
+            Files {
+                main: "look.toml".into(),
+                files,
+                look: true,
+            }
         }
     }
 }

@@ -25,9 +25,14 @@ fn main() {
     let mut replay = Vec::new();
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
-        let mut value = || args.next().unwrap_or_else(|| fail(&format!("{arg} needs a value")));
+        let mut value = || {
+            args.next()
+                .unwrap_or_else(|| fail(&format!("{arg} needs a value")))
+        };
         match arg.as_str() {
-            "--seconds" => seconds = Some(value().parse().unwrap_or_else(|_| fail("bad --seconds"))),
+            "--seconds" => {
+                seconds = Some(value().parse().unwrap_or_else(|_| fail("bad --seconds")))
+            }
             "--execs" => execs = Some(value().parse().unwrap_or_else(|_| fail("bad --execs"))),
             "--seed" => seed = value().parse().unwrap_or_else(|_| fail("bad --seed")),
             "--out" => out = PathBuf::from(value()),
@@ -47,13 +52,17 @@ fn main() {
             other => fail(&format!("unknown argument {other}")),
         }
     }
-    if seconds.is_none() && execs.is_none() && !check_seeds && sample.is_none() && replay.is_empty() {
+    if seconds.is_none() && execs.is_none() && !check_seeds && sample.is_none() && replay.is_empty()
+    {
         fail("give --seconds or --execs");
     }
     let shared = shared.filter(|s| {
         let ok = s.is_dir();
         if !ok {
-            eprintln!("note: shared assets {} not found; generated seeds only", s.display());
+            eprintln!(
+                "note: shared assets {} not found; generated seeds only",
+                s.display()
+            );
         }
         ok
     });
@@ -88,7 +97,10 @@ fn main() {
     if check_seeds {
         let mut runner = sumi_fuzz::run::Runner::new(config.clone());
         for (i, seed) in seeds.iter().enumerate() {
-            let case = sumi_fuzz::case::Case { seed: i, mutations: Vec::new() };
+            let case = sumi_fuzz::case::Case {
+                seed: i,
+                mutations: Vec::new(),
+            };
             let exec = runner.run(&sumi_fuzz::case::build(&seeds, &case));
             println!("{}: {:?}", seed.name, exec.outcome);
         }
@@ -99,14 +111,25 @@ fn main() {
     let mut runner = sumi_fuzz::run::Runner::new(config.clone());
     let keep: Vec<bool> = (0..seeds.len())
         .map(|i| {
-            let case = sumi_fuzz::case::Case { seed: i, mutations: Vec::new() };
+            let case = sumi_fuzz::case::Case {
+                seed: i,
+                mutations: Vec::new(),
+            };
             let exec = runner.run(&sumi_fuzz::case::build(&seeds, &case));
             exec.outcome == sumi_fuzz::run::Outcome::Accepted
         })
         .collect();
     drop(runner);
-    let seeds: Vec<_> = seeds.into_iter().zip(keep).filter(|(_, k)| *k).map(|(s, _)| s).collect();
-    eprintln!("sumi-fuzz: {} seeds load unmutated and are used", seeds.len());
+    let seeds: Vec<_> = seeds
+        .into_iter()
+        .zip(keep)
+        .filter(|(_, k)| *k)
+        .map(|(s, _)| s)
+        .collect();
+    eprintln!(
+        "sumi-fuzz: {} seeds load unmutated and are used",
+        seeds.len()
+    );
     let summary = fuzz(&config, &seeds);
     print!("{}", summary.text());
     std::fs::create_dir_all(&out).expect("creating the output folder");

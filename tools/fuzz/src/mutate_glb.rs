@@ -52,7 +52,11 @@ pub fn mutate_framing(rng: &mut Rng, data: &mut Vec<u8>) {
             let v = boundary_u32(rng, len);
             write_u32(data, bin_at, v);
         }
-        6 => write_u32(data, bin_at + 4, *rng.pick(&[CHUNK_JSON, 0, u32::MAX, 0x004E_4943])),
+        6 => write_u32(
+            data,
+            bin_at + 4,
+            *rng.pick(&[CHUNK_JSON, 0, u32::MAX, 0x004E_4943]),
+        ),
         7 => data.truncate(rng.below(n + 1)),
         8 => {
             // Trailing junk or an extra chunk, with the total length kept or updated.
@@ -61,7 +65,10 @@ pub fn mutate_framing(rng: &mut Rng, data: &mut Vec<u8>) {
             } else {
                 let len = boundary_u32(rng, 16);
                 data.extend(len.to_le_bytes());
-                data.extend(rng.pick(&[CHUNK_BIN, CHUNK_JSON, 0x1234_5678]).to_le_bytes());
+                data.extend(
+                    rng.pick(&[CHUNK_BIN, CHUNK_JSON, 0x1234_5678])
+                        .to_le_bytes(),
+                );
                 data.extend([0u8; 16]);
             }
             if rng.chance(1, 2) {
@@ -113,7 +120,9 @@ pub fn mutate_text(rng: &mut Rng, data: &mut Vec<u8>) {
 fn accessor_ranges(json: &Value) -> Vec<(usize, usize, u64)> {
     let mut out = Vec::new();
     for a in json["accessors"].as_array().into_iter().flatten() {
-        let Some(view) = a["bufferView"].as_u64() else { continue };
+        let Some(view) = a["bufferView"].as_u64() else {
+            continue;
+        };
         let v = &json["bufferViews"][view as usize];
         if v["buffer"].as_u64() != Some(0) {
             continue;
@@ -138,7 +147,13 @@ pub fn mutate_bin(rng: &mut Rng, json: &Value, bin: &mut Vec<u8>) {
         return mutate_bytes(rng, bin);
     }
     let words: &[u32] = match kind {
-        5126 => &[0x7FC0_0000, 0x7F80_0000, 0xFF80_0000, 0x7F7F_FFFF, 0x0000_0001],
+        5126 => &[
+            0x7FC0_0000,
+            0x7F80_0000,
+            0xFF80_0000,
+            0x7F7F_FFFF,
+            0x0000_0001,
+        ],
         _ => &[u32::MAX, 0x7FFF_FFFF, 0xFFFF, 0x8000_0000],
     };
     for _ in 0..rng.range(1, 8) {

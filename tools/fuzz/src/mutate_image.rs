@@ -23,7 +23,17 @@ pub fn mutate_bytes(rng: &mut Rng, data: &mut Vec<u8>) {
         }
         1 => {
             let at = rng.below(n) & !3;
-            let word: u32 = *rng.pick(&[0, u32::MAX, 0x7FFF_FFFF, 0x8000_0000, 0xFFFF, 0x7FC0_0000, 0x7F80_0000, 0xFF80_0000, 0x7F7F_FFFF]);
+            let word: u32 = *rng.pick(&[
+                0,
+                u32::MAX,
+                0x7FFF_FFFF,
+                0x8000_0000,
+                0xFFFF,
+                0x7FC0_0000,
+                0x7F80_0000,
+                0xFF80_0000,
+                0x7F7F_FFFF,
+            ]);
             crate::bytes::write_u32(data, at, word);
         }
         2 => {
@@ -76,7 +86,17 @@ fn fix_crc(data: &mut [u8], at: usize, len: usize) {
 
 fn mutate_png(rng: &mut Rng, data: &mut Vec<u8>) {
     let chunks = png_chunks(data);
-    let sides = [0u32, 1, 8192, 8193, 16384, 65535, 0x7FFF_FFFF, 0x8000_0000, u32::MAX];
+    let sides = [
+        0u32,
+        1,
+        8192,
+        8193,
+        16384,
+        65535,
+        0x7FFF_FFFF,
+        0x8000_0000,
+        u32::MAX,
+    ];
     match rng.below(6) {
         0 | 1 => {
             // IHDR width / height (at 16 and 20), CRC fixed two times in three.
@@ -131,9 +151,8 @@ fn mutate_png(rng: &mut Rng, data: &mut Vec<u8>) {
 }
 
 fn mutate_jpeg(rng: &mut Rng, data: &mut Vec<u8>) {
-    let sof = (0..data.len().saturating_sub(9)).find(|&i| {
-        data[i] == 0xFF && matches!(data[i + 1], 0xC0 | 0xC1 | 0xC2)
-    });
+    let sof = (0..data.len().saturating_sub(9))
+        .find(|&i| data[i] == 0xFF && matches!(data[i + 1], 0xC0 | 0xC1 | 0xC2));
     match (rng.below(4), sof) {
         (0 | 1, Some(i)) => {
             // Height at i+5, width at i+7 (big-endian u16); components at i+9.

@@ -17,19 +17,69 @@ pub enum Step {
 
 /// Keys that hold indices, counts, offsets or enums: where a loader must check.
 const TARGET_KEYS: &[&str] = &[
-    "count", "byteOffset", "byteLength", "byteStride", "componentType", "type", "bufferView",
-    "buffer", "children", "mesh", "material", "index", "source", "sampler", "skin", "camera",
-    "joints", "inverseBindMatrices", "skeleton", "nodes", "scene", "indices", "POSITION",
-    "NORMAL", "TANGENT", "TEXCOORD_0", "TEXCOORD_1", "COLOR_0", "texCoord", "mode", "node",
-    "light", "uri", "mimeType", "min", "max", "matrix", "rotation", "scale", "translation",
-    "normalized", "magFilter", "minFilter", "wrapS", "wrapT", "targets", "weights", "row",
-    "rows", "alphaMode", "alphaCutoff",
+    "count",
+    "byteOffset",
+    "byteLength",
+    "byteStride",
+    "componentType",
+    "type",
+    "bufferView",
+    "buffer",
+    "children",
+    "mesh",
+    "material",
+    "index",
+    "source",
+    "sampler",
+    "skin",
+    "camera",
+    "joints",
+    "inverseBindMatrices",
+    "skeleton",
+    "nodes",
+    "scene",
+    "indices",
+    "POSITION",
+    "NORMAL",
+    "TANGENT",
+    "TEXCOORD_0",
+    "TEXCOORD_1",
+    "COLOR_0",
+    "texCoord",
+    "mode",
+    "node",
+    "light",
+    "uri",
+    "mimeType",
+    "min",
+    "max",
+    "matrix",
+    "rotation",
+    "scale",
+    "translation",
+    "normalized",
+    "magFilter",
+    "minFilter",
+    "wrapS",
+    "wrapT",
+    "targets",
+    "weights",
+    "row",
+    "rows",
+    "alphaMode",
+    "alphaCutoff",
 ];
 
 /// Extension objects whose fields the loader reads.
 const EXTENSIONS: &[&str] = &[
-    "VRM", "VRMC_vrm", "VRMC_materials_mtoon", "SUMI_materials_toon", "KHR_lights_punctual",
-    "KHR_texture_transform", "KHR_materials_emissive_strength", "KHR_materials_unlit",
+    "VRM",
+    "VRMC_vrm",
+    "VRMC_materials_mtoon",
+    "SUMI_materials_toon",
+    "KHR_lights_punctual",
+    "KHR_texture_transform",
+    "KHR_materials_emissive_strength",
+    "KHR_materials_unlit",
 ];
 
 /// Every path in `v` (objects and arrays included), at most `cap` of them.
@@ -120,7 +170,11 @@ pub fn boundary_number(rng: &mut Rng, near: Option<f64>) -> Value {
     match near {
         Some(n) if rng.chance(1, 3) => {
             let delta = *rng.pick(&[1.0, -1.0, 2.0, -2.0, 4.0, 4096.0, 1e6]);
-            let v = if rng.chance(1, 4) { n * delta } else { n + delta };
+            let v = if rng.chance(1, 4) {
+                n * delta
+            } else {
+                n + delta
+            };
             if v.fract() == 0.0 && v.abs() < 9e15 {
                 json!(v as i64)
             } else {
@@ -193,7 +247,11 @@ pub fn hostile_string(rng: &mut Rng) -> Value {
 fn index_like(rng: &mut Rng, root: &Value) -> Value {
     let lens: Vec<usize> = root
         .as_object()
-        .map(|m| m.values().filter_map(|v| v.as_array().map(Vec::len)).collect())
+        .map(|m| {
+            m.values()
+                .filter_map(|v| v.as_array().map(Vec::len))
+                .collect()
+        })
         .unwrap_or_default();
     let n = if lens.is_empty() { 0 } else { *rng.pick(&lens) };
     match rng.below(6) {
@@ -301,13 +359,17 @@ pub fn mutate_targeted(rng: &mut Rng, root: &mut Value) {
     let path = (*rng.pick(&targets)).clone();
     let key = last_key(&path).unwrap_or_default().to_string();
     let index = index_like(rng, root);
-    let Some(v) = get_mut(root, &path) else { return };
+    let Some(v) = get_mut(root, &path) else {
+        return;
+    };
     *v = match key.as_str() {
         "type" if rng.chance(1, 2) => json!(rng.pick(&[
             "SCALAR", "VEC2", "VEC3", "VEC4", "MAT2", "MAT3", "MAT4", "VEC5", "scalar", ""
         ])),
         "mode" if rng.chance(1, 2) => json!(rng.below(9)),
-        "componentType" if rng.chance(2, 3) => json!(rng.pick(&[5120, 5121, 5122, 5123, 5124, 5125, 5126, 5127, 0])),
+        "componentType" if rng.chance(2, 3) => {
+            json!(rng.pick(&[5120, 5121, 5122, 5123, 5124, 5125, 5126, 5127, 0]))
+        }
         "uri" | "mimeType" => hostile_string(rng),
         "count" | "byteLength" | "byteOffset" | "byteStride" if rng.chance(1, 2) => {
             boundary_number(rng, v.as_f64())
@@ -402,7 +464,10 @@ pub fn mutate_hierarchy(rng: &mut Rng, root: &mut Value) {
                 nodes.push(json!({"children": [first + k + 1]}));
             }
             nodes.push(json!({"mesh": 0}));
-            if let Some(scene) = root.pointer_mut("/scenes/0/nodes").and_then(Value::as_array_mut) {
+            if let Some(scene) = root
+                .pointer_mut("/scenes/0/nodes")
+                .and_then(Value::as_array_mut)
+            {
                 scene.push(json!(first));
             }
         }
@@ -413,10 +478,7 @@ pub fn mutate_hierarchy(rng: &mut Rng, root: &mut Value) {
 /// characters, wrong media types, missing `;base64`, percent-escapes, a mutated payload.
 pub fn mutate_data_uri(rng: &mut Rng, root: &mut Value) {
     let all = paths(root, 200_000);
-    let uris: Vec<&Vec<Step>> = all
-        .iter()
-        .filter(|p| last_key(p) == Some("uri"))
-        .collect();
+    let uris: Vec<&Vec<Step>> = all.iter().filter(|p| last_key(p) == Some("uri")).collect();
     if uris.is_empty() {
         if let Some(b) = root.pointer_mut("/buffers/0") {
             b["uri"] = hostile_string(rng);
@@ -424,13 +486,21 @@ pub fn mutate_data_uri(rng: &mut Rng, root: &mut Value) {
         return;
     }
     let path = (*rng.pick(&uris)).clone();
-    let Some(Value::String(uri)) = get_mut(root, &path) else { return };
+    let Some(Value::String(uri)) = get_mut(root, &path) else {
+        return;
+    };
     let (header, payload) = match uri.split_once(',') {
         Some((h, p)) if uri.starts_with("data:") => (h.to_string(), p.to_string()),
         _ => {
             *uri = match rng.below(3) {
-                0 => format!("data:application/octet-stream;base64,{}", base64_encode(b"\x00\x01junk")),
-                1 => format!("data:image/png;base64,{}", base64_encode(&[0x89, b'P', b'N', b'G'])),
+                0 => format!(
+                    "data:application/octet-stream;base64,{}",
+                    base64_encode(b"\x00\x01junk")
+                ),
+                1 => format!(
+                    "data:image/png;base64,{}",
+                    base64_encode(&[0x89, b'P', b'N', b'G'])
+                ),
                 _ => "data:application/octet-stream,%41%4".into(),
             };
             return;
@@ -446,7 +516,16 @@ pub fn mutate_data_uri(rng: &mut Rng, root: &mut Value) {
             }
             format!("{header},{}", String::from_utf8_lossy(&p))
         }
-        2 => format!("{},{payload}", rng.pick(&["data:", "data:;base64", "data:image/png", "data:text/plain;charset=utf-8;base64", "DATA:application/octet-stream;BASE64"])),
+        2 => format!(
+            "{},{payload}",
+            rng.pick(&[
+                "data:",
+                "data:;base64",
+                "data:image/png",
+                "data:text/plain;charset=utf-8;base64",
+                "DATA:application/octet-stream;BASE64"
+            ])
+        ),
         3 => format!("{},{payload}", header.trim_end_matches(";base64")),
         4 => format!("{header},{payload}===="),
         5 => format!("{header}{payload}"),
@@ -473,12 +552,17 @@ pub fn mutate_inflate(rng: &mut Rng, root: &mut Value) {
         return;
     }
     let path = (*rng.pick(&arrays)).clone();
-    let Some(Value::Array(a)) = get_mut(root, &path) else { return };
+    let Some(Value::Array(a)) = get_mut(root, &path) else {
+        return;
+    };
     let element = a[rng.below(a.len())].clone();
     let size = serde_json::to_vec(&element).map_or(1, |v| v.len().max(1));
     let wanted = *rng.pick(&[1_000usize, 10_000, 60_000, 150_000]);
     let copies = wanted.min((4 << 20) / size);
-    let name = element.get("name").and_then(Value::as_str).map(str::to_string);
+    let name = element
+        .get("name")
+        .and_then(Value::as_str)
+        .map(str::to_string);
     a.reserve(copies);
     for k in 0..copies {
         let mut copy = element.clone();

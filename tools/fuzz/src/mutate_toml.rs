@@ -29,10 +29,32 @@ fn boundary(rng: &mut Rng) -> Value {
 
 fn hostile(rng: &mut Rng) -> Value {
     let options = [
-        "../ramp.png", "/etc/passwd", "file:///etc/passwd", "data:image/png;base64,iVBORw0K",
-        "nonexistent.png", "", ".", "look.toml", "sub/../../x.png", "a%00.png", "*", "**",
-        "[", "{a,", "[!]", "{,}", "\\", "Head", "head", "face", "body", "hair", "eyebrow",
-        "Hai?", "\u{0}", "ramp.png/",
+        "../ramp.png",
+        "/etc/passwd",
+        "file:///etc/passwd",
+        "data:image/png;base64,iVBORw0K",
+        "nonexistent.png",
+        "",
+        ".",
+        "look.toml",
+        "sub/../../x.png",
+        "a%00.png",
+        "*",
+        "**",
+        "[",
+        "{a,",
+        "[!]",
+        "{,}",
+        "\\",
+        "Head",
+        "head",
+        "face",
+        "body",
+        "hair",
+        "eyebrow",
+        "Hai?",
+        "\u{0}",
+        "ramp.png/",
     ];
     Value::String((*rng.pick(&options)).to_string())
 }
@@ -84,12 +106,41 @@ fn pick_mut<'a>(rng: &mut Rng, t: &'a mut Table) -> Option<&'a mut Value> {
 }
 
 const KEYS: &[&str] = &[
-    "match", "model", "ramp", "shadow_mask", "shadow_mask_alpha", "ao", "ao_intensity",
-    "face_shadow_map", "face_shadow_smoothing", "head", "highlight_mask", "highlight_intensity",
-    "shininess", "highlight_edges", "rim_color", "rim_exponent", "rim_threshold",
-    "outline_color", "outline_width", "outline", "lines_mask", "hair_mask",
-    "receives_hair_shadow", "receives_shadows", "image", "row", "rows", "tex_coord", "node",
-    "name", "front", "right", "unknown_key", "heads", "materials",
+    "match",
+    "model",
+    "ramp",
+    "shadow_mask",
+    "shadow_mask_alpha",
+    "ao",
+    "ao_intensity",
+    "face_shadow_map",
+    "face_shadow_smoothing",
+    "head",
+    "highlight_mask",
+    "highlight_intensity",
+    "shininess",
+    "highlight_edges",
+    "rim_color",
+    "rim_exponent",
+    "rim_threshold",
+    "outline_color",
+    "outline_width",
+    "outline",
+    "lines_mask",
+    "hair_mask",
+    "receives_hair_shadow",
+    "receives_shadows",
+    "image",
+    "row",
+    "rows",
+    "tex_coord",
+    "node",
+    "name",
+    "front",
+    "right",
+    "unknown_key",
+    "heads",
+    "materials",
 ];
 
 /// One structured mutation of the look `table`.
@@ -160,8 +211,16 @@ pub fn inflate_look(rng: &mut Rng, text: &str) -> String {
     let Ok(mut table) = text.parse::<Table>() else {
         return text.to_string();
     };
-    let key = if rng.chance(1, 2) { "heads" } else { "materials" };
-    let entry = match table.get(key).and_then(Value::as_array).and_then(|a| a.first()) {
+    let key = if rng.chance(1, 2) {
+        "heads"
+    } else {
+        "materials"
+    };
+    let entry = match table
+        .get(key)
+        .and_then(Value::as_array)
+        .and_then(|a| a.first())
+    {
         Some(e) => e.clone(),
         None => {
             let mut head = Table::new();

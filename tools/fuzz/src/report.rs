@@ -120,7 +120,10 @@ impl Summary {
             }
             Outcome::Refused(m) => {
                 self.refused += 1;
-                *self.errors.entry(shape(&m.replace(scratch, "<input>"))).or_default() += 1;
+                *self
+                    .errors
+                    .entry(shape(&m.replace(scratch, "<input>")))
+                    .or_default() += 1;
             }
             Outcome::Panicked(_) => self.panics += 1,
             Outcome::Hung => self.hangs += 1,
@@ -196,7 +199,11 @@ impl Summary {
             self.largest.1,
             if self.counted { "" } else { " [allocator not installed]" }
         );
-        out += &format!("  slowest input {:.2} s ({})\n", self.slowest.0.as_secs_f64(), self.slowest.1);
+        out += &format!(
+            "  slowest input {:.2} s ({})\n",
+            self.slowest.0.as_secs_f64(),
+            self.slowest.1
+        );
         out += &format!("  distinct error shapes: {}\n", self.errors.len());
         let mut errors: Vec<_> = self.errors.iter().collect();
         errors.sort_by(|a, b| b.1.cmp(a.1).then(a.0.cmp(b.0)));

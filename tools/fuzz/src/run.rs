@@ -49,7 +49,9 @@ pub fn allocation_budget(limits: &Limits) -> u64 {
     [
         limits.max_file_bytes,
         side * side * 4,
-        limits.max_vertices.saturating_mul(std::mem::size_of::<Vertex>() as u64),
+        limits
+            .max_vertices
+            .saturating_mul(std::mem::size_of::<Vertex>() as u64),
         limits.max_indices.saturating_mul(4),
     ]
     .into_iter()
@@ -151,7 +153,14 @@ impl Worker {
                                 .unwrap_or_else(|| "(no message)".into()),
                         ),
                     };
-                    if result_tx.send(Exec { outcome, elapsed, usage }).is_err() {
+                    if result_tx
+                        .send(Exec {
+                            outcome,
+                            elapsed,
+                            usage,
+                        })
+                        .is_err()
+                    {
                         break;
                     }
                 }
@@ -172,7 +181,10 @@ impl Runner {
     pub fn new(config: Config) -> Runner {
         install_panic_hook();
         std::fs::create_dir_all(&config.scratch).expect("creating the scratch folder");
-        Runner { config, worker: Worker::spawn() }
+        Runner {
+            config,
+            worker: Worker::spawn(),
+        }
     }
 
     /// Loads the file at `path` as it is (a `.toml` as a look on the demo model).
@@ -182,7 +194,11 @@ impl Runner {
             (Some(demo), true) => (demo.clone(), Some(path.to_path_buf())),
             _ => (path.to_path_buf(), None),
         };
-        self.submit(Job { model, look, limits: self.config.limits })
+        self.submit(Job {
+            model,
+            look,
+            limits: self.config.limits,
+        })
     }
 
     /// Writes `files` to the scratch folder and loads them.
@@ -195,20 +211,32 @@ impl Runner {
             (Some(demo), true) => (demo.clone(), Some(main)),
             _ => (main, None),
         };
-        self.submit(Job { model, look, limits: self.config.limits })
+        self.submit(Job {
+            model,
+            look,
+            limits: self.config.limits,
+        })
     }
 
     fn submit(&mut self, job: Job) -> Exec {
         if self.worker.jobs.send(job).is_err() {
             self.worker = Worker::spawn();
-            return Exec { outcome: Outcome::Panicked("worker thread died".into()), elapsed: Duration::ZERO, usage: Usage::default() };
+            return Exec {
+                outcome: Outcome::Panicked("worker thread died".into()),
+                elapsed: Duration::ZERO,
+                usage: Usage::default(),
+            };
         }
         match self.worker.results.recv_timeout(self.config.hang_after) {
             Ok(exec) => exec,
             Err(RecvTimeoutError::Timeout | RecvTimeoutError::Disconnected) => {
                 // The stuck thread is abandoned; it exits when its load ends.
                 self.worker = Worker::spawn();
-                Exec { outcome: Outcome::Hung, elapsed: self.config.hang_after, usage: Usage::default() }
+                Exec {
+                    outcome: Outcome::Hung,
+                    elapsed: self.config.hang_after,
+                    usage: Usage::default(),
+                }
             }
         }
     }
@@ -236,7 +264,13 @@ pub fn finding_class(exec: &Exec, budget: u64) -> Option<&'static str> {
 }
 
 /// Drops mutations one at a time while the input keeps its finding class.
-fn minimise(runner: &mut Runner, seeds: &[Seed], case: &Case, class: &str, budget: u64) -> (Case, Exec) {
+fn minimise(
+    runner: &mut Runner,
+    seeds: &[Seed],
+    case: &Case,
+    class: &str,
+    budget: u64,
+) -> (Case, Exec) {
     let mut best = case.clone();
     let mut best_exec = runner.run(&case::build(seeds, &best));
     let mut i = 0;
@@ -261,17 +295,30 @@ fn slug(s: &str) -> String {
         .next()
         .unwrap_or(s)
         .chars()
-        .map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '-' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() {
+                c.to_ascii_lowercase()
+            } else {
+                '-'
+            }
+        })
         .collect();
     s.trim_matches('-').chars().take(24).collect()
 }
 
 fn save_finding(config: &Config, files: &Files, name: &str) -> PathBuf {
     let total: usize = files.files.iter().map(|f| f.1.len()).sum();
-    let dir = if total <= config.max_save_bytes { &config.save } else { &config.large };
+    let dir = if total <= config.max_save_bytes {
+        &config.save
+    } else {
+        &config.large
+    };
     std::fs::create_dir_all(dir).expect("creating the findings folder");
     if files.files.len() == 1 {
-        let ext = Path::new(&files.main).extension().and_then(|e| e.to_str()).unwrap_or("bin");
+        let ext = Path::new(&files.main)
+            .extension()
+            .and_then(|e| e.to_str())
+            .unwrap_or("bin");
         let path = dir.join(format!("{name}.{ext}"));
         std::fs::write(&path, &files.files[0].1).expect("writing a finding");
         path
@@ -290,23 +337,48 @@ pub fn write_samples(runner: &mut Runner, seeds: &[Seed], dir: &Path) -> Vec<Pat
     use crate::case::{Kind, Mutation};
     use crate::seeds::Body;
     let model = seeds.iter().position(|s| s.name == "gen-embedded.glb");
-    let look = seeds.iter().position(|s| matches!(s.body, Body::Look { .. }));
+    let look = seeds
+        .iter()
+        .position(|s| matches!(s.body, Body::Look { .. }));
     let kinds = [
-        Kind::Json, Kind::Targeted, Kind::Extension, Kind::Hierarchy, Kind::DataUri, Kind::Bin,
-        Kind::Image, Kind::Framing, Kind::Toml, Kind::TomlText,
+        Kind::Json,
+        Kind::Targeted,
+        Kind::Extension,
+        Kind::Hierarchy,
+        Kind::DataUri,
+        Kind::Bin,
+        Kind::Image,
+        Kind::Framing,
+        Kind::Toml,
+        Kind::TomlText,
     ];
     let mut out = Vec::new();
     for kind in kinds {
-        let seed = if matches!(kind, Kind::Toml | Kind::TomlText) { look } else { model };
+        let seed = if matches!(kind, Kind::Toml | Kind::TomlText) {
+            look
+        } else {
+            model
+        };
         let Some(seed) = seed else { continue };
         for sub in 0..200u64 {
-            let case = Case { seed, mutations: vec![Mutation { kind, seed: sub }] };
+            let case = Case {
+                seed,
+                mutations: vec![Mutation { kind, seed: sub }],
+            };
             let files = case::build(seeds, &case);
             let total: usize = files.files.iter().map(|f| f.1.len()).sum();
             let refused = matches!(runner.run(&files).outcome, Outcome::Refused(_));
             if refused && total <= 16 << 10 {
-                let config = Config { save: dir.to_path_buf(), max_save_bytes: usize::MAX, ..runner.config.clone() };
-                out.push(save_finding(&config, &files, &format!("sample-{}", kind.name())));
+                let config = Config {
+                    save: dir.to_path_buf(),
+                    max_save_bytes: usize::MAX,
+                    ..runner.config.clone()
+                };
+                out.push(save_finding(
+                    &config,
+                    &files,
+                    &format!("sample-{}", kind.name()),
+                ));
                 break;
             }
         }
@@ -325,7 +397,9 @@ pub fn fuzz(config: &Config, seeds: &[Seed]) -> Summary {
     let start = Instant::now();
     let mut last_print = Instant::now();
     loop {
-        let done_time = config.seconds.is_some_and(|s| start.elapsed().as_secs_f64() >= s);
+        let done_time = config
+            .seconds
+            .is_some_and(|s| start.elapsed().as_secs_f64() >= s);
         let done_execs = config.max_execs.is_some_and(|n| summary.execs >= n);
         if done_time || done_execs {
             break;
@@ -345,17 +419,29 @@ pub fn fuzz(config: &Config, seeds: &[Seed]) -> Summary {
             if !summary.has_finding(&key) {
                 let (small, small_exec) = minimise(&mut runner, seeds, &case, class, budget);
                 let small_files = case::build(seeds, &small);
-                let name = format!("{class}-{}-{:08x}", slug(&seeds[small.seed].name), rng.next_u64() as u32);
+                let name = format!(
+                    "{class}-{}-{:08x}",
+                    slug(&seeds[small.seed].name),
+                    rng.next_u64() as u32
+                );
                 let saved = save_finding(config, &small_files, &name);
                 if config.verbose {
-                    eprintln!("FOUND {class}: {detail} ({}) -> {}", case::describe(seeds, &small), saved.display());
+                    eprintln!(
+                        "FOUND {class}: {detail} ({}) -> {}",
+                        case::describe(seeds, &small),
+                        saved.display()
+                    );
                 }
                 summary.findings.push(Finding {
                     key,
                     class: class.into(),
                     detail,
                     input: case::describe(seeds, &small),
-                    mutations: small.mutations.iter().map(|m| format!("{}:{:#x}", m.kind.name(), m.seed)).collect(),
+                    mutations: small
+                        .mutations
+                        .iter()
+                        .map(|m| format!("{}:{:#x}", m.kind.name(), m.seed))
+                        .collect(),
                     saved: saved.display().to_string(),
                     largest: small_exec.usage.largest,
                 });

@@ -51,7 +51,9 @@ pub fn png(w: u32, h: u32, rgba: [u8; 4]) -> Vec<u8> {
 
 /// A JPEG of `w`x`h` texels with a gradient.
 pub fn jpeg(w: u32, h: u32) -> Vec<u8> {
-    let img = image::RgbImage::from_fn(w, h, |x, y| image::Rgb([(x * 16) as u8, (y * 16) as u8, 90]));
+    let img = image::RgbImage::from_fn(w, h, |x, y| {
+        image::Rgb([(x * 16) as u8, (y * 16) as u8, 90])
+    });
     let mut out = Cursor::new(Vec::new());
     img.write_to(&mut out, image::ImageFormat::Jpeg)
         .expect("JPEG encoding in memory");
@@ -70,7 +72,8 @@ impl Bin {
         while self.bytes.len() % 4 != 0 {
             self.bytes.push(0);
         }
-        let mut view = json!({"buffer": 0, "byteOffset": self.bytes.len(), "byteLength": data.len()});
+        let mut view =
+            json!({"buffer": 0, "byteOffset": self.bytes.len(), "byteLength": data.len()});
         if let Some(s) = stride {
             view["byteStride"] = json!(s);
         }
@@ -93,8 +96,16 @@ fn generated_model(embed_images: bool) -> (Value, Vec<u8>) {
     let pos = bin.floats(&[0., 0., 0., 1., 0., 0., 0., 1., 0., 1., 1., 0.]);
     let nrm = bin.floats(&[0., 0., 1., 0., 0., 1., 0., 0., 1., 0., 0., 1.]);
     let uv = bin.floats(&[0., 0., 1., 0., 0., 1., 1., 1.]);
-    let col = bin.view(&[255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255], None);
-    let idx: Vec<u8> = [0u16, 1, 2, 2, 1, 3].iter().flat_map(|v| v.to_le_bytes()).collect();
+    let col = bin.view(
+        &[
+            255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255,
+        ],
+        None,
+    );
+    let idx: Vec<u8> = [0u16, 1, 2, 2, 1, 3]
+        .iter()
+        .flat_map(|v| v.to_le_bytes())
+        .collect();
     let idx = bin.view(&idx, None);
     let sparse_idx = bin.view(&[1, 0, 0, 0], None);
     let sparse_val = bin.floats(&[0.5, 0.5, 0.0]);
@@ -180,14 +191,32 @@ fn generated_model(embed_images: bool) -> (Value, Vec<u8>) {
 fn generated_vrm1() -> (Value, Vec<u8>) {
     let (mut doc, bin) = generated_model(true);
     let bones = [
-        "hips", "spine", "chest", "neck", "head", "leftUpperLeg", "leftLowerLeg", "leftFoot",
-        "rightUpperLeg", "rightLowerLeg", "rightFoot", "leftUpperArm", "leftLowerArm",
-        "leftHand", "rightUpperArm", "rightLowerArm", "rightHand",
+        "hips",
+        "spine",
+        "chest",
+        "neck",
+        "head",
+        "leftUpperLeg",
+        "leftLowerLeg",
+        "leftFoot",
+        "rightUpperLeg",
+        "rightLowerLeg",
+        "rightFoot",
+        "leftUpperArm",
+        "leftLowerArm",
+        "leftHand",
+        "rightUpperArm",
+        "rightLowerArm",
+        "rightHand",
     ];
     let first = doc["nodes"].as_array().map_or(0, Vec::len);
     let mut human = serde_json::Map::new();
     for (k, bone) in bones.iter().enumerate() {
-        let children = if k + 1 < bones.len() { json!([first + k + 1]) } else { json!([]) };
+        let children = if k + 1 < bones.len() {
+            json!([first + k + 1])
+        } else {
+            json!([])
+        };
         doc["nodes"]
             .as_array_mut()
             .expect("nodes")
@@ -300,7 +329,12 @@ fn shared_seed(path: &Path, name: String) -> Option<Seed> {
         let json: Value = serde_json::from_slice(json).ok()?;
         return Some(Seed {
             name,
-            body: Body::Model { json, bin: bin.map(<[u8]>::to_vec), glb: true, sidecars: Vec::new() },
+            body: Body::Model {
+                json,
+                bin: bin.map(<[u8]>::to_vec),
+                glb: true,
+                sidecars: Vec::new(),
+            },
         });
     }
     let json: Value = serde_json::from_slice(&data).ok()?;
@@ -308,23 +342,37 @@ fn shared_seed(path: &Path, name: String) -> Option<Seed> {
     let mut sidecars = Vec::new();
     for list in ["buffers", "images"] {
         for item in json[list].as_array().into_iter().flatten() {
-            let Some(uri) = item["uri"].as_str() else { continue };
+            let Some(uri) = item["uri"].as_str() else {
+                continue;
+            };
             let safe = !uri.starts_with("data:") && !uri.contains("..") && !uri.starts_with('/');
             if safe && !sidecars.iter().any(|(n, _): &(String, Vec<u8>)| n == uri) {
                 match std::fs::read(folder.join(uri)) {
                     Ok(bytes) => sidecars.push((uri.to_string(), bytes)),
                     // A file the seed names but the assets lack (a thumbnail): a stand-in.
-                    Err(_) if list == "images" => sidecars.push((uri.to_string(), png(2, 2, [1, 2, 3, 255]))),
+                    Err(_) if list == "images" => {
+                        sidecars.push((uri.to_string(), png(2, 2, [1, 2, 3, 255])))
+                    }
                     Err(_) => {}
                 }
             }
         }
     }
-    Some(Seed { name, body: Body::Model { json, bin: None, glb: false, sidecars } })
+    Some(Seed {
+        name,
+        body: Body::Model {
+            json,
+            bin: None,
+            glb: false,
+            sidecars,
+        },
+    })
 }
 
 fn walk(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
-    let Ok(entries) = std::fs::read_dir(dir) else { return };
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
     let mut entries: Vec<_> = entries.flatten().map(|e| e.path()).collect();
     entries.sort();
     for path in entries {
@@ -344,11 +392,30 @@ fn walk(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
 pub fn load(demo: Option<&Path>, shared: Option<&Path>, corpus: Option<&Path>) -> Vec<Seed> {
     let mut seeds = Vec::new();
     let (json, bin) = generated_model(true);
-    seeds.push(Seed { name: "gen-embedded.glb".into(), body: Body::Model { json, bin: Some(bin), glb: true, sidecars: Vec::new() } });
+    seeds.push(Seed {
+        name: "gen-embedded.glb".into(),
+        body: Body::Model {
+            json,
+            bin: Some(bin),
+            glb: true,
+            sidecars: Vec::new(),
+        },
+    });
     let (json, bin) = generated_model(false);
     let mut json = json;
-    json["buffers"][0]["uri"] = json!(format!("data:application/octet-stream;base64,{}", base64_encode(&bin)));
-    seeds.push(Seed { name: "gen-data-uri.gltf".into(), body: Body::Model { json, bin: None, glb: false, sidecars: Vec::new() } });
+    json["buffers"][0]["uri"] = json!(format!(
+        "data:application/octet-stream;base64,{}",
+        base64_encode(&bin)
+    ));
+    seeds.push(Seed {
+        name: "gen-data-uri.gltf".into(),
+        body: Body::Model {
+            json,
+            bin: None,
+            glb: false,
+            sidecars: Vec::new(),
+        },
+    });
     let (mut json, bin) = generated_model(false);
     json["buffers"][0]["uri"] = json!("mesh.bin");
     json["images"] = json!([{"uri": "skin.png"}, {"uri": "tex/detail.jpg"}]);
@@ -357,9 +424,25 @@ pub fn load(demo: Option<&Path>, shared: Option<&Path>, corpus: Option<&Path>) -
         ("skin.png".to_string(), png(4, 4, [10, 20, 30, 255])),
         ("tex/detail.jpg".to_string(), jpeg(8, 8)),
     ];
-    seeds.push(Seed { name: "gen-files.gltf".into(), body: Body::Model { json, bin: None, glb: false, sidecars } });
+    seeds.push(Seed {
+        name: "gen-files.gltf".into(),
+        body: Body::Model {
+            json,
+            bin: None,
+            glb: false,
+            sidecars,
+        },
+    });
     let (json, bin) = generated_vrm1();
-    seeds.push(Seed { name: "gen-vrm1.vrm".into(), body: Body::Model { json, bin: Some(bin), glb: true, sidecars: Vec::new() } });
+    seeds.push(Seed {
+        name: "gen-vrm1.vrm".into(),
+        body: Body::Model {
+            json,
+            bin: Some(bin),
+            glb: true,
+            sidecars: Vec::new(),
+        },
+    });
     if let Some(demo) = demo {
         if let Some(seed) = shared_seed(demo, "demo.glb".into()) {
             seeds.push(seed);
@@ -372,7 +455,10 @@ pub fn load(demo: Option<&Path>, shared: Option<&Path>, corpus: Option<&Path>) -
         for (i, text) in LOOKS.iter().enumerate() {
             seeds.push(Seed {
                 name: format!("look-{i}.toml"),
-                body: Body::Look { text: (*text).to_string(), sidecars: sidecars.clone() },
+                body: Body::Look {
+                    text: (*text).to_string(),
+                    sidecars: sidecars.clone(),
+                },
             });
         }
     }
@@ -381,7 +467,10 @@ pub fn load(demo: Option<&Path>, shared: Option<&Path>, corpus: Option<&Path>) -
         let mut files = Vec::new();
         walk(root, &mut files);
         for path in files {
-            let name = format!("{prefix}/{}", path.strip_prefix(root).unwrap_or(&path).display());
+            let name = format!(
+                "{prefix}/{}",
+                path.strip_prefix(root).unwrap_or(&path).display()
+            );
             if let Some(seed) = shared_seed(&path, name) {
                 seeds.push(seed);
             }

@@ -46,7 +46,10 @@ pub fn apply_look(scene: &mut Scene, look_path: &Path, limits: &Limits) -> Resul
     let text = String::from_utf8(bytes).map_err(|_| look_err("the file is not UTF-8".into()))?;
     let look: LookFile = toml::from_str(&text).map_err(|e| look_err(toml_message(&e, &text)))?;
     let origin = uri::Origin::of(look_path)?;
-    for (key, count) in [("heads", look.heads.len()), ("materials", look.materials.len())] {
+    for (key, count) in [
+        ("heads", look.heads.len()),
+        ("materials", look.materials.len()),
+    ] {
         if count > MAX_LOOK_ENTRIES {
             return Err(look_err(format!(
                 "{count} [[{key}]] entries, more than the cap of {MAX_LOOK_ENTRIES}"

@@ -119,7 +119,8 @@ fn match_entries(
         map
     }
     let (in_gltf, in_entries) = (tally(gltf), tally(entries));
-    let unique = |map: &HashMap<&str, (usize, usize)>, n: &str| map.get(n).is_some_and(|c| c.0 == 1);
+    let unique =
+        |map: &HashMap<&str, (usize, usize)>, n: &str| map.get(n).is_some_and(|c| c.0 == 1);
     let by_name = !entries.is_empty()
         && entries
             .iter()

@@ -9,8 +9,8 @@ use crate::scene::{
     SceneError, TextureTransformBind,
 };
 use glam::{Vec2, Vec4};
-use std::collections::HashMap;
 use gltf::json::Root;
+use std::collections::HashMap;
 
 /// The colour bind of a 0.x MToon property name.
 fn color_type(property: &str) -> Option<MaterialColorType> {
