@@ -207,6 +207,7 @@ fn the_mutation_engine_runs_without_findings() {
         hang_after: Duration::from_secs(10),
         limits: Limits::default(),
         verbose: false,
+        summary: None,
     };
     let summary = sumi_fuzz::run::fuzz(&config, &seeds);
     let _ = std::fs::remove_dir_all(&dir);

@@ -130,12 +130,11 @@ fn main() {
         "sumi-fuzz: {} seeds load unmutated and are used",
         seeds.len()
     );
+    std::fs::create_dir_all(&out).expect("creating the output folder");
     let summary = fuzz(&config, &seeds);
     print!("{}", summary.text());
-    std::fs::create_dir_all(&out).expect("creating the output folder");
     let path = out.join(format!("summary-seed{seed}.json"));
-    let text = serde_json::to_string_pretty(&summary.json()).expect("summary as JSON");
-    std::fs::write(&path, text).expect("writing the summary");
+    summary.write(&path);
     eprintln!("summary written to {}", path.display());
 }
 
@@ -159,6 +158,7 @@ fn config_for(
         hang_after: Duration::from_secs(10),
         limits: Default::default(),
         verbose: true,
+        summary: Some(out.join(format!("summary-seed{seed}.json"))),
     }
 }
 

@@ -152,7 +152,7 @@ fn mutate_png(rng: &mut Rng, data: &mut Vec<u8>) {
 
 fn mutate_jpeg(rng: &mut Rng, data: &mut Vec<u8>) {
     let sof = (0..data.len().saturating_sub(9))
-        .find(|&i| data[i] == 0xFF && matches!(data[i + 1], 0xC0 | 0xC1 | 0xC2));
+        .find(|&i| data[i] == 0xFF && matches!(data[i + 1], 0xC0..=0xC2));
     match (rng.below(4), sof) {
         (0 | 1, Some(i)) => {
             // Height at i+5, width at i+7 (big-endian u16); components at i+9.

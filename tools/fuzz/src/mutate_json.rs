@@ -107,7 +107,10 @@ pub fn paths(v: &Value, cap: usize) -> Vec<Vec<Step>> {
             }
             _ => {}
         }
-        out.push(path);
+        // The root stays an object: replacing it only ever reaches the same error.
+        if !path.is_empty() {
+            out.push(path);
+        }
     }
     out
 }
@@ -267,6 +270,9 @@ fn index_like(rng: &mut Rng, root: &Value) -> Value {
 /// One generic mutation at a random path.
 pub fn mutate_generic(rng: &mut Rng, root: &mut Value) {
     let all = paths(root, 200_000);
+    if all.is_empty() {
+        return;
+    }
     let path = rng.pick(&all).clone();
     mutate_at(rng, root, &path);
 }
@@ -412,7 +418,9 @@ pub fn mutate_extension(rng: &mut Rng, root: &mut Value) {
 /// a very deep chain.
 pub fn mutate_hierarchy(rng: &mut Rng, root: &mut Value) {
     let Some(nodes) = root.get_mut("nodes").and_then(Value::as_array_mut) else {
-        root["nodes"] = json!([{"children": [0]}]);
+        if let Some(m) = root.as_object_mut() {
+            m.insert("nodes".into(), json!([{"children": [0]}]));
+        }
         return;
     };
     if nodes.is_empty() {
@@ -480,8 +488,8 @@ pub fn mutate_data_uri(rng: &mut Rng, root: &mut Value) {
     let all = paths(root, 200_000);
     let uris: Vec<&Vec<Step>> = all.iter().filter(|p| last_key(p) == Some("uri")).collect();
     if uris.is_empty() {
-        if let Some(b) = root.pointer_mut("/buffers/0") {
-            b["uri"] = hostile_string(rng);
+        if let Some(b) = root.pointer_mut("/buffers/0").and_then(Value::as_object_mut) {
+            b.insert("uri".into(), hostile_string(rng));
         }
         return;
     }

@@ -81,6 +81,8 @@ pub struct Summary {
     pub findings: Vec<Finding>,
     /// Findings by key, counted (repeats included).
     pub finding_counts: BTreeMap<String, u64>,
+    /// Inputs skipped because a mutator panicked (a fuzzer bug, not a loader one).
+    pub engine_errors: u64,
 }
 
 impl Summary {
@@ -104,6 +106,7 @@ impl Summary {
             slowest: (Duration::ZERO, String::new()),
             findings: Vec::new(),
             finding_counts: BTreeMap::new(),
+            engine_errors: 0,
         }
     }
 
@@ -224,6 +227,12 @@ impl Summary {
         out
     }
 
+    /// Writes [`Summary::json`] to `path`.
+    pub fn write(&self, path: &std::path::Path) {
+        let text = serde_json::to_string_pretty(&self.json()).expect("summary as JSON");
+        std::fs::write(path, text).expect("writing the summary");
+    }
+
     /// The summary as JSON (every error shape included).
     pub fn json(&self) -> serde_json::Value {
         let mut errors: Vec<_> = self.errors.iter().collect();
@@ -238,6 +247,7 @@ impl Summary {
             "panics": self.panics,
             "hangs": self.hangs,
             "over_limit": self.over_limit,
+            "engine_errors": self.engine_errors,
             "allocation_budget_bytes": self.budget,
             "allocator_counted": self.counted,
             "peak_live_heap_bytes": self.peak_live.0,

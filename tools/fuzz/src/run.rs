@@ -39,6 +39,8 @@ pub struct Config {
     pub limits: Limits,
     /// Print progress lines.
     pub verbose: bool,
+    /// Where the summary JSON is rewritten every minute while the run goes on.
+    pub summary: Option<PathBuf>,
 }
 
 /// The largest single allocation an input may make: what [`Limits`] allow, the largest of
@@ -405,7 +407,11 @@ pub fn fuzz(config: &Config, seeds: &[Seed]) -> Summary {
             break;
         }
         let case = case::plan(&mut rng, seeds);
-        let files = case::build(seeds, &case);
+        // A mutator bug must not end the run: it is counted and the input skipped.
+        let Ok(files) = std::panic::catch_unwind(|| case::build(seeds, &case)) else {
+            summary.engine_errors += 1;
+            continue;
+        };
         let exec = runner.run(&files);
         let what = case::describe(seeds, &case);
         summary.record(&exec, &what, &scratch);
@@ -452,6 +458,10 @@ pub fn fuzz(config: &Config, seeds: &[Seed]) -> Summary {
         if config.verbose && last_print.elapsed() > Duration::from_secs(60) {
             last_print = Instant::now();
             eprintln!("{}", summary.progress_line(start.elapsed()));
+            if let Some(path) = &config.summary {
+                summary.wall = start.elapsed();
+                summary.write(path);
+            }
         }
     }
     summary.wall = start.elapsed();
