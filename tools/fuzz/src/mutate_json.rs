@@ -488,7 +488,10 @@ pub fn mutate_data_uri(rng: &mut Rng, root: &mut Value) {
     let all = paths(root, 200_000);
     let uris: Vec<&Vec<Step>> = all.iter().filter(|p| last_key(p) == Some("uri")).collect();
     if uris.is_empty() {
-        if let Some(b) = root.pointer_mut("/buffers/0").and_then(Value::as_object_mut) {
+        if let Some(b) = root
+            .pointer_mut("/buffers/0")
+            .and_then(Value::as_object_mut)
+        {
             b.insert("uri".into(), hostile_string(rng));
         }
         return;
