@@ -438,3 +438,29 @@ fn non_unorm_uvs_are_refused() {
     let path = write_json(&dir, "uv.gltf", &doc);
     expect_error(load(&path), "uv.gltf", &["TEXCOORD_0", "normalized"]);
 }
+
+#[test]
+fn decoded_images_are_capped_in_total() {
+    // One small PNG named by 50 image entries decodes 50 times: the total is capped.
+    let dir = TempDir::new("image-total");
+    dir.write("tile.png", png(32, 32, [9, 9, 9, 255]));
+    let images: Vec<_> = (0..50).map(|_| json!({"uri": "tile.png"})).collect();
+    let path = write_json(
+        &dir,
+        "many.gltf",
+        &json!({"asset": {"version": "2.0"}, "images": images}),
+    );
+    let limits = Limits {
+        max_image_bytes: 32 * 32 * 4 * 10,
+        ..Limits::default()
+    };
+    expect_error(
+        scene::load(&path, None, &limits),
+        "many.gltf",
+        &["too large", "max_image_bytes", "image 10"],
+    );
+    assert_eq!(
+        load(&path).expect("within the default cap").images.len(),
+        50
+    );
+}
