@@ -180,6 +180,27 @@ fn generated_regressions_finish() {
     let error = load_bounded_with(&path, None, 20, limits).expect_err("over max_image_bytes");
     assert!(error.contains("max_image_bytes"), "{error}");
     assert!(load_bounded(&path, None, 20), "within the default cap");
+    // The run-3 hang (Suzanne with its images array inflated to 1002 entries naming its two
+    // PNGs: each decoded again): images with the same source now decode once.
+    std::fs::write(
+        dir.join("big.png"),
+        sumi_fuzz::seeds::png(512, 512, [9, 9, 9, 255]),
+    )
+    .expect("png");
+    let path = dir.join("aliased-images.gltf");
+    write_json(
+        &path,
+        &json!({
+            "asset": {"version": "2.0"},
+            "images": (0..1000).map(|_| json!({"uri": "big.png"})).collect::<Vec<_>>()
+        }),
+    );
+    let scene = scene::load(&path, None, &Limits::default()).expect("1000 copies of 1 MiB fit");
+    assert_eq!(scene.images.len(), 1000);
+    assert!(scene
+        .images
+        .iter()
+        .all(|i| i.rgba8 == scene.images[0].rgba8 && i.width == 512));
     let _ = std::fs::remove_dir_all(&dir);
 }
 

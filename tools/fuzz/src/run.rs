@@ -421,7 +421,11 @@ pub fn fuzz(config: &Config, seeds: &[Seed]) -> Summary {
                 Outcome::Hung => format!("over {:?}", config.hang_after),
                 _ => format!("largest allocation {} bytes", exec.usage.largest),
             };
-            let key = format!("{class}: {}", crate::report::shape(&detail));
+            // Panics are told apart by message; hangs and over-limit inputs by seed and kinds.
+            let key = match exec.outcome {
+                Outcome::Panicked(_) => format!("{class}: {}", crate::report::shape(&detail)),
+                _ => format!("{class}: {}", case::describe(seeds, &case)),
+            };
             if !summary.has_finding(&key) {
                 let (small, small_exec) = minimise(&mut runner, seeds, &case, class, budget);
                 let small_files = case::build(seeds, &small);

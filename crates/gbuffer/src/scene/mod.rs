@@ -56,7 +56,7 @@ impl Default for Limits {
         Limits {
             max_file_bytes: 512 << 20,
             max_image_side: 8192,
-            max_image_bytes: 4 << 30,
+            max_image_bytes: 2 << 30,
             max_vertices: 16 << 20,
             max_indices: 64 << 20,
         }

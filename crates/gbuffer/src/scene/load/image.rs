@@ -4,6 +4,7 @@ use super::{buffers, Ctx};
 use crate::scene::{ImageData, Limits, SceneError};
 use gltf::json;
 use std::borrow::Cow;
+use std::collections::HashMap;
 use std::io::Cursor;
 use std::path::Path;
 
@@ -74,14 +75,24 @@ pub(crate) fn decode(
     })
 }
 
-/// Decodes every image of the document, in order.
+/// Where an image's bytes come from: images with the same source decode once.
+#[derive(PartialEq, Eq, Hash)]
+enum Source<'r> {
+    Uri(&'r str),
+    View(usize),
+}
+
+/// Decodes every image of the document, in order. An image whose source (URI or buffer
+/// view) an earlier image has is a copy of it, not decoded again; copies count against
+/// `max_image_bytes` too.
 pub(crate) fn decode_gltf_images(
     root: &json::Root,
     buffers: &[Cow<'_, [u8]>],
     ctx: &Ctx,
 ) -> Result<Vec<ImageData>, SceneError> {
-    let mut out = Vec::with_capacity(root.images.len());
+    let mut out: Vec<ImageData> = Vec::with_capacity(root.images.len());
     let mut decoded = 0u64;
+    let mut first_of: HashMap<Source, usize> = HashMap::new();
     for (i, image) in root.images.iter().enumerate() {
         let shown = image.name.clone().or_else(|| {
             image
@@ -91,6 +102,29 @@ pub(crate) fn decode_gltf_images(
                 .map(|u| u.rsplit('/').next().unwrap_or(u).to_string())
         });
         let name = super::label("image", i, shown.as_deref());
+        let source = match (&image.uri, image.buffer_view) {
+            (Some(uri), _) => Some(Source::Uri(uri.as_str())),
+            (None, Some(view)) => Some(Source::View(view.value())),
+            (None, None) => None,
+        };
+        if let Some(&first) = source.as_ref().and_then(|s| first_of.get(s)) {
+            let copy = &out[first];
+            let total = decoded.saturating_add(copy.rgba8.len() as u64);
+            if total > ctx.limits.max_image_bytes {
+                return Err(ctx.too_large(format!(
+                    "{name} (a copy of image {first}) brings the decoded images to {total} \
+                     bytes, the limit (max_image_bytes) is {}",
+                    ctx.limits.max_image_bytes
+                )));
+            }
+            let image = ImageData {
+                name: name.clone(),
+                ..copy.clone()
+            };
+            decoded = total;
+            out.push(image);
+            continue;
+        }
         let bytes: Cow<[u8]> = match (&image.uri, image.buffer_view) {
             (Some(uri), _) => Cow::Owned(ctx.origin.read_uri(uri, ctx.limits)?),
             (None, Some(view)) => Cow::Borrowed(buffers::view(root, buffers, view.value(), ctx)?.0),
@@ -100,6 +134,9 @@ pub(crate) fn decode_gltf_images(
         };
         let image = decode(&bytes, &name, ctx.path, ctx.limits, decoded)?;
         decoded += image.rgba8.len() as u64;
+        if let Some(source) = source {
+            first_of.insert(source, out.len());
+        }
         out.push(image);
     }
     Ok(out)
