@@ -4,7 +4,7 @@
 mod scene_support;
 
 use scene_support::*;
-use serde_json::json;
+use serde_json::{json, Value};
 use sumi_gbuffer::scene::{self, Limits, SceneError};
 
 fn load(path: &std::path::Path) -> Result<scene::Scene, SceneError> {
@@ -309,6 +309,31 @@ fn image_header_claims_100000_squared() {
     doc["images"] = json!([{"uri": "c.png"}]);
     let path = write_json(&dir, "corrupt.gltf", &doc);
     expect_error(load(&path), "corrupt.gltf", &["image 0 (c.png)"]);
+}
+
+#[test]
+fn many_buffers_naming_one_file_are_capped_in_total() {
+    // Found by the fuzzer: 102 301 buffer entries naming one 590 KB file were each read
+    // (60 GB in all). The declared lengths are now capped together, before any read.
+    let dir = TempDir::new("buffers");
+    let mut doc = one_quad(json!({}));
+    dir.write("shared.bin", vec![0u8; 600]);
+    let buffers: Vec<Value> = (0..2000)
+        .map(|_| json!({"byteLength": 600, "uri": "shared.bin"}))
+        .collect();
+    doc["buffers"] = Value::Array(buffers);
+    let path = write_json(&dir, "buffers.gltf", &doc);
+    let limits = Limits {
+        max_file_bytes: 1 << 20,
+        ..Limits::default()
+    };
+    let start = std::time::Instant::now();
+    expect_error(
+        scene::load(&path, None, &limits),
+        "buffers.gltf",
+        &["2000 buffers", "more bytes together", "max_file_bytes"],
+    );
+    assert!(start.elapsed().as_secs() < 5, "refused before reading");
 }
 
 #[test]

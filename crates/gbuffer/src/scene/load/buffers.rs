@@ -6,12 +6,26 @@ use crate::scene::SceneError;
 use gltf::json;
 use std::borrow::Cow;
 
-/// The bytes of every buffer of `root`, in order, each exactly `byteLength` long.
+/// The bytes of every buffer of `root`, in order, each exactly `byteLength` long. All
+/// buffers together may declare at most `max_file_bytes` (checked before any is read: many
+/// buffer entries naming one file would otherwise read it again and again).
 pub(crate) fn resolve<'a>(
     root: &json::Root,
     bin: Option<&'a [u8]>,
     ctx: &Ctx,
 ) -> Result<Vec<Cow<'a, [u8]>>, SceneError> {
+    let total = root
+        .buffers
+        .iter()
+        .try_fold(0u64, |sum, b| sum.checked_add(b.byte_length.0))
+        .filter(|&sum| sum <= ctx.limits.max_file_bytes);
+    if total.is_none() {
+        return Err(ctx.too_large(format!(
+            "the {} buffers declare more bytes together than the limit (max_file_bytes) of {}",
+            root.buffers.len(),
+            ctx.limits.max_file_bytes
+        )));
+    }
     let mut out = Vec::with_capacity(root.buffers.len());
     for (i, buffer) in root.buffers.iter().enumerate() {
         let what = label("buffer", i, buffer.name.as_deref());
