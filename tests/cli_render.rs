@@ -4,6 +4,7 @@
 
 mod common;
 
+use common::cli::sumi;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -22,14 +23,6 @@ model = "face"
 match = "Hair*"
 model = "hair"
 "#;
-
-fn sumi(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sumi"))
-        .env("SUMI_VALIDATION", "1")
-        .args(args)
-        .output()
-        .unwrap()
-}
 
 struct Scratch(PathBuf);
 

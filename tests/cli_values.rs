@@ -4,16 +4,8 @@
 
 mod common;
 
+use common::cli::sumi;
 use std::path::PathBuf;
-use std::process::{Command, Output};
-
-fn sumi(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sumi"))
-        .env("SUMI_VALIDATION", "1")
-        .args(args)
-        .output()
-        .unwrap()
-}
 
 struct Scratch(PathBuf);
 

@@ -1,6 +1,7 @@
 //! Helpers shared by the lavapipe integration tests.
 #![allow(dead_code)]
 
+pub mod cli;
 pub mod gbuffer;
 pub mod glb;
 pub mod golden;
