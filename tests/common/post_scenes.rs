@@ -39,6 +39,7 @@ fn primitive(name: &str, vertices: Vec<Vertex>, indices: Vec<u32>, material: usi
         indices,
         material,
         bounds,
+        ..Primitive::default()
     }
 }
 

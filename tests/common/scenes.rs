@@ -3,7 +3,7 @@
 
 use glam::{Mat4, Vec3};
 use sumi_gbuffer::scene::{
-    Aabb, ImageData, Instance, Material, Node, Primitive, SamplerInfo, Scene, Texture, Vertex,
+    Aabb, ImageData, Instance, Material, Node, Primitive, SamplerInfo, Scene, Texture, Trs, Vertex,
 };
 
 /// An axis-aligned quad facing +Z (counter-clockwise seen from +Z), centred at `center`
@@ -32,6 +32,7 @@ pub fn quad(name: &str, center: Vec3, half: [f32; 2], material: usize) -> Primit
         indices: vec![0, 1, 2, 0, 2, 3],
         material,
         bounds,
+        ..Primitive::default()
     }
 }
 
@@ -47,6 +48,11 @@ pub fn scene_of(
         parent: None,
         local: Mat4::IDENTITY,
         world: Mat4::IDENTITY,
+        rest: Trs::IDENTITY,
+        mesh: None,
+        skin: None,
+        weights: Vec::new(),
+        children: Vec::new(),
     };
     let bounds = primitives
         .iter()
@@ -57,6 +63,7 @@ pub fn scene_of(
                 primitive,
                 node: 0,
                 world: Mat4::IDENTITY,
+                skin: None,
             })
             .collect(),
         primitives,
@@ -140,5 +147,6 @@ pub fn sphere(
         indices,
         material,
         bounds,
+        ..Primitive::default()
     }
 }

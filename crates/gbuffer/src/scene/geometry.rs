@@ -45,8 +45,12 @@ pub struct Primitive {
     pub indices: Vec<u32>,
     /// Index into `Scene::materials`.
     pub material: usize,
-    /// Object-space bounds.
+    /// Object-space bounds (rest pose).
     pub bounds: Aabb,
+    /// Joint influences when the primitive is skinned (one per vertex).
+    pub skin: Option<crate::scene::SkinWeights>,
+    /// Morph targets (the same count for every primitive of a mesh).
+    pub targets: Vec<crate::scene::MorphTarget>,
 }
 
 /// An axis-aligned box; empty when `min > max`.

@@ -5,17 +5,22 @@
 //! Loading is all CPU work and never trusts its input: every index, range and size is
 //! checked, URIs may not leave the model's folder, and sizes are capped by [`Limits`].
 
+mod animation;
 mod avatar;
 mod error;
 mod geometry;
 mod load;
 mod look;
 mod material;
+mod morph;
+pub mod motion;
 mod mtoon;
 mod nodes;
+mod skin;
 mod texture;
 mod toon;
 
+pub use animation::{Animation, Channel, ChannelPath, Interpolation};
 pub use avatar::{
     AllowedUser, AnnotationTarget, Avatar, AvatarPermission, BoneRest, CommercialUsage,
     CreditNotation, Expression, ExpressionOverride, ExpressionPreset, FirstPerson, FirstPersonType,
@@ -28,8 +33,11 @@ pub use geometry::{Aabb, Primitive, Vertex};
 pub use load::load;
 pub use look::apply_look;
 pub use material::{AlphaMode, Material, TextureRef, TextureTransform};
+pub use morph::{Mesh, MorphTarget};
+pub use motion::{Pose, Trs};
 pub use mtoon::{MToonMaterial, MToonSource, OutlineWidthMode};
 pub use nodes::{Camera, Head, Instance, Light, LightKind, Node, Projection};
+pub use skin::{Skin, SkinWeights, MAX_INFLUENCES};
 pub use texture::{Filter, ImageData, SamplerInfo, Texture, Wrap};
 pub use toon::{RampRef, ToonMaterial, ToonModel, ToonNumber};
 
@@ -74,6 +82,12 @@ pub struct Scene {
     pub instances: Vec<Instance>,
     /// The node hierarchy with resolved world transforms.
     pub nodes: Vec<Node>,
+    /// glTF meshes: which primitives each holds, morph target names and default weights.
+    pub meshes: Vec<Mesh>,
+    /// Skins.
+    pub skins: Vec<Skin>,
+    /// Animations (clips).
+    pub animations: Vec<Animation>,
     /// Materials, in glTF order, plus a default material last when a primitive has none.
     pub materials: Vec<Material>,
     /// Textures: an image and how to sample it.
@@ -103,6 +117,9 @@ impl Default for Scene {
             primitives: Vec::new(),
             instances: Vec::new(),
             nodes: Vec::new(),
+            meshes: Vec::new(),
+            skins: Vec::new(),
+            animations: Vec::new(),
             materials: Vec::new(),
             textures: Vec::new(),
             images: Vec::new(),

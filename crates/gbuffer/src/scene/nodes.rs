@@ -11,8 +11,19 @@ pub struct Node {
     pub parent: Option<usize>,
     /// Local transform.
     pub local: Mat4,
-    /// World transform (parents applied).
+    /// World transform (parents applied), in the rest pose.
     pub world: Mat4,
+    /// The local transform as translation, rotation and scale (what animations drive).
+    pub rest: crate::scene::Trs,
+    /// The glTF mesh it places (index into `Scene::meshes`), if any.
+    pub mesh: Option<usize>,
+    /// The skin that deforms its mesh (index into `Scene::skins`), if any.
+    pub skin: Option<usize>,
+    /// Default morph weights of its mesh (`node.weights`, else `mesh.weights`); empty when
+    /// the mesh has no morph targets.
+    pub weights: Vec<f32>,
+    /// Child nodes.
+    pub children: Vec<usize>,
 }
 
 /// One draw: a primitive under a node.
@@ -22,8 +33,11 @@ pub struct Instance {
     pub primitive: usize,
     /// Index into `Scene::nodes`.
     pub node: usize,
-    /// The node's world transform.
+    /// The node's world transform (in the rest pose).
     pub world: Mat4,
+    /// The skin that deforms it (index into `Scene::skins`): its vertices are skinned into
+    /// world space and `world` is not applied (glTF ignores a skinned node's transform).
+    pub skin: Option<usize>,
 }
 
 /// A camera's projection.

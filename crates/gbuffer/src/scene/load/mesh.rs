@@ -281,6 +281,8 @@ fn build_primitive(
         indices,
         material: material_index,
         bounds,
+        skin: None,
+        targets: Vec::new(),
     })
 }
 

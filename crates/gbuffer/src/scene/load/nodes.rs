@@ -3,7 +3,7 @@
 
 use super::{label, Ctx};
 use crate::scene::{
-    Aabb, Camera, Instance, Light, LightKind, Node, Primitive, Projection, SceneError,
+    Aabb, Camera, Instance, Light, LightKind, Node, Primitive, Projection, SceneError, Trs,
 };
 use glam::{Mat4, Quat, Vec3};
 use gltf::json::{self, camera::Type as CameraType, validation::Checked};
@@ -41,6 +41,20 @@ fn local_matrix(node: &json::Node, what: &str, ctx: &Ctx) -> Result<Mat4, SceneE
         return Err(ctx.content(format!("{what}: non-finite transform")));
     }
     Ok(m)
+}
+
+/// The node's local transform as TRS: the file's values when it gives them (normalised
+/// rotation), the decomposition of `matrix` otherwise (glTF forbids animating matrix nodes).
+fn rest_trs(node: &json::Node, local: &Mat4) -> Trs {
+    if node.matrix.is_some() {
+        return Trs::from_matrix(local);
+    }
+    let (scale, rotation, translation) = local.to_scale_rotation_translation();
+    Trs {
+        translation: node.translation.map_or(translation, Vec3::from_array),
+        rotation: rotation.normalize(),
+        scale: node.scale.map_or(scale, Vec3::from_array),
+    }
 }
 
 /// Resolves the hierarchy and places the default scene's content.
@@ -113,6 +127,16 @@ pub(crate) fn place(
             parent: parent[i],
             local: locals[i],
             world: w,
+            rest: rest_trs(&root.nodes[i], &locals[i]),
+            mesh: root.nodes[i].mesh.map(|m| m.value()),
+            skin: root.nodes[i].skin.map(|s| s.value()),
+            weights: Vec::new(),
+            children: root.nodes[i]
+                .children
+                .iter()
+                .flatten()
+                .map(|c| c.value())
+                .collect(),
         });
     }
 
@@ -186,6 +210,7 @@ fn place_node(
                 primitive: p,
                 node: i,
                 world,
+                skin: node.skin.map(|s| s.value()),
             });
         }
     }
