@@ -20,7 +20,7 @@ mod skin;
 mod texture;
 mod toon;
 
-pub use animation::{Animation, Channel, ChannelPath, Interpolation};
+pub use animation::{Animation, Channel, ChannelPath, Interpolation, Playback};
 pub use avatar::{
     AllowedUser, AnnotationTarget, Avatar, AvatarPermission, BoneRest, CommercialUsage,
     CreditNotation, Expression, ExpressionOverride, ExpressionPreset, FirstPerson, FirstPersonType,
