@@ -2,6 +2,7 @@
 
 use sumi_core::graph::{ImageHandle, RenderGraph};
 use sumi_gbuffer::base_pass::{add_base_passes_with, BasePipelines, GBufferTargets};
+use sumi_gbuffer::deform::add_deform_pass;
 use sumi_gbuffer::upload::GpuScene;
 use sumi_post::{add_post_passes, PostPipelines, PostSettings};
 use sumi_toon::{LightingVariant, ToonLighting};
@@ -72,12 +73,14 @@ pub fn add_frame_passes<'a>(
     request: &FrameRequest,
 ) -> FramePasses {
     let lighting = pipelines.lighting;
-    let shadow_map = lighting.add_shadow_pass(graph, scene, pipelines.base);
+    let geometry = add_deform_pass(graph, scene, pipelines.base.deform());
+    let shadow_map = lighting.add_shadow_pass(graph, scene, pipelines.base, &geometry);
     // The colour targets are read outside drawn pixels only when the G-buffer is read back.
     let gbuffer = add_base_passes_with(
         graph,
         scene,
         pipelines.base,
+        &geometry,
         request.width,
         request.height,
         request.gbuffer,

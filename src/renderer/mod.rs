@@ -22,7 +22,7 @@ use sumi_core::MemoryEstimate;
 use sumi_gbuffer::base_pass::BasePipelines;
 use sumi_gbuffer::camera::View;
 use sumi_gbuffer::inspect::{add_pixel_readback, PixelInfo};
-use sumi_gbuffer::scene::{self, Limits, Scene};
+use sumi_gbuffer::scene::{self, Limits, Pose, Scene};
 use sumi_gbuffer::upload::GpuScene;
 use sumi_post::PostPipelines;
 use sumi_toon::{LightRig, ToonLighting};
@@ -33,6 +33,8 @@ pub struct Renderer {
     scene: Scene,
     state: GpuState,
     executor: GraphExecutor,
+    /// The rig as the host set it (before culling against the posed bounds).
+    rig: LightRig,
 }
 
 /// The uploaded scene and the pipelines of its passes (apart from the executor, so a graph
@@ -230,6 +232,7 @@ impl Renderer {
                 post: PostPipelines::new(device).context("creating the post passes")?,
             },
             executor: GraphExecutor::new(device)?,
+            rig: LightRig::default(),
         })
     }
 
@@ -254,9 +257,28 @@ impl Renderer {
         Ok(self.state.gpu.set_view(view)?)
     }
 
-    /// Sets the lights of the next frames (the shadow map is fitted to the scene bounds).
+    /// Sets the lights of the next frames (the shadow map is fitted to the posed bounds).
     pub fn set_lights(&mut self, rig: &LightRig) -> Result<()> {
-        Ok(self.state.lighting.set_lights(rig, &self.scene.bounds)?)
+        self.rig = rig.clone();
+        Ok(self
+            .state
+            .lighting
+            .set_lights(rig, &self.state.gpu.bounds)?)
+    }
+
+    /// Poses the scene for the next frames (node transforms, skinning, morph weights); the
+    /// bounds, and with them the shadow-map fit, follow the posed geometry.
+    pub fn set_pose(&mut self, pose: &Pose) -> Result<()> {
+        self.state.gpu.set_pose(&self.scene, pose)?;
+        Ok(self
+            .state
+            .lighting
+            .set_lights(&self.rig, &self.state.gpu.bounds)?)
+    }
+
+    /// World bounds of the scene in the pose last set (the rest pose before any).
+    pub fn bounds(&self) -> scene::Aabb {
+        self.state.gpu.bounds
     }
 
     /// The estimated device memory of a frame of `request` as [`Renderer::render`] runs

@@ -7,6 +7,7 @@ use sumi_core::graph::{GraphExecutor, ReadbackRegion, RenderGraph};
 use sumi_core::{vk, Device};
 use sumi_gbuffer::base_pass::{add_base_passes, BasePipelines};
 use sumi_gbuffer::camera::View;
+use sumi_gbuffer::deform::SceneGeometry;
 use sumi_gbuffer::gpu_types::MaterialParams;
 use sumi_gbuffer::scene::LightKind;
 use sumi_gbuffer::scene::Scene;
@@ -55,7 +56,7 @@ pub fn render_lit(
     lighting.set_lights(rig, &scene.bounds).expect("lights");
     let mut executor = GraphExecutor::new(device).expect("executor");
     let mut graph = RenderGraph::new();
-    let shadow_map = lighting.add_shadow_pass(&mut graph, &gpu, &base);
+    let shadow_map = lighting.add_shadow_pass(&mut graph, &gpu, &base, &SceneGeometry::REST);
     let gbuffer = add_base_passes(&mut graph, &gpu, &base, w, h);
     let hdr = lighting.add_lighting_pass(&mut graph, &gpu, &gbuffer, shadow_map.as_ref(), variant);
     let ids: Vec<_> = gbuffer.targets.iter().map(|t| graph.readback(t)).collect();

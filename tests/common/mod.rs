@@ -6,6 +6,7 @@ pub mod gbuffer;
 pub mod glb;
 pub mod golden;
 pub mod lit;
+pub mod posed;
 pub mod post_render;
 pub mod post_scenes;
 pub mod scenes;

@@ -7,6 +7,7 @@ use sumi_core::graph::{GraphExecutor, ReadbackRegion, RenderGraph};
 use sumi_core::{vk, Device};
 use sumi_gbuffer::base_pass::{add_base_passes, BasePipelines};
 use sumi_gbuffer::camera::View;
+use sumi_gbuffer::deform::SceneGeometry;
 use sumi_gbuffer::gpu_types::{FrameUniforms, MaterialParams};
 use sumi_gbuffer::scene::Scene;
 use sumi_gbuffer::upload::GpuScene;
@@ -97,9 +98,9 @@ impl<'d> PostRig<'d> {
     pub fn render(&mut self, settings: &PostSettings, chain: Chain, read: bool) -> PostFrame {
         let (w, h) = (self.view.width, self.view.height);
         let mut graph = RenderGraph::new();
-        let shadow_map = self
-            .lighting
-            .add_shadow_pass(&mut graph, &self.gpu, &self.base);
+        let shadow_map =
+            self.lighting
+                .add_shadow_pass(&mut graph, &self.gpu, &self.base, &SceneGeometry::REST);
         let gbuffer = add_base_passes(&mut graph, &self.gpu, &self.base, w, h);
         let lit = self.lighting.add_lighting_pass(
             &mut graph,

@@ -10,6 +10,7 @@ use sumi_core::gpu_struct;
 pub mod base_pass;
 pub mod camera;
 pub mod debug_view;
+pub mod deform;
 pub mod encoding;
 pub mod error;
 pub mod gpu_types;

@@ -14,6 +14,7 @@ use sumi_gbuffer::base_pass::{
     add_depth_pass, BasePipelines, DepthPass, GBufferTargets, DEPTH_FORMAT,
 };
 use sumi_gbuffer::camera::View;
+use sumi_gbuffer::deform::SceneGeometry;
 use sumi_gbuffer::gpu_types::FrameUniforms;
 use sumi_gbuffer::gpu_types::{STENCIL_FACE, STENCIL_HAIR, STENCIL_MTOON, STENCIL_TOON};
 use sumi_gbuffer::upload::GpuScene;
@@ -240,12 +241,14 @@ impl ToonLighting {
         &self.rig
     }
 
-    /// Adds the main light's shadow-map pass when the rig casts one; returns its depth.
+    /// Adds the main light's shadow-map pass when the rig casts one, drawing `geometry`
+    /// (the frame's posed vertices, or `SceneGeometry::REST`); returns its depth.
     pub fn add_shadow_pass<'a>(
         &'a self,
         graph: &mut RenderGraph<'a>,
         scene: &'a GpuScene,
         pipelines: &'a BasePipelines,
+        geometry: &SceneGeometry,
     ) -> Option<ImageHandle> {
         if !self.rig.casts_shadow_map() {
             return None;
@@ -257,6 +260,7 @@ impl ToonLighting {
             pipelines,
             DepthPass {
                 name: "shadow map",
+                geometry,
                 frame_uniforms: self.shadow_frame.raw,
                 width: resolution,
                 height: resolution,

@@ -9,6 +9,7 @@ use sumi_core::graph::{GraphExecutor, ReadbackRegion, RenderGraph};
 use sumi_core::{vk, Device, DeviceOptions};
 use sumi_gbuffer::base_pass::{add_base_passes, BasePipelines};
 use sumi_gbuffer::camera::View;
+use sumi_gbuffer::deform::SceneGeometry;
 use sumi_gbuffer::encoding::FLAG_EYEBROW;
 use sumi_gbuffer::scene::{self, Limits, Scene};
 use sumi_gbuffer::upload::GpuScene;
@@ -94,7 +95,7 @@ fn render(device: &Device, scene: &Scene, view: &View, rig: Option<&LightRig>) -
     let mut graph = RenderGraph::new();
     let shadow = lighting
         .as_ref()
-        .and_then(|l| l.add_shadow_pass(&mut graph, &gpu, &base));
+        .and_then(|l| l.add_shadow_pass(&mut graph, &gpu, &base, &SceneGeometry::REST));
     let targets = add_base_passes(&mut graph, &gpu, &base, w, h);
     let hdr = lighting.as_ref().map(|l| {
         l.add_lighting_pass(

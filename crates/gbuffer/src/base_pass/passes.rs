@@ -4,6 +4,7 @@
 use super::pipelines::{
     BasePipelines, CUSTOM_DEPTH_FORMAT, DEPTH_FORMAT, SLOT_BINDINGS, TABLE_BINDINGS,
 };
+use crate::deform::{add_deform_pass, SceneGeometry};
 use crate::gpu_types::TEXTURE_SLOTS;
 use crate::layout::TARGETS;
 use crate::pack::target_format;
@@ -11,7 +12,7 @@ use crate::shaders::depth_only_frag;
 use crate::upload::{Draw, GpuScene};
 use sumi_core::graph::StaticDescriptor;
 use sumi_core::graph::{
-    ClearValue, ImageHandle, LoadOp, PassContext, PassKind, RenderGraph, TransientImage,
+    Access, ClearValue, ImageHandle, LoadOp, PassContext, PassKind, RenderGraph, TransientImage,
 };
 use sumi_core::vk;
 use sumi_core::{CoreError, DescriptorKind, Pipeline};
@@ -46,10 +47,13 @@ fn missing(kind: &str) -> CoreError {
 }
 
 /// Records `draws` with the pipeline `pick` gives each, binding the tables once per pipeline
-/// and the material's textures per draw.
+/// and the material's textures per draw. Deformed instances read the posed vertex buffer
+/// when `posed` (the frame ran the deform pass), the rest vertices otherwise.
+#[allow(clippy::too_many_arguments)]
 fn record_draws<'p>(
     ctx: &mut PassContext<'_>,
     scene: &GpuScene,
+    posed: bool,
     draws: impl Iterator<Item = &'p Draw>,
     pick: impl Fn(&Draw) -> Option<&'p Pipeline>,
     slot_bindings: &[u32],
@@ -60,9 +64,19 @@ fn record_draws<'p>(
     let mut tables = scene.table_descriptors(frame, instances, materials);
     tables[0] = StaticDescriptor::buffer(frame, DescriptorKind::UniformBuffer, frame_uniforms);
     let mut bound: Option<*const Pipeline> = None;
-    ctx.bind_vertex_buffer(scene.vertices.raw, 0);
+    let posed_buffer = scene.deform.as_ref().filter(|_| posed).map(|d| d.posed.raw);
+    let mut vertex_buffer = scene.vertices.raw;
+    ctx.bind_vertex_buffer(vertex_buffer, 0);
     ctx.bind_index_buffer_u32(scene.indices.raw);
     for draw in draws {
+        let (buffer, vertex_offset) = match (posed_buffer, draw.posed_vertex_offset) {
+            (Some(b), Some(offset)) => (b, offset),
+            _ => (scene.vertices.raw, draw.vertex_offset),
+        };
+        if buffer != vertex_buffer {
+            ctx.bind_vertex_buffer(buffer, 0);
+            vertex_buffer = buffer;
+        }
         let pipeline = pick(draw).ok_or_else(|| missing("base"))?;
         let textures = scene.material_descriptors(draw.material, slot_bindings);
         if bound != Some(pipeline as *const Pipeline) {
@@ -77,14 +91,15 @@ fn record_draws<'p>(
             ctx.set_stencil_reference(draw.stencil);
         }
         ctx.push_constants(pipeline, &push_constants(draw))?;
-        ctx.draw_indexed(draw.index_count, draw.first_index, draw.vertex_offset);
+        ctx.draw_indexed(draw.index_count, draw.first_index, vertex_offset);
     }
     Ok(())
 }
 
-/// Adds the base pass and the two depth-only passes for `scene` at `width` x `height`
-/// (the view comes from [`GpuScene::set_view`]). Every G-buffer texel is defined: the
-/// background is cleared to 0 (what AOVs, debug views and read-backs need).
+/// Adds the deform pass (when the scene deforms), the base pass and the two depth-only
+/// passes for `scene` at `width` x `height` (the view comes from [`GpuScene::set_view`],
+/// the pose from [`GpuScene::set_pose`]). Every G-buffer texel is defined: the background
+/// is cleared to 0 (what AOVs, debug views and read-backs need).
 pub fn add_base_passes<'a>(
     graph: &mut RenderGraph<'a>,
     scene: &'a GpuScene,
@@ -92,10 +107,19 @@ pub fn add_base_passes<'a>(
     width: u32,
     height: u32,
 ) -> GBufferTargets {
-    add_base_passes_with(graph, scene, pipelines, width, height, true)
+    let geometry = add_deform_pass(graph, scene, pipelines.deform());
+    add_base_passes_with(graph, scene, pipelines, &geometry, width, height, true)
 }
 
-/// [`add_base_passes`] with the choice of clearing the colour targets. Without the clear the
+/// Declares that the pass reads the frame's posed vertices, if any.
+fn read_geometry(pass: &mut sumi_core::graph::PassBuilder<'_, '_>, geometry: &SceneGeometry) {
+    if let Some(posed) = &geometry.posed {
+        pass.read_buffer(posed, Access::VertexBuffer);
+    }
+}
+
+/// [`add_base_passes`] with the frame's geometry (from [`add_deform_pass`], added once per
+/// frame before every drawing pass) and the choice of clearing the colour targets. Without the clear the
 /// colour targets are undefined where nothing is drawn (depth 1): the lighting and post passes
 /// never read them there (the depth test, or the depth checked first), and a 1080p frame saves
 /// six full-screen clears. Depth and stencil are always cleared.
@@ -103,10 +127,12 @@ pub fn add_base_passes_with<'a>(
     graph: &mut RenderGraph<'a>,
     scene: &'a GpuScene,
     pipelines: &'a BasePipelines,
+    geometry: &SceneGeometry,
     width: u32,
     height: u32,
     clear_targets: bool,
 ) -> GBufferTargets {
+    let posed = geometry.posed.is_some();
     let image = |graph: &mut RenderGraph<'a>, name: &str, format| {
         graph.create_image(
             name,
@@ -134,10 +160,12 @@ pub fn add_base_passes_with<'a>(
         pass.color(t, load);
     }
     pass.depth(&mut depth, LoadOp::Clear(ClearValue::DepthStencil(1.0, 0)));
+    read_geometry(&mut pass, geometry);
     pass.execute(move |ctx| {
         record_draws(
             ctx,
             scene,
+            posed,
             scene.draws.iter(),
             |d| pipelines.gbuffer(d.key),
             &SLOT_BINDINGS[..TEXTURE_SLOTS.len()],
@@ -152,6 +180,7 @@ pub fn add_base_passes_with<'a>(
         pipelines,
         DepthPass {
             name: "eyebrow custom depth",
+            geometry,
             frame_uniforms: scene.frame.raw,
             width,
             height,
@@ -164,6 +193,7 @@ pub fn add_base_passes_with<'a>(
         pipelines,
         DepthPass {
             name: "hair depth",
+            geometry,
             frame_uniforms: scene.frame.raw,
             width,
             height,
@@ -182,10 +212,12 @@ pub fn add_base_passes_with<'a>(
 
 /// What a depth-only pass renders: its name, the frame uniforms it uses (a camera's, or a
 /// light's for a shadow map) and its size.
-#[derive(Debug, Clone, Copy)]
+#[derive(Clone, Copy)]
 pub struct DepthPass<'n> {
     /// Pass and image name.
     pub name: &'n str,
+    /// The frame's geometry (posed vertices when the scene deforms).
+    pub geometry: &'n SceneGeometry,
     /// Uniform buffer holding the `FrameUniforms` of the view to render from.
     pub frame_uniforms: vk::Buffer,
     /// Width of the depth image.
@@ -213,12 +245,15 @@ pub fn add_depth_pass<'a>(
         },
     );
     let frame = pass.frame_uniforms;
+    let posed = pass.geometry.posed.is_some();
     let mut node = graph.add_pass(pass.name, PassKind::Raster);
     node.depth(&mut target, LoadOp::Clear(ClearValue::DepthStencil(1.0, 0)));
+    read_geometry(&mut node, pass.geometry);
     node.execute(move |ctx| {
         record_draws(
             ctx,
             scene,
+            posed,
             scene.draws.iter().filter(|d| select(d)),
             |d| pipelines.depth(d.key),
             &[depth_only_frag::T_BASE_COLOR],

@@ -193,6 +193,7 @@ fn depth_pipeline(device: &Device, key: PipelineKey) -> Result<Pipeline> {
 pub struct BasePipelines {
     gbuffer: BTreeMap<PipelineKey, Pipeline>,
     depth: BTreeMap<PipelineKey, Pipeline>,
+    deform: Option<crate::deform::DeformPipeline>,
 }
 
 impl BasePipelines {
@@ -209,7 +210,20 @@ impl BasePipelines {
                 slot.insert(depth_pipeline(device, d.key)?);
             }
         }
-        Ok(BasePipelines { gbuffer, depth })
+        let deform = match scene.deform {
+            Some(_) => Some(crate::deform::DeformPipeline::new(device)?),
+            None => None,
+        };
+        Ok(BasePipelines {
+            gbuffer,
+            depth,
+            deform,
+        })
+    }
+
+    /// The deform pass's pipeline, when the scene deforms.
+    pub fn deform(&self) -> Option<&crate::deform::DeformPipeline> {
+        self.deform.as_ref()
     }
 
     /// The G-buffer pipeline of `key`.
@@ -224,6 +238,6 @@ impl BasePipelines {
 
     /// Number of pipelines created.
     pub fn count(&self) -> usize {
-        self.gbuffer.len() + self.depth.len()
+        self.gbuffer.len() + self.depth.len() + usize::from(self.deform.is_some())
     }
 }

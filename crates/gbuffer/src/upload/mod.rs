@@ -50,6 +50,9 @@ pub struct Draw {
     pub key: PipelineKey,
     /// Stencil bits written.
     pub stencil: u32,
+    /// Where the instance's vertices start in the posed vertex buffer, when it deforms
+    /// (skinned or morphed): drawing passes bind that buffer for it.
+    pub posed_vertex_offset: Option<i32>,
     /// Drawn into the eyebrow custom depth.
     pub eyebrow: bool,
     /// Drawn into the hair depth.
@@ -62,8 +65,13 @@ pub struct GpuScene {
     pub vertices: Buffer,
     /// All indices (u32).
     pub indices: Buffer,
-    /// The instance table ([`InstanceData`] per draw).
+    /// The instance table ([`InstanceData`] per draw), host-visible: rewritten by
+    /// [`GpuScene::set_pose`].
     pub instances: Buffer,
+    /// Per instance-table row: the `Scene::instances` index it draws.
+    pub instance_rows: Vec<usize>,
+    /// Skinning and morph buffers, when the scene deforms.
+    pub deform: Option<crate::deform::GpuDeform>,
     /// The material table ([`MaterialParams`] per material).
     pub materials: Buffer,
     /// The frame uniforms ([`FrameUniforms`]), host-visible, rewritten by
@@ -91,27 +99,60 @@ pub struct GpuScene {
     pub bounds: crate::scene::Aabb,
     /// World-space bounds of the eyebrow instances (those drawn into the custom depth).
     pub eyebrow_bounds: crate::scene::Aabb,
+    /// What the bounds are recomputed from when the pose changes.
+    pub posed_bounds: crate::scene::motion::PosedBounds,
 }
 
-/// World-space bounds of the instances whose material is a toon eyebrow.
+/// Whether instance `i` is drawn with a toon eyebrow material.
+fn is_eyebrow(scene: &Scene, i: usize) -> bool {
+    scene
+        .instances
+        .get(i)
+        .and_then(|inst| scene.primitives.get(inst.primitive))
+        .and_then(|p| scene.materials.get(p.material))
+        .and_then(|m| m.toon.as_ref())
+        .is_some_and(|t| t.model == ToonModel::Eyebrow)
+}
+
+/// World-space bounds of the instances whose material is a toon eyebrow (rest pose).
 fn eyebrow_bounds(scene: &Scene) -> crate::scene::Aabb {
-    let mut bounds = crate::scene::Aabb::EMPTY;
-    for inst in &scene.instances {
-        let Some(p) = scene.primitives.get(inst.primitive) else {
-            continue;
-        };
-        let model = scene
-            .materials
-            .get(p.material)
-            .and_then(|m| m.toon.as_ref());
-        if model.map(|t| t.model) == Some(ToonModel::Eyebrow) {
-            bounds = bounds.union(&p.bounds.transformed(&inst.world));
-        }
-    }
-    bounds
+    scene
+        .instances
+        .iter()
+        .enumerate()
+        .filter(|&(i, _)| is_eyebrow(scene, i))
+        .filter_map(|(_, inst)| {
+            let p = scene.primitives.get(inst.primitive)?;
+            Some(p.bounds.transformed(&inst.world))
+        })
+        .fold(crate::scene::Aabb::EMPTY, |a, b| a.union(&b))
 }
 
-fn draw_list(scene: &Scene) -> Result<(Vec<Draw>, Vec<InstanceData>)> {
+/// The draws, the instance-table rows, the `Scene::instances` index of each row, and each
+/// primitive's first vertex.
+type DrawList = (Vec<Draw>, Vec<InstanceData>, Vec<usize>, Vec<u32>);
+
+/// The instance-table row of instance `i` with node world transforms `worlds`: skinned
+/// deformed instances are already in world space (identity).
+fn instance_row(scene: &Scene, i: usize, worlds: Option<&[glam::Mat4]>) -> Option<InstanceData> {
+    let inst = scene.instances.get(i)?;
+    let p = scene.primitives.get(inst.primitive)?;
+    let m = scene.materials.get(p.material)?;
+    let skinned = p.skin.is_some() && inst.skin.is_some_and(|s| s < scene.skins.len());
+    let world = match worlds {
+        _ if skinned => glam::Mat4::IDENTITY,
+        Some(w) => w.get(inst.node).copied().unwrap_or(inst.world),
+        None => inst.world,
+    };
+    Some(tables::instance_data(
+        &world,
+        p.material as u32,
+        stencil_bits(m),
+        i as u32,
+    ))
+}
+
+fn draw_list(scene: &Scene) -> Result<DrawList> {
     let mut first_index = 0u32;
     let mut first_vertex = 0i32;
     let mut offsets = Vec::with_capacity(scene.primitives.len());
@@ -125,8 +166,11 @@ fn draw_list(scene: &Scene) -> Result<(Vec<Draw>, Vec<InstanceData>)> {
             .checked_add(i32::try_from(p.vertices.len()).map_err(|_| too_many())?)
             .ok_or_else(too_many)?;
     }
+    let first_vertex: Vec<u32> = offsets.iter().map(|&(_, v)| v as u32).collect();
+    let deform = crate::deform::DeformLayout::build(scene, &first_vertex);
     let mut draws = Vec::new();
     let mut instances = Vec::new();
+    let mut rows = Vec::new();
     for (object, inst) in scene.instances.iter().enumerate() {
         let (Some(p), Some(&(first_index, vertex_offset))) = (
             scene.primitives.get(inst.primitive),
@@ -142,12 +186,16 @@ fn draw_list(scene: &Scene) -> Result<(Vec<Draw>, Vec<InstanceData>)> {
         }
         let stencil = stencil_bits(m);
         let row = instances.len() as u32;
-        instances.push(tables::instance_data(
-            &inst.world,
-            p.material as u32,
-            stencil,
-            object as u32,
-        ));
+        let Some(data) = instance_row(scene, object, None) else {
+            continue;
+        };
+        instances.push(data);
+        rows.push(object);
+        let posed_vertex_offset = deform
+            .instances
+            .iter()
+            .find(|d| d.instance == object)
+            .map(|d| d.job.dst as i32);
         let model = m.toon.as_ref().map(|t| t.model);
         draws.push(Draw {
             instance: row,
@@ -161,12 +209,28 @@ fn draw_list(scene: &Scene) -> Result<(Vec<Draw>, Vec<InstanceData>)> {
                 mirrored: inst.world.determinant() < 0.0,
             },
             stencil,
+            posed_vertex_offset,
             eyebrow: model == Some(ToonModel::Eyebrow),
             hair: model == Some(ToonModel::Hair),
         });
     }
     draws.sort_by_key(|d| d.key);
-    Ok((draws, instances))
+    Ok((draws, instances, rows, first_vertex))
+}
+
+/// A host-visible storage buffer holding `bytes` (rewritten in place between frames).
+fn host_table(device: &Device, name: &str, bytes: &[u8]) -> Result<Buffer> {
+    let mut buffer = Buffer::new(
+        device,
+        name,
+        BufferDesc {
+            size: bytes.len().max(16) as u64,
+            usage: vk::BufferUsageFlags::STORAGE_BUFFER,
+            location: MemoryLocation::CpuToGpu,
+        },
+    )?;
+    buffer.write(0, bytes)?;
+    Ok(buffer)
 }
 
 fn storage(
@@ -191,7 +255,8 @@ impl GpuScene {
             .iter()
             .flat_map(|p| p.indices.iter().copied())
             .collect();
-        let (draws, instances) = draw_list(scene)?;
+        let (draws, instances, instance_rows, first_vertex) = draw_list(scene)?;
+        let deform = crate::deform::GpuDeform::new(device, scene, &first_vertex)?;
         let ramp_atlas = RampAtlas::build(scene);
         let material_params: Vec<MaterialParams> = scene
             .materials
@@ -231,7 +296,7 @@ impl GpuScene {
             vertices: storage(
                 device,
                 "scene vertices",
-                vk::BufferUsageFlags::VERTEX_BUFFER,
+                vk::BufferUsageFlags::VERTEX_BUFFER | vk::BufferUsageFlags::STORAGE_BUFFER,
                 Vertex::slice_bytes(&vertices),
             )?,
             indices: storage(
@@ -243,12 +308,13 @@ impl GpuScene {
                     .flat_map(|i| i.to_le_bytes())
                     .collect::<Vec<u8>>(),
             )?,
-            instances: storage(
+            instances: host_table(
                 device,
                 "instance table",
-                usage,
                 InstanceData::slice_as_bytes(&instances),
             )?,
+            instance_rows,
+            deform,
             materials: storage(
                 device,
                 "material table",
@@ -267,8 +333,10 @@ impl GpuScene {
             view: View::default(),
             bounds: scene.bounds,
             eyebrow_bounds: eyebrow_bounds(scene),
+            posed_bounds: crate::scene::motion::PosedBounds::new(scene),
         };
         gpu.set_view(&View::default())?;
+        gpu.set_pose(scene, &crate::scene::Pose::rest(scene))?;
         Ok(gpu)
     }
 
@@ -285,6 +353,28 @@ impl GpuScene {
     pub fn set_view(&mut self, view: &View) -> Result<()> {
         self.view = *view;
         self.frame.write(0, view.uniforms().as_bytes())?;
+        Ok(())
+    }
+
+    /// Poses the scene for the next frames: instance transforms follow the pose's node
+    /// transforms, skinned and morphed instances are deformed by the deform pass, and the
+    /// bounds follow the posed geometry. Call between frames.
+    pub fn set_pose(&mut self, scene: &Scene, pose: &crate::scene::Pose) -> Result<()> {
+        let worlds = pose.world_transforms(scene);
+        let rows: Vec<InstanceData> = self
+            .instance_rows
+            .iter()
+            .filter_map(|&i| instance_row(scene, i, Some(&worlds)))
+            .collect();
+        self.instances
+            .write(0, InstanceData::slice_as_bytes(&rows))?;
+        if let Some(deform) = &mut self.deform {
+            deform.write_pose(scene, pose, &worlds)?;
+        }
+        self.bounds = self.posed_bounds.bounds(scene, pose, &worlds, |_| true);
+        self.eyebrow_bounds = self
+            .posed_bounds
+            .bounds(scene, pose, &worlds, |i| is_eyebrow(scene, i));
         Ok(())
     }
 
