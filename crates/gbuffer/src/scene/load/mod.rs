@@ -19,11 +19,13 @@ mod tangents;
 pub(crate) mod toon_ext;
 pub(crate) mod uri;
 mod vrm;
+mod vrma;
 
 use crate::scene::{Limits, Material, Scene, SceneError};
 use gltf::json;
 use std::path::Path;
 use uri::Origin;
+pub use vrma::load_vrma;
 
 /// Extensions this loader understands when a file lists them in `extensionsRequired`.
 const SUPPORTED_REQUIRED: &[&str] = &[
@@ -108,6 +110,14 @@ pub(crate) fn label(kind: &str, index: usize, name: Option<&str>) -> String {
 }
 
 fn load_gltf(path: &Path, limits: &Limits) -> Result<Scene, SceneError> {
+    load_gltf_and_root(path, limits).map(|(scene, _)| scene)
+}
+
+/// [`load_gltf`], also handing back the parsed JSON (for extensions `Scene` does not keep).
+pub(crate) fn load_gltf_and_root(
+    path: &Path,
+    limits: &Limits,
+) -> Result<(Scene, json::Root), SceneError> {
     let data = uri::read_capped(path, limits, None)?;
     let ctx = Ctx {
         path,
@@ -134,7 +144,7 @@ fn load_gltf(path: &Path, limits: &Limits) -> Result<Scene, SceneError> {
     let heads = toon_ext::heads(&root, &ctx)?;
     let avatar = vrm::avatar(&root, &placed.nodes, &ctx)?;
     let ignored_extensions = ignored::extensions(&root, avatar.as_ref(), &ctx);
-    Ok(Scene {
+    let scene = Scene {
         source: path.to_path_buf(),
         primitives: meshes.primitives,
         instances: placed.instances,
@@ -160,7 +170,8 @@ fn load_gltf(path: &Path, limits: &Limits) -> Result<Scene, SceneError> {
         },
         avatar,
         ignored_extensions,
-    })
+    };
+    Ok((scene, root))
 }
 
 /// Parses and schema-checks the JSON. This is what `gltf::Gltf::from_slice` does, minus its

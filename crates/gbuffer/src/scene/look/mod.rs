@@ -139,7 +139,7 @@ pub fn apply_look(scene: &mut Scene, look_path: &Path, limits: &Limits) -> Resul
 }
 
 /// A TOML error as one line: `line L, column C: message`.
-fn toml_message(e: &toml::de::Error, text: &str) -> String {
+pub(crate) fn toml_message(e: &toml::de::Error, text: &str) -> String {
     let message = e.message().trim();
     match e.span() {
         Some(span) => {

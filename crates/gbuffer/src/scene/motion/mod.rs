@@ -3,9 +3,24 @@
 //!
 //! A [`Pose`] holds, for one instant, every node's local transform, every node's morph
 //! weights and the material values expressions change. It starts as the rest pose and is
-//! changed in order by: glTF animation, humanoid pose or VRMA clip, expressions, lookAt,
-//! node constraints and spring bones. [`Pose::world_transforms`] and
+//! changed in order by: glTF animation, humanoid pose or VRMA clip, lookAt (which for
+//! expression-type lookAt yields expression weights), expressions, node constraints and
+//! spring bones. [`Pose::world_transforms`] and
 //! [`Pose::joint_matrices`] then give what skinning needs.
+
+mod error;
+mod expressions;
+mod humanoid_pose;
+mod look_at;
+mod pose_file;
+pub mod vrma;
+
+pub use error::MotionError;
+pub use expressions::{apply_expressions, base_color, find_expression, AppliedExpressions};
+pub use humanoid_pose::{avatar_frame, HumanoidPose, APOSE_ARM_DEGREES};
+pub use look_at::{apply_look_at, look_at, look_at_angles};
+pub use pose_file::{load_pose_file, parse_pose, PoseFile, MAX_POSE_FILE_BYTES};
+pub use vrma::{VrmaClip, VrmaSample};
 
 use crate::scene::{MaterialColorType, Scene};
 use glam::{Mat4, Quat, Vec2, Vec3, Vec4};
