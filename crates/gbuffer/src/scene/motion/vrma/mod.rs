@@ -59,3 +59,6 @@ impl VrmaClip {
         }
     }
 }
+
+#[cfg(test)]
+mod tests;
