@@ -71,7 +71,10 @@ pub fn parse_pose(text: &str, json: bool, path: &Path) -> Result<PoseFile, Motio
         serde_json::from_str(text).map_err(|e| fail(path, format!("JSON error: {e}")))?
     } else {
         let table: toml::Value = toml::from_str(text)
-            .map_err(|e| fail(path, crate::scene::look::toml_message(&e, text)))?;
+            .map_err(|e| {
+                let message = crate::scene::look::toml_message(&e, text);
+                fail(path, message.split_whitespace().collect::<Vec<_>>().join(" "))
+            })?;
         serde_json::to_value(table).map_err(|e| fail(path, format!("TOML value: {e}")))?
     };
     Reader { path }.file(&value)
@@ -255,9 +258,12 @@ impl Reader<'_> {
     }
 
     fn finite(&self, v: &Value, key: &str) -> Result<f32, MotionError> {
-        let n = v
-            .as_f64()
-            .ok_or_else(|| self.fail(key, "expected a number"))?;
+        let n = match v {
+            Value::Number(n) => n.as_f64().unwrap_or(f64::NAN),
+            // TOML's nan and inf have no JSON form and arrive as null.
+            Value::Null => f64::NAN,
+            _ => return Err(self.fail(key, "expected a number")),
+        };
         let f = n as f32;
         if !f.is_finite() {
             return Err(self.fail(key, format!("{n} is not a finite number")));
