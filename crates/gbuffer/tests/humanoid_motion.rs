@@ -41,9 +41,8 @@ fn apose_hands(scene: &Scene) -> [(f32, f32, f32); 2] {
         (HumanBone::RightUpperArm, HumanBone::RightHand),
     ]
     .map(|(arm, hand)| {
-        let length = (bone_world(scene, &rest_worlds, hand)
-            - bone_world(scene, &rest_worlds, arm))
-        .length();
+        let length =
+            (bone_world(scene, &rest_worlds, hand) - bone_world(scene, &rest_worlds, arm)).length();
         let before = bone_world(scene, &rest_worlds, hand);
         let after = bone_world(scene, &worlds, hand);
         let drop = before.y - after.y;
@@ -67,8 +66,16 @@ fn apose_lowers_both_hands_alike_on_vrm0_and_vrm1() {
                 "{name} {side} hand drops {ratio} of the arm's length, expected ~{expected}"
             );
         }
-        assert!(left.2 > 0.1, "{name}: left hand on the avatar's left: {}", left.2);
-        assert!(right.2 < -0.1, "{name}: right hand on the avatar's right: {}", right.2);
+        assert!(
+            left.2 > 0.1,
+            "{name}: left hand on the avatar's left: {}",
+            left.2
+        );
+        assert!(
+            right.2 < -0.1,
+            "{name}: right hand on the avatar's right: {}",
+            right.2
+        );
     }
 }
 
@@ -104,7 +111,8 @@ fn hips_translation_moves_the_hips_in_the_avatar_frame() {
 
 fn sample_pose_file() -> PoseFile {
     let mut pose = HumanoidPose::apose();
-    pose.rotations.push((HumanBone::Head, Quat::from_rotation_y(0.3)));
+    pose.rotations
+        .push((HumanBone::Head, Quat::from_rotation_y(0.3)));
     pose.rotations.sort_by_key(|(b, _)| *b);
     pose.hips_translation = Some(Vec3::new(0.0, -0.05, 0.01));
     PoseFile {
@@ -127,8 +135,14 @@ fn pose_file_round_trips_through_toml_and_json() {
     let read = load_pose_file(&path).unwrap();
     let apose = HumanoidPose::apose();
     for bone in [HumanBone::LeftUpperArm, HumanBone::RightUpperArm] {
-        let (got, want) = (read.pose.rotation(bone).unwrap(), apose.rotation(bone).unwrap());
-        assert!(got.dot(want).abs() > 1.0 - 1e-6, "{bone:?}: {got:?} vs {want:?}");
+        let (got, want) = (
+            read.pose.rotation(bone).unwrap(),
+            apose.rotation(bone).unwrap(),
+        );
+        assert!(
+            got.dot(want).abs() > 1.0 - 1e-6,
+            "{bone:?}: {got:?} vs {want:?}"
+        );
     }
     // The 0.x thumb name is the 1.0 leftThumbProximal.
     assert!(read.pose.rotation(HumanBone::LeftThumbProximal).is_some());
@@ -139,16 +153,52 @@ fn pose_file_round_trips_through_toml_and_json() {
 fn malformed_pose_files_are_one_line_errors_naming_file_and_key() {
     let dir = TempDir::new("pose-malformed");
     let cases: &[(&str, &str, &[&str])] = &[
-        ("bones.toml", "[bones]\nleftArm = { euler = [0, 0, 1] }", &["bones.leftArm", "unknown bone"]),
+        (
+            "bones.toml",
+            "[bones]\nleftArm = { euler = [0, 0, 1] }",
+            &["bones.leftArm", "unknown bone"],
+        ),
         ("top.toml", "pose = 1", &["pose", "unknown key"]),
-        ("field.toml", "[bones]\nhips = { spin = 1 }", &["bones.hips.spin", "unknown key"]),
-        ("nan.toml", "[bones]\nhead = { rotation = [nan, 0, 0, 1] }", &["bones.head.rotation", "finite"]),
-        ("zero.toml", "[bones]\nhead = { rotation = [0, 0, 0, 0] }", &["bones.head.rotation", "zero"]),
-        ("long.toml", "[bones]\nhead = { rotation = [0, 0, 0, 2] }", &["bones.head.rotation", "unit"]),
-        ("both.toml", "[bones]\nhead = { rotation = [0, 0, 0, 1], euler = [0, 0, 0] }", &["bones.head", "not both"]),
-        ("move.toml", "[bones]\nhead = { translation = [0, 1, 0] }", &["bones.head.translation", "hips"]),
-        ("short.toml", "[bones]\nhead = { euler = [0, 1] }", &["bones.head.euler", "3 numbers"]),
-        ("weight.toml", "[expressions]\nhappy = 2.0", &["expressions.happy", "0..1"]),
+        (
+            "field.toml",
+            "[bones]\nhips = { spin = 1 }",
+            &["bones.hips.spin", "unknown key"],
+        ),
+        (
+            "nan.toml",
+            "[bones]\nhead = { rotation = [nan, 0, 0, 1] }",
+            &["bones.head.rotation", "finite"],
+        ),
+        (
+            "zero.toml",
+            "[bones]\nhead = { rotation = [0, 0, 0, 0] }",
+            &["bones.head.rotation", "zero"],
+        ),
+        (
+            "long.toml",
+            "[bones]\nhead = { rotation = [0, 0, 0, 2] }",
+            &["bones.head.rotation", "unit"],
+        ),
+        (
+            "both.toml",
+            "[bones]\nhead = { rotation = [0, 0, 0, 1], euler = [0, 0, 0] }",
+            &["bones.head", "not both"],
+        ),
+        (
+            "move.toml",
+            "[bones]\nhead = { translation = [0, 1, 0] }",
+            &["bones.head.translation", "hips"],
+        ),
+        (
+            "short.toml",
+            "[bones]\nhead = { euler = [0, 1] }",
+            &["bones.head.euler", "3 numbers"],
+        ),
+        (
+            "weight.toml",
+            "[expressions]\nhappy = 2.0",
+            &["expressions.happy", "0..1"],
+        ),
         ("version.toml", "version = 2", &["version"]),
         ("syntax.toml", "[bones\n", &["line 1"]),
         ("syntax.json", "{ \"bones\": ", &["JSON"]),
@@ -168,7 +218,10 @@ fn malformed_pose_files_are_one_line_errors_naming_file_and_key() {
     }
     let big = dir.write("big.toml", vec![b'#'; 2 << 20]);
     let message = load_pose_file(&big).unwrap_err().to_string();
-    assert!(message.contains("big.toml") && message.contains("cap"), "{message}");
+    assert!(
+        message.contains("big.toml") && message.contains("cap"),
+        "{message}"
+    );
 }
 
 /// The cube (copied with the thumbnail the shared folder lacks) with every morphed node's
@@ -194,7 +247,9 @@ fn weights(scene: &Scene, values: &[(&str, f32)], pose: &mut Pose) -> Result<(),
 
 #[test]
 fn expressions_set_morph_weights_on_the_cube() {
-    let Some((scene, mut pose)) = cube() else { return };
+    let Some((scene, mut pose)) = cube() else {
+        return;
+    };
     let (eye_l, eye_r, mouth) = (18, 20, 21);
     weights(&scene, &[("aa", 0.5), ("blink", 1.0)], &mut pose).unwrap();
     assert_eq!(pose.weights[mouth][1], 1.5, "aa: 0.5 × bind weight 3");
@@ -207,14 +262,23 @@ fn expressions_set_morph_weights_on_the_cube() {
     let message = weights(&scene, &[("wink", 1.0)], &mut pose)
         .unwrap_err()
         .to_string();
-    assert!(message.contains("\"wink\"") && message.contains("blinkLeft"), "{message}");
+    assert!(
+        message.contains("\"wink\"") && message.contains("blinkLeft"),
+        "{message}"
+    );
 }
 
 #[test]
 fn is_binary_and_overrides_follow_the_spec() {
-    let Some((mut scene, mut pose)) = cube() else { return };
+    let Some((mut scene, mut pose)) = cube() else {
+        return;
+    };
     let avatar = scene.avatar.as_mut().unwrap();
-    let aa = avatar.expressions.iter().position(|e| e.key() == "aa").unwrap();
+    let aa = avatar
+        .expressions
+        .iter()
+        .position(|e| e.key() == "aa")
+        .unwrap();
     avatar.expressions[aa].is_binary = true;
     avatar.expressions[aa].override_blink = ExpressionOverride::Block;
     weights(&scene, &[("aa", 0.4), ("blink", 1.0)], &mut pose).unwrap();
@@ -242,7 +306,9 @@ fn look_at_turns_the_cube_eyes_within_the_range_map() {
     let Some((scene, rest)) = cube() else { return };
     let avatar = scene.avatar.as_ref().unwrap();
     let head = avatar.humanoid.get(HumanBone::Head).unwrap();
-    let origin = head.world.transform_point3(avatar.look_at.offset_from_head_bone);
+    let origin = head
+        .world
+        .transform_point3(avatar.look_at.offset_from_head_bone);
     let mut pose = rest.clone();
     assert!(look_at(&scene, origin + scene.front * 2.0, &mut pose).is_empty());
     for eye in [HumanBone::LeftEye, HumanBone::RightEye] {
@@ -264,7 +330,9 @@ fn look_at_turns_the_cube_eyes_within_the_range_map() {
 
 #[test]
 fn vrma_extension_maps_bones_expressions_and_look_at() {
-    let Some(assets) = shared_assets() else { return };
+    let Some(assets) = shared_assets() else {
+        return;
+    };
     let clip = scene::load_vrma(&assets.join(VRMA), &Limits::default()).unwrap();
     assert_eq!(clip.bones.len(), 51);
     assert_eq!(clip.bones[0], (HumanBone::Hips, 0));
@@ -276,16 +344,52 @@ fn vrma_extension_maps_bones_expressions_and_look_at() {
 
 #[test]
 fn malformed_vrma_extensions_name_the_field() {
-    let Some(assets) = shared_assets() else { return };
+    let Some(assets) = shared_assets() else {
+        return;
+    };
     let source = assets.join(VRMA);
     let dir = TempDir::new("vrma-malformed");
     type Edit = fn(&mut serde_json::Value);
     let cases: &[(&str, Edit, &[&str])] = &[
-        ("node.vrma", |j| j["extensions"]["VRMC_vrm_animation"]["humanoid"]["humanBones"]["hips"]["node"] = 999.into(), &["humanBones.hips.node", "out of range"]),
-        ("bone.vrma", |j| j["extensions"]["VRMC_vrm_animation"]["humanoid"]["humanBones"]["tail"] = serde_json::json!({ "node": 1 }), &["humanBones.tail", "unknown bone"]),
-        ("preset.vrma", |j| j["extensions"]["VRMC_vrm_animation"]["expressions"]["preset"]["joy"] = serde_json::json!({ "node": 51 }), &["expressions.preset.joy", "unknown preset"]),
-        ("version.vrma", |j| j["extensions"]["VRMC_vrm_animation"]["specVersion"] = "2.0".into(), &["specVersion"]),
-        ("none.vrma", |j| { j["extensions"].as_object_mut().unwrap().remove("VRMC_vrm_animation"); }, &["no VRMC_vrm_animation"]),
+        (
+            "node.vrma",
+            |j| {
+                j["extensions"]["VRMC_vrm_animation"]["humanoid"]["humanBones"]["hips"]["node"] =
+                    999.into()
+            },
+            &["humanBones.hips.node", "out of range"],
+        ),
+        (
+            "bone.vrma",
+            |j| {
+                j["extensions"]["VRMC_vrm_animation"]["humanoid"]["humanBones"]["tail"] =
+                    serde_json::json!({ "node": 1 })
+            },
+            &["humanBones.tail", "unknown bone"],
+        ),
+        (
+            "preset.vrma",
+            |j| {
+                j["extensions"]["VRMC_vrm_animation"]["expressions"]["preset"]["joy"] =
+                    serde_json::json!({ "node": 51 })
+            },
+            &["expressions.preset.joy", "unknown preset"],
+        ),
+        (
+            "version.vrma",
+            |j| j["extensions"]["VRMC_vrm_animation"]["specVersion"] = "2.0".into(),
+            &["specVersion"],
+        ),
+        (
+            "none.vrma",
+            |j| {
+                j["extensions"]
+                    .as_object_mut()
+                    .unwrap()
+                    .remove("VRMC_vrm_animation");
+            },
+            &["no VRMC_vrm_animation"],
+        ),
     ];
     for (name, edit, keywords) in cases {
         let path = mutate_glb(&source, dir.path(), name, edit);
@@ -303,8 +407,8 @@ fn accessor(glb: &Glb, index: usize) -> Vec<f32> {
         "VEC3" => 3,
         _ => 4,
     };
-    let start = (view["byteOffset"].as_u64().unwrap_or(0)
-        + a["byteOffset"].as_u64().unwrap_or(0)) as usize;
+    let start =
+        (view["byteOffset"].as_u64().unwrap_or(0) + a["byteOffset"].as_u64().unwrap_or(0)) as usize;
     let count = a["count"].as_u64().unwrap() as usize * width;
     glb.bin[start..start + 4 * count]
         .chunks(4)
@@ -328,10 +432,17 @@ fn animation_by_hand(glb: &Glb) -> scene::Animation {
             interpolation: scene::Interpolation::Linear,
             times: accessor(glb, s["input"].as_u64().unwrap() as usize),
             values: accessor(glb, s["output"].as_u64().unwrap() as usize),
-            components: if path == scene::ChannelPath::Rotation { 4 } else { 3 },
+            components: if path == scene::ChannelPath::Rotation {
+                4
+            } else {
+                3
+            },
         });
     }
-    let duration = channels.iter().map(|c| *c.times.last().unwrap()).fold(0.0, f32::max);
+    let duration = channels
+        .iter()
+        .map(|c| *c.times.last().unwrap())
+        .fold(0.0, f32::max);
     scene::Animation {
         name: "clip".into(),
         channels,
@@ -364,7 +475,13 @@ fn vrma_onto_godette_moves_her_right_hand_where_the_clip_says() {
         (dir, rotation(w[25]) * rotation(clip_rest[25]).inverse())
     };
     let rest_worlds = Pose::rest(&godette).world_transforms(&godette);
-    let arm = godette.avatar.as_ref().unwrap().humanoid.node(HumanBone::RightUpperArm).unwrap();
+    let arm = godette
+        .avatar
+        .as_ref()
+        .unwrap()
+        .humanoid
+        .node(HumanBone::RightUpperArm)
+        .unwrap();
     let frame = avatar_frame(&godette);
     for t in [0.0, 0.25, 0.5, 0.75, 1.0, 2.0] {
         let sample = clip.sample(t, &godette);
@@ -380,12 +497,21 @@ fn vrma_onto_godette_moves_her_right_hand_where_the_clip_says() {
         let turned = rotation(w[arm]) * rotation(rest_worlds[arm]).inverse();
         let want = frame * turn * frame.inverse();
         let off = turned.angle_between(want).to_degrees();
-        assert!(off < 1.0, "t = {t}: the arm turned {off}° off the clip's turn");
+        assert!(
+            off < 1.0,
+            "t = {t}: the arm turned {off}° off the clip's turn"
+        );
         if t == 0.5 {
-            assert!(turn.angle_between(Quat::IDENTITY) > 1.5, "the clip turns 90° at 0.5 s");
+            assert!(
+                turn.angle_between(Quat::IDENTITY) > 1.5,
+                "the clip turns 90° at 0.5 s"
+            );
         }
         let left = bone_world(&godette, &w, HumanBone::LeftHand);
         let left_rest = bone_world(&godette, &rest_worlds, HumanBone::LeftHand);
-        assert!((left - left_rest).length() < 1e-4, "the left hand is not animated");
+        assert!(
+            (left - left_rest).length() < 1e-4,
+            "the left hand is not animated"
+        );
     }
 }

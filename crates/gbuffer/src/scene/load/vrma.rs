@@ -34,8 +34,15 @@ pub fn load_vrma(path: &Path, limits: &Limits) -> Result<VrmaClip, SceneError> {
     };
     let ext = reader.object(ext, EXTENSION)?;
     for key in ext.keys() {
-        if !["specVersion", "humanoid", "expressions", "lookAt", "extensions", "extras"]
-            .contains(&key.as_str())
+        if ![
+            "specVersion",
+            "humanoid",
+            "expressions",
+            "lookAt",
+            "extensions",
+            "extras",
+        ]
+        .contains(&key.as_str())
         {
             return Err(fail(format!("{EXTENSION}.{key}: unknown key")));
         }
@@ -58,11 +65,15 @@ pub fn load_vrma(path: &Path, limits: &Limits) -> Result<VrmaClip, SceneError> {
         None => None,
     };
     scene.ignored_extensions.retain(|e| e != EXTENSION);
-    let animation = scene.animations.first().cloned().unwrap_or_else(|| Animation {
-        name: label("animation", 0, None),
-        channels: Vec::new(),
-        duration: 0.0,
-    });
+    let animation = scene
+        .animations
+        .first()
+        .cloned()
+        .unwrap_or_else(|| Animation {
+            name: label("animation", 0, None),
+            channels: Vec::new(),
+            duration: 0.0,
+        });
     Ok(VrmaClip {
         scene,
         animation,
@@ -115,7 +126,9 @@ impl Reader<'_> {
         for (name, value) in self.object(bones, &at)? {
             let here = format!("{at}.{name}");
             let bone = HumanBone::from_name(name).ok_or_else(|| {
-                (self.fail)(format!("{here}: unknown bone (expected a VRM 1.0 bone name)"))
+                (self.fail)(format!(
+                    "{here}: unknown bone (expected a VRM 1.0 bone name)"
+                ))
             })?;
             let node = self.node(self.object(value, &here)?, &here)?;
             if let Some((other, _)) = out.iter().find(|(_, n)| *n == node) {

@@ -29,7 +29,7 @@ pub struct AppliedExpressions {
 
 /// Finds the avatar's expression for `key`: a VRM 1.0 key (preset or custom name), a 0.x
 /// preset name (`joy`, `blink_l`...) or a 0.x group name. `None` when it has none.
-pub fn find_expression<'a>(avatar: &'a Avatar, key: &str) -> Option<usize> {
+pub fn find_expression(avatar: &Avatar, key: &str) -> Option<usize> {
     let found = avatar.expressions.iter().position(|e| e.key() == key);
     found
         .or_else(|| {
@@ -50,14 +50,21 @@ pub fn apply_expressions(
     values: &[(String, f32)],
     pose: &mut Pose,
 ) -> Result<AppliedExpressions, MotionError> {
-    let avatar = scene.avatar.as_ref().ok_or_else(|| MotionError::NotAnAvatar {
-        path: scene.source.clone(),
-    })?;
+    let avatar = scene
+        .avatar
+        .as_ref()
+        .ok_or_else(|| MotionError::NotAnAvatar {
+            path: scene.source.clone(),
+        })?;
     let mut weights = vec![0.0f32; avatar.expressions.len()];
     for (name, value) in values {
         let i = find_expression(avatar, name).ok_or_else(|| MotionError::UnknownExpression {
             name: name.clone(),
-            available: avatar.expressions.iter().map(|e| e.key().to_string()).collect(),
+            available: avatar
+                .expressions
+                .iter()
+                .map(|e| e.key().to_string())
+                .collect(),
         })?;
         let value = if value.is_nan() { 0.0 } else { *value };
         weights[i] = value.clamp(0.0, 1.0);
@@ -210,8 +217,11 @@ fn apply_binds(scene: &Scene, avatar: &Avatar, weights: &[f32], pose: &mut Pose)
             }
         }
     }
-    pose.material_colors
-        .retain(|v| !colors.iter().any(|c| c.material == v.material && c.kind == v.kind));
+    pose.material_colors.retain(|v| {
+        !colors
+            .iter()
+            .any(|c| c.material == v.material && c.kind == v.kind)
+    });
     pose.material_colors.extend(colors);
     pose.texture_transforms
         .retain(|v| !transforms.iter().any(|t| t.material == v.material));

@@ -85,8 +85,7 @@ impl HumanoidPose {
             }
             set_normalized_rotation(rest, frame * normalized * frame.inverse(), pose);
         }
-        if let (Some(offset), Some(hips)) = (self.hips_translation, humanoid.get(HumanBone::Hips))
-        {
+        if let (Some(offset), Some(hips)) = (self.hips_translation, humanoid.get(HumanBone::Hips)) {
             set_hips_offset(hips, frame * offset, pose);
         }
     }
@@ -103,11 +102,8 @@ pub(crate) fn set_normalized_rotation(rest: &BoneRest, normalized: Quat, pose: &
 /// Moves the hips `offset` (world frame) away from their rest world position, under the
 /// parent's rest world transform.
 fn set_hips_offset(hips: &BoneRest, offset: Vec3, pose: &mut Pose) {
-    let local_rest = glam::Mat4::from_scale_rotation_translation(
-        hips.scale,
-        hips.rotation,
-        hips.translation,
-    );
+    let local_rest =
+        glam::Mat4::from_scale_rotation_translation(hips.scale, hips.rotation, hips.translation);
     let parent_world = hips.world * local_rest.inverse();
     let target = hips.world.w_axis.truncate() + offset;
     if let Some(local) = pose.locals.get_mut(hips.node) {

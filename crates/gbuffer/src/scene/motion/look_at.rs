@@ -54,7 +54,11 @@ pub fn apply_look_at(scene: &Scene, yaw: f32, pitch: f32, pose: &mut Pose) -> Ve
             let frame = avatar_frame(scene);
             let eyes = [
                 (HumanBone::LeftEye, &l.horizontal_outer, &l.horizontal_inner),
-                (HumanBone::RightEye, &l.horizontal_inner, &l.horizontal_outer),
+                (
+                    HumanBone::RightEye,
+                    &l.horizontal_inner,
+                    &l.horizontal_outer,
+                ),
             ];
             for (bone, toward_left, toward_right) in eyes {
                 let Some(rest) = avatar.humanoid.get(bone) else {

@@ -70,11 +70,13 @@ pub fn parse_pose(text: &str, json: bool, path: &Path) -> Result<PoseFile, Motio
     let value: Value = if json {
         serde_json::from_str(text).map_err(|e| fail(path, format!("JSON error: {e}")))?
     } else {
-        let table: toml::Value = toml::from_str(text)
-            .map_err(|e| {
-                let message = crate::scene::look::toml_message(&e, text);
-                fail(path, message.split_whitespace().collect::<Vec<_>>().join(" "))
-            })?;
+        let table: toml::Value = toml::from_str(text).map_err(|e| {
+            let message = crate::scene::look::toml_message(&e, text);
+            fail(
+                path,
+                message.split_whitespace().collect::<Vec<_>>().join(" "),
+            )
+        })?;
         serde_json::to_value(table).map_err(|e| fail(path, format!("TOML value: {e}")))?
     };
     Reader { path }.file(&value)
@@ -100,7 +102,11 @@ impl PoseFile {
             if let Some(q) = self.pose.rotation(bone) {
                 fields.push(format!("rotation = {}", list(&q.to_array())));
             }
-            if let Some(t) = self.pose.hips_translation.filter(|_| bone == HumanBone::Hips) {
+            if let Some(t) = self
+                .pose
+                .hips_translation
+                .filter(|_| bone == HumanBone::Hips)
+            {
                 fields.push(format!("translation = {}", list(&t.to_array())));
             }
             out += &format!("{} = {{ {} }}\n", bone.name(), fields.join(", "));

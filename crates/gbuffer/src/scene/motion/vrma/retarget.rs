@@ -27,7 +27,10 @@ fn node_of(clip: &VrmaClip, bone: HumanBone) -> Option<usize> {
 }
 
 fn rest_world(clip: &VrmaClip, node: usize) -> Mat4 {
-    clip.scene.nodes.get(node).map_or(Mat4::IDENTITY, |n| n.world)
+    clip.scene
+        .nodes
+        .get(node)
+        .map_or(Mat4::IDENTITY, |n| n.world)
 }
 
 fn rotation_of(m: Mat4) -> Quat {
@@ -96,7 +99,10 @@ pub fn expression_weights(clip: &VrmaClip, pose: &Pose) -> Vec<(String, f32)> {
         .filter(|(_, node)| animated(clip, *node, ChannelPath::Translation))
         .filter_map(|(name, node)| {
             let x = pose.locals.get(*node)?.translation.x;
-            Some((name.clone(), if x.is_nan() { 0.0 } else { x.clamp(0.0, 1.0) }))
+            Some((
+                name.clone(),
+                if x.is_nan() { 0.0 } else { x.clamp(0.0, 1.0) },
+            ))
         })
         .collect();
     out.sort_by(|a, b| a.0.cmp(&b.0));

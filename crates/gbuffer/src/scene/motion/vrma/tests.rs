@@ -49,9 +49,24 @@ fn clip(arm_turn: Quat) -> VrmaClip {
     let arm_rest = Quat::from_rotation_z(0.4);
     let nodes = vec![
         node("root", None, Trs::IDENTITY, vec![1]),
-        node("hips", Some(0), trs(Vec3::new(0.0, 1.0, 0.0), hips_rest), vec![2]),
-        node("arm", Some(1), trs(Vec3::new(0.1, 0.2, 0.3), arm_rest), vec![3]),
-        node("hand", Some(2), trs(Vec3::new(0.0, 0.3, 0.0), Quat::IDENTITY), vec![]),
+        node(
+            "hips",
+            Some(0),
+            trs(Vec3::new(0.0, 1.0, 0.0), hips_rest),
+            vec![2],
+        ),
+        node(
+            "arm",
+            Some(1),
+            trs(Vec3::new(0.1, 0.2, 0.3), arm_rest),
+            vec![3],
+        ),
+        node(
+            "hand",
+            Some(2),
+            trs(Vec3::new(0.0, 0.3, 0.0), Quat::IDENTITY),
+            vec![],
+        ),
         node("happy", None, Trs::IDENTITY, vec![]),
         node("lookAt", None, Trs::IDENTITY, vec![]),
     ];
@@ -68,9 +83,24 @@ fn clip(arm_turn: Quat) -> VrmaClip {
     let animation = Animation {
         name: "clip".into(),
         channels: vec![
-            channel(2, ChannelPath::Rotation, [arm_rest.to_array(), end.to_array()].concat(), 4),
-            channel(1, ChannelPath::Translation, vec![0.0, 1.0, 0.0, 0.0, 1.0, 0.0], 3),
-            channel(4, ChannelPath::Translation, vec![0.0, 0.0, 0.0, 2.0, 0.0, 0.0], 3),
+            channel(
+                2,
+                ChannelPath::Rotation,
+                [arm_rest.to_array(), end.to_array()].concat(),
+                4,
+            ),
+            channel(
+                1,
+                ChannelPath::Translation,
+                vec![0.0, 1.0, 0.0, 0.0, 1.0, 0.0],
+                3,
+            ),
+            channel(
+                4,
+                ChannelPath::Translation,
+                vec![0.0, 0.0, 0.0, 2.0, 0.0, 0.0],
+                3,
+            ),
             channel(
                 5,
                 ChannelPath::Rotation,
@@ -102,7 +132,11 @@ fn normalized_rotations_turn_rest_directions_into_animated_ones() {
     let (bone, n) = rotations[0];
     assert_eq!(bone, HumanBone::LeftUpperArm);
     let moved = n * dir(&rest);
-    assert!((moved - dir(&animated)).length() < 1e-5, "{moved} vs {}", dir(&animated));
+    assert!(
+        (moved - dir(&animated)).length() < 1e-5,
+        "{moved} vs {}",
+        dir(&animated)
+    );
     assert!((moved - dir(&rest)).length() > 0.1, "the arm did move");
 }
 
