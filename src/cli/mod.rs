@@ -6,6 +6,7 @@ mod devices;
 mod info;
 mod info_vrm;
 mod inspect;
+mod motion_args;
 pub(crate) mod render;
 mod view_args;
 
