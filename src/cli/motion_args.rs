@@ -1,7 +1,11 @@
 //! The motion options shared by `sumi render` and `sumi bench`: glTF clip, humanoid pose,
 //! VRMA clip, expressions, lookAt and spring bones.
 
+use anyhow::{bail, Context, Result};
 use std::path::PathBuf;
+use sumi_gbuffer::camera::View;
+use sumi_gbuffer::scene::motion::{load_pose_file, HumanoidPose, MotionSpec};
+use sumi_gbuffer::scene::{load_vrma, Limits, Playback, Scene};
 
 /// What the eyes follow.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -61,8 +65,132 @@ pub struct MotionArgs {
     pub no_springs: bool,
 }
 
+impl MotionArgs {
+    /// Whether any motion option is given.
+    pub fn any(&self) -> bool {
+        self.animation.is_some()
+            || self.pose.is_some()
+            || self.clip.is_some()
+            || self.expression.is_some()
+            || self.look_at.is_some()
+    }
+
+    /// The motion of `scene` these options ask for (`None` without motion options and
+    /// without spring bones: the rest pose). Names and files are checked here, so a bad
+    /// value fails before the first frame, with a message naming the option.
+    pub fn spec(&self, scene: &Scene) -> Result<Option<MotionSpec>> {
+        let springs = !self.no_springs && has_springs(scene);
+        if !self.any() && !springs {
+            return Ok(None);
+        }
+        let animation = match &self.animation {
+            Some(which) => Some(animation_index(scene, which)?),
+            None => None,
+        };
+        let needs_avatar = |option: &str| -> Result<()> {
+            if scene.avatar.is_none() {
+                bail!(
+                    "{option}: {} is not a VRM avatar (no humanoid)",
+                    scene.source.display()
+                );
+            }
+            Ok(())
+        };
+        let mut expressions = Vec::new();
+        let pose = match &self.pose {
+            None => None,
+            Some(p) => {
+                needs_avatar("--pose")?;
+                Some(match p {
+                    PoseArg::TPose => HumanoidPose::tpose(),
+                    PoseArg::APose => HumanoidPose::apose(),
+                    PoseArg::File(path) => {
+                        let file = load_pose_file(path).context("--pose")?;
+                        expressions = file.expressions;
+                        file.pose
+                    }
+                })
+            }
+        };
+        let clip = match &self.clip {
+            None => None,
+            Some(path) => {
+                needs_avatar("--clip")?;
+                Some(load_vrma(path, &Limits::default()).context("--clip")?)
+            }
+        };
+        if self.expression.is_some() || !expressions.is_empty() {
+            needs_avatar("--expression")?;
+        }
+        for (name, weight) in self.expression.iter().flatten() {
+            match expressions.iter_mut().find(|(n, _)| n == name) {
+                Some(slot) => slot.1 = *weight,
+                None => expressions.push((name.clone(), *weight)),
+            }
+        }
+        if self.look_at.is_some() {
+            needs_avatar("--look-at")?;
+        }
+        let spec = MotionSpec {
+            animation,
+            playback: match self.playback {
+                PlaybackArg::Loop => Playback::Loop,
+                PlaybackArg::Clamp => Playback::Clamp,
+            },
+            pose,
+            clip,
+            expressions,
+            springs,
+        };
+        Ok(Some(spec))
+    }
+
+    /// The world point the eyes follow in a frame seen from `view`.
+    pub fn look_target(&self, view: &View) -> Option<glam::Vec3> {
+        match self.look_at? {
+            LookTarget::Camera => Some(view.position),
+            LookTarget::Point(p) => Some(p),
+        }
+    }
+}
+
+/// Whether `scene`'s avatar declares spring bones.
+fn has_springs(scene: &Scene) -> bool {
+    scene
+        .avatar
+        .as_ref()
+        .is_some_and(|a| a.spring_bone_groups > 0)
+}
+
+/// The animation `which` (a name or an index) of `scene`.
+fn animation_index(scene: &Scene, which: &str) -> Result<usize> {
+    let by_index = which
+        .parse::<usize>()
+        .ok()
+        .filter(|&i| i < scene.animations.len());
+    if let Some(i) = by_index.or_else(|| scene.animations.iter().position(|a| a.name == which)) {
+        return Ok(i);
+    }
+    if scene.animations.is_empty() {
+        bail!(
+            "--animation {which:?}: {} has no animations",
+            scene.source.display()
+        );
+    }
+    let names: Vec<String> = scene
+        .animations
+        .iter()
+        .enumerate()
+        .map(|(i, a)| format!("{i}: {}", a.name))
+        .collect();
+    bail!(
+        "--animation {which:?}: no such animation; the model has {}",
+        names.join(", ")
+    )
+}
+
 /// Parses `--pose`.
-pub fn parse_pose(text: &str) -> Result<PoseArg, String> {
+pub fn parse_pose(text: &str) -> std::result::Result<PoseArg, String> {
     match text.trim() {
         "" => Err("an empty pose: use tpose, apose or a pose file".into()),
         "tpose" | "t-pose" => Ok(PoseArg::TPose),
@@ -72,7 +200,7 @@ pub fn parse_pose(text: &str) -> Result<PoseArg, String> {
 }
 
 /// Parses `--expression`: `name=weight` pairs, weights finite in 0..=1, each name once.
-pub fn parse_expressions(text: &str) -> Result<Vec<(String, f32)>, String> {
+pub fn parse_expressions(text: &str) -> std::result::Result<Vec<(String, f32)>, String> {
     let mut out: Vec<(String, f32)> = Vec::new();
     for item in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
         let (name, weight) = item
@@ -96,7 +224,7 @@ pub fn parse_expressions(text: &str) -> Result<Vec<(String, f32)>, String> {
 }
 
 /// Parses `--look-at`: `camera` or `X,Y,Z` (finite, within ±1e6 m).
-pub fn parse_look_at(text: &str) -> Result<LookTarget, String> {
+pub fn parse_look_at(text: &str) -> std::result::Result<LookTarget, String> {
     if text.trim() == "camera" {
         return Ok(LookTarget::Camera);
     }

@@ -124,8 +124,25 @@ pub fn front_yaw(scene: &Scene) -> f32 {
 }
 
 impl CameraArgs {
-    /// The view of frame `turn` (0..1 of a full turn added to the yaw) at `width` x `height`.
+    /// The view of frame `turn` (0..1 of a full turn added to the yaw) at `width` x `height`,
+    /// framing the rest pose.
     pub fn view(&self, scene: &Scene, turn: f32, width: u32, height: u32) -> Result<View> {
+        let worlds: Vec<glam::Mat4> = scene.nodes.iter().map(|n| n.world).collect();
+        self.view_posed(scene, &scene.bounds, &worlds, turn, width, height)
+    }
+
+    /// [`CameraArgs::view`] framing a pose: its world `bounds` and node world transforms
+    /// `worlds` (the portrait follows the posed head).
+    pub fn view_posed(
+        &self,
+        scene: &Scene,
+        bounds: &sumi_gbuffer::scene::Aabb,
+        worlds: &[glam::Mat4],
+        turn: f32,
+        width: u32,
+        height: u32,
+    ) -> Result<View> {
+        let world_of = |node: usize| worlds.get(node).copied().unwrap_or(scene.nodes[node].world);
         let fov = self.fov.to_radians();
         if let Some(which) = &self.camera {
             let index = which
@@ -142,19 +159,19 @@ impl CameraArgs {
         let yaw = (self.yaw + front_yaw(scene) + turn * 360.0).to_radians();
         let pitch = self.pitch.to_radians();
         let (center, radius) = if self.portrait {
-            let height = (scene.bounds.max.y - scene.bounds.min.y).max(1e-3);
+            let height = (bounds.max.y - bounds.min.y).max(1e-3);
             let humanoid_head = scene
                 .avatar
                 .as_ref()
                 .and_then(|a| a.humanoid.node(HumanBone::Head));
             if let Some(head) = scene.heads.first() {
-                let p = scene.nodes[head.node].world.transform_point3(Vec3::ZERO);
+                let p = world_of(head.node).transform_point3(Vec3::ZERO);
                 (p - Vec3::Y * height * 0.04, height * 0.16)
             } else if let Some(node) = humanoid_head {
                 // The humanoid head bone sits at the base of the head: frame from the top of
                 // the model down past the bone by a third of the head or 12 % of the height.
-                let p = scene.nodes[node].world.transform_point3(Vec3::ZERO);
-                let top = scene.bounds.max.y.max(p.y + 1e-3);
+                let p = world_of(node).transform_point3(Vec3::ZERO);
+                let top = bounds.max.y.max(p.y + 1e-3);
                 let bottom = p.y - (0.35 * (top - p.y)).max(0.12 * height);
                 (
                     Vec3::new(p.x, (top + bottom) * 0.5, p.z),
@@ -166,10 +183,10 @@ impl CameraArgs {
                      a look file)"
                 );
             }
-        } else if scene.bounds.is_empty() {
+        } else if bounds.is_empty() {
             (Vec3::ZERO, 1.0)
         } else {
-            (scene.bounds.center(), scene.bounds.radius())
+            (bounds.center(), bounds.radius())
         };
         let dir = Vec3::new(
             yaw.sin() * pitch.cos(),
@@ -178,8 +195,8 @@ impl CameraArgs {
         );
         let aspect = width.max(1) as f32 / height.max(1) as f32;
         let half = (fov * 0.5).tan().min((fov * 0.5).tan() * aspect).atan();
-        let fitted = if self.fit == FitArg::Box && !self.portrait && !scene.bounds.is_empty() {
-            box_fit_distance(scene, fov, aspect)
+        let fitted = if self.fit == FitArg::Box && !self.portrait && !bounds.is_empty() {
+            box_fit_distance(bounds, fov, aspect)
         } else {
             radius.max(1e-3) * 1.05 / half.sin()
         };
@@ -197,8 +214,8 @@ impl CameraArgs {
 /// The peer's box framing: the distance from the box centre at which the front face of the
 /// bounding box (width and height times 1.1) fits a `fov` x `aspect` view, plus the box's
 /// half depth (the peer measures from the front face).
-fn box_fit_distance(scene: &Scene, fov: f32, aspect: f32) -> f32 {
-    let size = scene.bounds.max - scene.bounds.min;
+fn box_fit_distance(bounds: &sumi_gbuffer::scene::Aabb, fov: f32, aspect: f32) -> f32 {
+    let size = bounds.max - bounds.min;
     let tan_v = (fov * 0.5).tan();
     let (half_h, half_w) = (size.y * 0.5 * 1.1, size.x * 0.5 * 1.1);
     (half_h / tan_v).max(half_w / (tan_v * aspect)) + size.z * 0.5

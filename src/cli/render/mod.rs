@@ -16,6 +16,8 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use sumi::capture::{Aov, ExrCompression, ExrHeader};
 use sumi::{FrameRequest, Renderer};
+use sumi_gbuffer::scene::motion::MotionPlayer;
+use sumi_gbuffer::scene::Pose;
 use sumi_core::{Device, DeviceOptions};
 use sumi_post::{PostSettings, Tonemap};
 use writer::{Encoding, WriteJob, Writer};
@@ -83,6 +85,8 @@ pub struct RenderArgs {
     background: Option<glam::Vec3>,
     #[command(flatten)]
     features: FeatureArgs,
+    #[command(flatten)]
+    motion: super::motion_args::MotionArgs,
 }
 
 /// Display curve choices.
@@ -212,6 +216,19 @@ fn render_frames(args: &RenderArgs, frames: &[u32], paths: &[PathBuf]) -> Result
     let n = args.supersample;
     let rig = args.light.rig(renderer.scene(), args.camera.yaw)?;
     renderer.set_lights(&rig)?;
+    let mut motion = match args.motion.spec(renderer.scene())? {
+        Some(spec) => Some(MotionPlayer::new(renderer.scene(), spec)?),
+        None => None,
+    };
+    // The camera frames the pose of the first frame (a fixed camera over the sequence).
+    let first_time = args.time + frames.first().copied().unwrap_or(0) as f32 / args.fps;
+    let framing_pose = match &mut motion {
+        Some(player) => player.pose_at(renderer.scene(), first_time, None)?,
+        None => Pose::rest(renderer.scene()),
+    };
+    renderer.set_pose(&framing_pose)?;
+    let framing_bounds = renderer.bounds();
+    let framing_worlds = framing_pose.world_transforms(renderer.scene());
     let mut aovs = if args.all_aovs {
         Aov::ALL.to_vec()
     } else {
@@ -253,9 +270,21 @@ fn render_frames(args: &RenderArgs, frames: &[u32], paths: &[PathBuf]) -> Result
                 Some(t) => *frame as f32 / t as f32,
                 None => 0.0,
             };
-            let mut view = args.camera.view(renderer.scene(), turn, w * n, h * n)?;
+            let mut view = args.camera.view_posed(
+                renderer.scene(),
+                &framing_bounds,
+                &framing_worlds,
+                turn,
+                w * n,
+                h * n,
+            )?;
             view.time = args.time + *frame as f32 / args.fps;
             renderer.set_view(&view)?;
+            if let Some(player) = &mut motion {
+                let target = args.motion.look_target(&view);
+                let pose = player.pose_at(renderer.scene(), view.time, target)?;
+                renderer.set_pose(&pose)?;
+            }
             let rendered = renderer.render(&request)?;
             let header = ExrHeader {
             world_to_camera: view.view.to_cols_array(),

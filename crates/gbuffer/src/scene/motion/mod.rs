@@ -13,6 +13,7 @@ mod error;
 mod expressions;
 mod humanoid_pose;
 mod look_at;
+mod player;
 mod pose_file;
 pub mod vrma;
 
@@ -21,6 +22,7 @@ pub use error::MotionError;
 pub use expressions::{apply_expressions, base_color, find_expression, AppliedExpressions};
 pub use humanoid_pose::{avatar_frame, HumanoidPose, APOSE_ARM_DEGREES};
 pub use look_at::{apply_look_at, look_at, look_at_angles};
+pub use player::{MotionPlayer, MotionSpec};
 pub use pose_file::{load_pose_file, parse_pose, PoseFile, MAX_POSE_FILE_BYTES};
 pub use vrma::{VrmaClip, VrmaSample};
 
