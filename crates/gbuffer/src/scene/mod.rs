@@ -57,6 +57,13 @@ pub struct Limits {
     pub max_vertices: u64,
     /// Most indices in all primitives together.
     pub max_indices: u64,
+    /// Most morph-target displacement values (floats, three per displaced vertex attribute)
+    /// of all primitives together: sparse accessors cost no bytes in the file, so without
+    /// this cap a few lines of JSON could ask for gigabytes of zeros.
+    pub max_morph_values: u64,
+    /// Most animation key values (floats: key times plus output values) of all animations
+    /// together, for the same reason.
+    pub max_animation_values: u64,
 }
 
 impl Default for Limits {
@@ -67,6 +74,8 @@ impl Default for Limits {
             max_image_bytes: 2 << 30,
             max_vertices: 16 << 20,
             max_indices: 64 << 20,
+            max_morph_values: 128 << 20,
+            max_animation_values: 64 << 20,
         }
     }
 }

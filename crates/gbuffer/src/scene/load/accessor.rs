@@ -20,6 +20,9 @@ pub(crate) enum Accept {
     Float,
     /// FLOAT, or normalised UNSIGNED_BYTE / UNSIGNED_SHORT.
     FloatOrUnorm,
+    /// FLOAT, or normalised BYTE / SHORT / UNSIGNED_BYTE / UNSIGNED_SHORT (animation
+    /// outputs for rotations and morph weights).
+    FloatOrNorm,
 }
 
 fn component_size(c: ComponentType) -> usize {
@@ -47,7 +50,9 @@ fn dimensions(t: Type) -> Option<usize> {
         Type::Vec2 => Some(2),
         Type::Vec3 => Some(3),
         Type::Vec4 => Some(4),
-        Type::Mat2 | Type::Mat3 | Type::Mat4 => None,
+        // Only FLOAT MAT4 is read (inverse bind matrices): no column padding.
+        Type::Mat4 => Some(16),
+        Type::Mat2 | Type::Mat3 => None,
     }
 }
 
@@ -305,16 +310,20 @@ impl Accessors<'_> {
         let meta = self.meta(index, role, max_count)?;
         let component_ok = match meta.component {
             ComponentType::F32 => true,
-            ComponentType::U8 | ComponentType::U16 => {
-                accept == Accept::FloatOrUnorm && meta.normalized
+            ComponentType::U8 | ComponentType::U16 => accept != Accept::Float && meta.normalized,
+            ComponentType::I8 | ComponentType::I16 => {
+                accept == Accept::FloatOrNorm && meta.normalized
             }
-            _ => false,
+            ComponentType::U32 => false,
         };
         if !types.contains(&meta.type_) || !component_ok {
             let wanted: Vec<&str> = types.iter().map(|t| type_name(*t)).collect();
             let components = match accept {
                 Accept::Float => "FLOAT",
                 Accept::FloatOrUnorm => "FLOAT or normalized UNSIGNED_BYTE/UNSIGNED_SHORT",
+                Accept::FloatOrNorm => {
+                    "FLOAT or normalized BYTE/SHORT/UNSIGNED_BYTE/UNSIGNED_SHORT"
+                }
             };
             return Err(self.error(
                 index,
@@ -335,6 +344,55 @@ impl Accessors<'_> {
             return Err(self.error(index, role, "holds a non-finite value (NaN or infinity)"));
         }
         Ok((meta.dims, values))
+    }
+
+    /// Reads a matrix accessor (FLOAT MAT4, column-major) as one matrix per element, every
+    /// value finite.
+    pub fn mat4s(
+        &self,
+        index: usize,
+        role: &str,
+        max_count: u64,
+    ) -> Result<Vec<glam::Mat4>, SceneError> {
+        let (_, values) = self.floats(index, role, &[Type::Mat4], Accept::Float, max_count)?;
+        Ok(values
+            .chunks_exact(16)
+            .map(glam::Mat4::from_cols_slice)
+            .collect())
+    }
+
+    /// Reads a JOINTS accessor (UNSIGNED_BYTE / UNSIGNED_SHORT VEC4, not normalized) as four
+    /// joint indices per vertex.
+    pub fn joints(
+        &self,
+        index: usize,
+        role: &str,
+        max_count: u64,
+    ) -> Result<Vec<[u16; 4]>, SceneError> {
+        let meta = self.meta(index, role, max_count)?;
+        let ok = matches!(meta.component, ComponentType::U8 | ComponentType::U16)
+            && meta.type_ == Type::Vec4
+            && !meta.normalized;
+        if !ok {
+            return Err(self.error(
+                index,
+                role,
+                format!(
+                    "joints must be UNSIGNED_BYTE/UNSIGNED_SHORT VEC4 (not normalized), got {}{} \
+                     {}",
+                    if meta.normalized { "normalized " } else { "" },
+                    component_name(meta.component),
+                    type_name(meta.type_)
+                ),
+            ));
+        }
+        let c = meta.component;
+        // Both component types fit u16.
+        let values = self.read(index, role, &meta, |b| to_u32(c, b) as u16)?;
+        Ok(values
+            .chunks_exact(4)
+            .map(|j| [j[0], j[1], j[2], j[3]])
+            .collect())
     }
 
     /// Reads an index accessor (UNSIGNED_BYTE/SHORT/INT SCALAR).

@@ -1,9 +1,10 @@
 //! Mesh primitives: attributes into interleaved vertices, indices checked and converted to
-//! triangle lists, missing normals and tangents generated. Skins and morph targets are
-//! ignored (bind pose).
+//! triangle lists, missing normals and tangents generated; skin weights
+//! ([`super::weights`]) and morph targets ([`super::morph`]) read alongside and un-indexed
+//! with the vertices when flat normals are generated.
 
 use super::accessor::{Accept, Accessors};
-use super::{label, tangents, Ctx};
+use super::{label, morph, tangents, weights, Ctx};
 use crate::scene::{Aabb, Material, Primitive, SceneError, Vertex};
 use glam::Vec3;
 use gltf::json::{self, accessor::Type, mesh::Mode, mesh::Semantic, validation::Checked};
@@ -23,15 +24,18 @@ pub(crate) struct Meshes {
 struct Totals {
     vertices: u64,
     indices: u64,
+    morph_values: u64,
 }
 
 /// Builds the primitives of every mesh. `default_material` is the index a primitive without
-/// a material gets.
+/// a material gets; `joint_bounds` (from [`super::skin::joint_bounds`]) bounds each mesh's
+/// joint indices.
 pub(crate) fn build(
     root: &json::Root,
     buffers: &[Cow<'_, [u8]>],
     materials: &[Material],
     default_material: usize,
+    joint_bounds: &[Option<(usize, String)>],
     ctx: &Ctx,
 ) -> Result<Meshes, SceneError> {
     let accessors = Accessors { root, buffers, ctx };
@@ -43,6 +47,7 @@ pub(crate) fn build(
     let mut totals = Totals {
         vertices: 0,
         indices: 0,
+        morph_values: 0,
     };
     for (m, mesh) in root.meshes.iter().enumerate() {
         let mut indices = Vec::with_capacity(mesh.primitives.len());
@@ -64,8 +69,8 @@ pub(crate) fn build(
                 &accessors,
                 primitive,
                 what,
-                material,
-                materials.get(material),
+                (material, materials.get(material)),
+                joint_bounds.get(m).and_then(Option::as_ref),
                 &mut totals,
             )?;
             indices.push(out.primitives.len());
@@ -121,8 +126,8 @@ fn build_primitive(
     accessors: &Accessors,
     primitive: &json::mesh::Primitive,
     what: String,
-    material_index: usize,
-    material: Option<&Material>,
+    (material_index, material): (usize, Option<&Material>),
+    joint_bound: Option<&(usize, String)>,
     totals: &mut Totals,
 ) -> Result<Primitive, SceneError> {
     let ctx = accessors.ctx;
@@ -217,6 +222,9 @@ fn build_primitive(
         };
     }
 
+    let mut skin = weights::read(accessors, primitive, &what, count, joint_bound)?;
+    let mut targets = morph::read(accessors, primitive, &what, count, &mut totals.morph_values)?;
+
     let index_room = limits.max_indices.saturating_sub(totals.indices);
     let raw_indices = match primitive.indices {
         Some(index) => {
@@ -265,6 +273,9 @@ fn build_primitive(
         )));
     }
     if normals.is_none() {
+        // Vertex k becomes old vertex indices[k]: skin weights and targets follow.
+        skin = skin.map(|s| weights::remap(s, &indices));
+        targets = morph::remap(targets, &indices);
         tangents::flat_normals(&mut vertices, &mut indices);
     }
     if tangents.is_none() {
@@ -281,8 +292,8 @@ fn build_primitive(
         indices,
         material: material_index,
         bounds,
-        skin: None,
-        targets: Vec::new(),
+        skin,
+        targets,
     })
 }
 

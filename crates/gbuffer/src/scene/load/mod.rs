@@ -6,19 +6,23 @@
 //! until proven otherwise.
 
 mod accessor;
+mod animation;
 mod buffers;
 mod glb;
 mod ignored;
 pub(crate) mod image;
 pub(crate) mod material;
 mod mesh;
+mod morph;
 mod mtoon_ext;
 mod mtoon_v0;
 mod nodes;
+mod skin;
 mod tangents;
 pub(crate) mod toon_ext;
 pub(crate) mod uri;
 mod vrm;
+mod weights;
 
 use crate::scene::{Limits, Material, Scene, SceneError};
 use gltf::json;
@@ -126,22 +130,52 @@ fn load_gltf(path: &Path, limits: &Limits) -> Result<Scene, SceneError> {
     let textures = material::textures(&root, &ctx)?;
     let mut materials = material::materials(&root, &ctx)?;
     let default_material = materials.len();
-    let meshes = mesh::build(&root, &buffers, &materials, default_material, &ctx)?;
-    if meshes.uses_default_material {
+    let accessors = accessor::Accessors {
+        root: &root,
+        buffers: &buffers,
+        ctx: &ctx,
+    };
+    let skins = skin::skins(&root, &accessors, &ctx)?;
+    let joint_bounds = skin::joint_bounds(&root, &skins, &ctx)?;
+    let built = mesh::build(
+        &root,
+        &buffers,
+        &materials,
+        default_material,
+        &joint_bounds,
+        &ctx,
+    )?;
+    if built.uses_default_material {
         materials.push(Material::default());
     }
-    let placed = nodes::place(&root, &meshes.by_mesh, &meshes.primitives, &ctx)?;
+    let has_targets = built.primitives.iter().any(|p| !p.targets.is_empty());
+    let names = if has_targets {
+        morph::target_names(json_bytes)
+    } else {
+        Vec::new()
+    };
+    let meshes = morph::meshes(&root, &built.by_mesh, &built.primitives, names, &ctx)?;
+    let placed = nodes::place(
+        &root,
+        &nodes::Content {
+            meshes: &meshes,
+            primitives: &built.primitives,
+            skins: &skins,
+        },
+        &ctx,
+    )?;
+    let animations = animation::animations(&root, &accessors, &placed.nodes, &meshes, &ctx)?;
     let heads = toon_ext::heads(&root, &ctx)?;
     let avatar = vrm::avatar(&root, &placed.nodes, &ctx)?;
     let ignored_extensions = ignored::extensions(&root, avatar.as_ref(), &ctx);
     Ok(Scene {
         source: path.to_path_buf(),
-        primitives: meshes.primitives,
+        primitives: built.primitives,
         instances: placed.instances,
         nodes: placed.nodes,
-        meshes: Vec::new(),
-        skins: Vec::new(),
-        animations: Vec::new(),
+        meshes,
+        skins,
+        animations,
         materials,
         textures,
         images,
@@ -173,8 +207,10 @@ fn parse_json(bytes: &[u8], ctx: &Ctx) -> Result<json::Root, SceneError> {
         problem,
     };
     let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
-    let root: json::Root =
-        serde_json::from_slice(bytes).map_err(|e| format(format!("JSON: {e}")))?;
+    let root: json::Root = match serde_json::from_slice(bytes) {
+        Ok(root) => root,
+        Err(e) => without_nodeless_channels(bytes).ok_or_else(|| format(format!("JSON: {e}")))?,
+    };
     precheck(&root, ctx)?;
     let mut errors = Vec::new();
     root.validate(&root, json::Path::new, &mut |path, error| {
@@ -213,6 +249,25 @@ fn parse_json(bytes: &[u8], ctx: &Ctx) -> Result<json::Root, SceneError> {
         }
     }
     Ok(root)
+}
+
+/// The document parsed again with every animation channel that has no `target.node`
+/// removed: glTF allows such channels (an extension gives their target) and they animate
+/// nothing here, but `gltf-json` requires the field. `None` when that does not help.
+fn without_nodeless_channels(bytes: &[u8]) -> Option<json::Root> {
+    let mut value: serde_json::Value = serde_json::from_slice(bytes).ok()?;
+    let mut removed = false;
+    for animation in value.get_mut("animations")?.as_array_mut()? {
+        if let Some(channels) = animation.get_mut("channels").and_then(|c| c.as_array_mut()) {
+            let before = channels.len();
+            channels.retain(|c| c.get("target").is_none_or(|t| t.get("node").is_some()));
+            removed |= channels.len() != before;
+        }
+    }
+    if !removed {
+        return None;
+    }
+    serde_json::from_value(value).ok()
 }
 
 /// Checks what `gltf-json`'s own validation would index without a bound check (a

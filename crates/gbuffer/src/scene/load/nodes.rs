@@ -1,9 +1,10 @@
 //! The node hierarchy (checked for cycles and depth, walked without recursion), world
 //! transforms, and what nodes place: mesh instances, cameras and punctual lights.
 
-use super::{label, Ctx};
+use super::{label, morph, skin, Ctx};
 use crate::scene::{
-    Aabb, Camera, Instance, Light, LightKind, Node, Primitive, Projection, SceneError, Trs,
+    Aabb, Camera, Instance, Light, LightKind, Mesh, Node, Primitive, Projection, SceneError, Skin,
+    Trs,
 };
 use glam::{Mat4, Quat, Vec3};
 use gltf::json::{self, camera::Type as CameraType, validation::Checked};
@@ -57,13 +58,15 @@ fn rest_trs(node: &json::Node, local: &Mat4) -> Trs {
     }
 }
 
+/// What the nodes place and deform with.
+pub(crate) struct Content<'a> {
+    pub meshes: &'a [Mesh],
+    pub primitives: &'a [Primitive],
+    pub skins: &'a [Skin],
+}
+
 /// Resolves the hierarchy and places the default scene's content.
-pub(crate) fn place(
-    root: &json::Root,
-    by_mesh: &[Vec<usize>],
-    primitives: &[Primitive],
-    ctx: &Ctx,
-) -> Result<Placed, SceneError> {
+pub(crate) fn place(root: &json::Root, content: &Content, ctx: &Ctx) -> Result<Placed, SceneError> {
     let count = root.nodes.len();
     let what = |i: usize| label("node", i, root.nodes.get(i).and_then(|n| n.name.as_deref()));
     let mut parent: Vec<Option<usize>> = vec![None; count];
@@ -113,6 +116,16 @@ pub(crate) fn place(
     }
     let mut nodes = Vec::with_capacity(count);
     for i in 0..count {
+        let mesh = match root.nodes[i].mesh.map(|m| m.value()) {
+            Some(m) if m >= content.meshes.len() => {
+                return Err(ctx.content(format!("{}: mesh {m} does not exist", what(i))))
+            }
+            other => other,
+        };
+        let weights = match mesh {
+            Some(m) => morph::node_weights(root, i, &content.meshes[m], ctx)?,
+            None => Vec::new(),
+        };
         let Some(w) = world[i] else {
             return Err(ctx.content(format!(
                 "{}: node cycle: it cannot be reached from a root node",
@@ -128,9 +141,9 @@ pub(crate) fn place(
             local: locals[i],
             world: w,
             rest: rest_trs(&root.nodes[i], &locals[i]),
-            mesh: root.nodes[i].mesh.map(|m| m.value()),
-            skin: root.nodes[i].skin.map(|s| s.value()),
-            weights: Vec::new(),
+            mesh,
+            skin: skin::node_skin(root, i, content.skins, ctx)?,
+            weights,
             children: root.nodes[i]
                 .children
                 .iter()
@@ -174,7 +187,7 @@ pub(crate) fn place(
         if std::mem::replace(&mut visited[i], true) {
             continue;
         }
-        place_node(root, i, by_mesh, primitives, &mut placed, ctx)?;
+        place_node(root, i, content, &mut placed, ctx)?;
         stack.extend(
             root.nodes[i]
                 .children
@@ -190,27 +203,49 @@ pub(crate) fn place(
 fn place_node(
     root: &json::Root,
     i: usize,
-    by_mesh: &[Vec<usize>],
-    primitives: &[Primitive],
+    content: &Content,
     placed: &mut Placed,
     ctx: &Ctx,
 ) -> Result<(), SceneError> {
     let node = &root.nodes[i];
     let world = placed.nodes[i].world;
     let what = label("node", i, node.name.as_deref());
-    if let Some(mesh) = node.mesh {
-        let prims = by_mesh
-            .get(mesh.value())
-            .ok_or_else(|| ctx.content(format!("{what}: mesh {} does not exist", mesh.value())))?;
-        for &p in prims {
-            if let Some(primitive) = primitives.get(p) {
-                placed.bounds = placed.bounds.union(&primitive.bounds.transformed(&world));
-            }
+    if let Some(mesh) = placed.nodes[i].mesh.and_then(|m| content.meshes.get(m)) {
+        let node_skin = placed.nodes[i].skin;
+        for &p in &mesh.primitives {
+            let Some(primitive) = content.primitives.get(p) else {
+                continue;
+            };
+            placed.bounds = placed.bounds.union(&primitive.bounds.transformed(&world));
+            // Skinned only when both the node has a skin and the primitive has weights;
+            // otherwise drawn unskinned under the node transform.
+            let skin = match (node_skin, primitive.skin.is_some()) {
+                (Some(s), true) => Some(s),
+                (Some(_), false) => {
+                    tracing::warn!(
+                        "{}: {what} has a skin, but {} has no JOINTS_0/WEIGHTS_0; drawn \
+                         unskinned",
+                        ctx.path.display(),
+                        primitive.name
+                    );
+                    None
+                }
+                (None, true) => {
+                    tracing::warn!(
+                        "{}: {what} has no skin, but {} has JOINTS_0/WEIGHTS_0; drawn \
+                         unskinned",
+                        ctx.path.display(),
+                        primitive.name
+                    );
+                    None
+                }
+                (None, false) => None,
+            };
             placed.instances.push(Instance {
                 primitive: p,
                 node: i,
                 world,
-                skin: node.skin.map(|s| s.value()),
+                skin,
             });
         }
     }

@@ -7,6 +7,10 @@
 //! node constraints and spring bones. [`Pose::world_transforms`] and
 //! [`Pose::joint_matrices`] then give what skinning needs.
 
+mod deform;
+
+pub use deform::{cofactor, deform_instance, deform_primitive, posed_bounds};
+
 use crate::scene::{MaterialColorType, Scene};
 use glam::{Mat4, Quat, Vec2, Vec3, Vec4};
 
