@@ -1,5 +1,6 @@
 //! `sumi info`: what a model holds — materials with their shading models, toon and MToon
-//! inputs, lights, cameras, heads, geometry, and a VRM avatar (see [`super::info_vrm`]).
+//! inputs, lights, cameras, heads, geometry, skins, morph targets, animation clips, and a
+//! VRM avatar (see [`super::info_vrm`]).
 
 use anyhow::Result;
 use std::path::PathBuf;
@@ -99,6 +100,33 @@ pub fn run(args: &InfoArgs) -> Result<()> {
     for c in &scene.cameras {
         println!("  {} {:?}", c.name, c.projection);
     }
+    print_motion(&scene);
     super::info_vrm::print_avatar(&scene);
     Ok(())
+}
+
+/// Skins, morph targets and animation clips.
+fn print_motion(scene: &scene::Scene) {
+    println!("skins      {}", scene.skins.len());
+    for s in &scene.skins {
+        println!("  {} {} joints", s.name, s.joints.len());
+    }
+    let morphed: Vec<&scene::Mesh> = scene
+        .meshes
+        .iter()
+        .filter(|m| !m.weights.is_empty())
+        .collect();
+    println!("morphs     {} meshes with morph targets", morphed.len());
+    for m in morphed {
+        println!("  {} {} targets", m.name, m.weights.len());
+    }
+    println!("animations {}", scene.animations.len());
+    for a in &scene.animations {
+        println!(
+            "  {} {:.3} s, {} channels",
+            a.name,
+            a.duration,
+            a.channels.len()
+        );
+    }
 }

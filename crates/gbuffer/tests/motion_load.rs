@@ -11,6 +11,9 @@ use serde_json::{json, Value};
 use sumi_gbuffer::scene::motion::{deform_instance, deform_primitive, posed_bounds};
 use sumi_gbuffer::scene::{self, Limits, Pose, Scene, SceneError};
 
+/// A change to a test document, which may add accessors.
+type Edit = Box<dyn FnOnce(&mut Value, &mut Builder)>;
+
 fn load(path: &std::path::Path) -> Result<Scene, SceneError> {
     scene::load(path, None, &Limits::default())
 }
@@ -135,7 +138,7 @@ fn flat_normals_carry_skin_weights_with_the_vertices() {
 #[test]
 fn skin_problems_name_the_accessor_or_field() {
     let dir = TempDir::new("skin-bad");
-    let cases: Vec<(&str, Box<dyn FnOnce(&mut Value, &mut Builder)>, Vec<&str>)> = vec![
+    let cases: Vec<(&str, Edit, Vec<&str>)> = vec![
         (
             "joint.gltf",
             Box::new(|doc, b| {
@@ -249,7 +252,7 @@ fn sparse_morph_targets_displace_by_their_weight() {
 #[test]
 fn morph_count_mismatches_are_errors_naming_the_mesh_or_node() {
     let dir = TempDir::new("morph-bad");
-    let cases: Vec<(&str, Box<dyn FnOnce(&mut Value, &mut Builder)>, Vec<&str>)> = vec![
+    let cases: Vec<(&str, Edit, Vec<&str>)> = vec![
         (
             "weights.gltf",
             Box::new(|doc, _| doc["meshes"][0]["weights"] = json!([0.5, 0.5])),
