@@ -247,6 +247,18 @@ fn sparse_morph_targets_displace_by_their_weight() {
     let out = deform_primitive(&scene.primitives[0], &[0.5], None);
     assert_eq!(out[2].position, [1.0, 1.0, 0.5]);
     assert_eq!(out[1].position, [1.0, 0.0, 0.0]);
+    // A sparse accessor costs no bytes, so displacements are capped by count.
+    let limits = Limits {
+        max_morph_values: 11,
+        ..Limits::default()
+    };
+    let path = write_json(&dir, "m.gltf", &sparse_morph(|_, _| {}));
+    let message = expect_error(
+        scene::load(&path, None, &limits),
+        "m.gltf",
+        &["max_morph_values", "target 0 POSITION"],
+    );
+    assert_eq!(message.lines().count(), 1);
 }
 
 #[test]
@@ -486,6 +498,36 @@ fn fox_skin_and_clips_deform_plausibly() {
             }
             let bounds = posed_bounds(&scene, &pose, &worlds);
             assert!(!bounds.is_empty() && bounds.radius() < 2.0 * size);
+        }
+    }
+}
+
+#[test]
+fn godette_reads_vrm0_target_names_and_skins_to_its_bind_pose() {
+    let Some(assets) = shared_assets() else {
+        return;
+    };
+    let scene = load(&assets.join(vrm_support::GODETTE)).unwrap();
+    assert_eq!(scene.skins.len(), 1);
+    let face = scene
+        .meshes
+        .iter()
+        .find(|m| m.name == "FaceMesh")
+        .expect("FaceMesh");
+    assert_eq!(face.weights.len(), 15);
+    // VRM 0.x writes the names in primitives[0].extras.targetNames.
+    assert_eq!(face.target_names.len(), 15);
+    assert_eq!(face.target_names[0], "HideHairBalls");
+    let rest = Pose::rest(&scene);
+    let worlds = rest.world_transforms(&scene);
+    let size = scene.bounds.radius() * 2.0;
+    for (i, inst) in scene.instances.iter().enumerate() {
+        assert!(inst.skin.is_some(), "every Godette primitive is skinned");
+        let primitive = &scene.primitives[inst.primitive];
+        let out = deform_instance(&scene, i, &rest, &worlds);
+        for (v, r) in out.iter().zip(&primitive.vertices) {
+            let placed = inst.world.transform_point3(Vec3::from_array(r.position));
+            assert!(close(v.position, placed.to_array(), 1e-3 * size));
         }
     }
 }
