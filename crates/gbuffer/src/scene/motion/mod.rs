@@ -9,6 +9,7 @@
 //! [`Pose::joint_matrices`] then give what skinning needs.
 
 mod bounds;
+mod deform;
 mod error;
 mod expressions;
 mod humanoid_pose;
@@ -18,6 +19,7 @@ mod pose_file;
 pub mod vrma;
 
 pub use bounds::PosedBounds;
+pub use deform::{cofactor, deform_instance, deform_primitive, posed_bounds};
 pub use error::MotionError;
 pub use expressions::{apply_expressions, base_color, find_expression, AppliedExpressions};
 pub use humanoid_pose::{avatar_frame, HumanoidPose, APOSE_ARM_DEGREES};
