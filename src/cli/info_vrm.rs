@@ -1,5 +1,5 @@
 //! `sumi info`'s VRM part: the avatar (version, meta with every licence field, humanoid,
-//! expressions, lookAt, firstPerson), the extensions not read, and per-material MToon values.
+//! expressions, lookAt, firstPerson), spring bones and node constraints, the extensions not read, and per-material MToon values.
 
 use sumi_gbuffer::scene::{Avatar, Licence, MToonMaterial, Scene, VrmEnum, VrmVersion};
 
@@ -7,6 +7,17 @@ use sumi_gbuffer::scene::{Avatar, Licence, MToonMaterial, Scene, VrmEnum, VrmVer
 pub fn print_avatar(scene: &Scene) {
     if let Some(a) = &scene.avatar {
         print(a);
+    }
+    let springs = &scene.spring_bones;
+    if springs.group_count() > 0 || !scene.node_constraints.is_empty() {
+        println!(
+            "  spring-bone groups {} ({} chains, {} joints, {} colliders), node constraints {}",
+            springs.group_count(),
+            springs.springs.len(),
+            springs.joint_count(),
+            springs.colliders.len(),
+            scene.node_constraints.len()
+        );
     }
     if !scene.ignored_extensions.is_empty() {
         println!("ignored    {}", scene.ignored_extensions.join(", "));
@@ -112,9 +123,8 @@ fn print(a: &Avatar) {
         a.look_at.offset_from_head_bone.to_array()
     );
     println!(
-        "  firstPerson {} annotations, spring-bone groups {} (not simulated)",
-        a.first_person.annotations.len(),
-        a.spring_bone_groups
+        "  firstPerson {} annotations",
+        a.first_person.annotations.len()
     );
 }
 

@@ -55,7 +55,7 @@ fn godette_vrm0_meta_licence_and_bones() {
     let hips = a.humanoid.get(HumanBone::Hips).expect("hips");
     assert_eq!(hips.node, 1);
     assert_eq!(a.humanoid.node(HumanBone::Spine), Some(2));
-    assert_eq!(a.spring_bone_groups, 3);
+    assert_eq!(scene.spring_bones.group_count(), 3);
     // Each bone's rest pose is its node's transform.
     for b in &a.humanoid.bones {
         assert_eq!(b.world, scene.nodes[b.node].world, "{}", b.bone.name());
@@ -179,7 +179,7 @@ fn three_vrm_cube_expressions_with_morph_binds() {
         a.first_person.annotations[0].kind,
         FirstPersonType::ThirdPersonOnly
     );
-    assert_eq!(a.spring_bone_groups, 0);
+    assert_eq!(scene.spring_bones.group_count(), 0);
 }
 
 #[test]

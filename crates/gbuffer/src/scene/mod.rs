@@ -22,11 +22,13 @@ mod toon;
 
 pub use animation::{Animation, Channel, ChannelPath, Interpolation, Playback};
 pub use avatar::{
-    AllowedUser, AnnotationTarget, Avatar, AvatarPermission, BoneRest, CommercialUsage,
-    CreditNotation, Expression, ExpressionOverride, ExpressionPreset, FirstPerson, FirstPersonType,
-    HumanBone, Humanoid, Licence, LicenceV0, LicenceV1, LicenseName, LookAt, LookAtType,
-    MaterialColorBind, MaterialColorType, MeshAnnotation, Meta, Modification, MorphTargetBind,
-    RangeMap, TextureTransformBind, Usage, VrmEnum, VrmVersion,
+    AimAxis, AllowedUser, AnnotationTarget, Avatar, AvatarPermission, BoneRest, Collider,
+    ColliderGroup, ColliderShape, CommercialUsage, ConstraintKind, CreditNotation, Expression,
+    ExpressionOverride, ExpressionPreset, FirstPerson, FirstPersonType, HumanBone, Humanoid,
+    Licence, LicenceV0, LicenceV1, LicenseName, LookAt, LookAtType, MaterialColorBind,
+    MaterialColorType, MeshAnnotation, Meta, Modification, MorphTargetBind, NodeConstraint,
+    RangeMap, RollAxis, Spring, SpringBones, SpringJoint, SpringTail, TextureTransformBind, Usage,
+    VrmEnum, VrmVersion, MAX_SPRING_FORCE, V0_TAIL_LENGTH,
 };
 pub use error::SceneError;
 pub use geometry::{Aabb, Primitive, Vertex};
@@ -106,6 +108,11 @@ pub struct Scene {
     pub front: glam::Vec3,
     /// The VRM avatar (`VRM` 0.x or `VRMC_vrm` 1.0 extension), if the file is one.
     pub avatar: Option<Avatar>,
+    /// Spring bones (VRM 0.x `secondaryAnimation` or `VRMC_springBone`; empty when none).
+    pub spring_bones: SpringBones,
+    /// Node constraints (`VRMC_node_constraint`), in an order where each comes after the
+    /// constraints it depends on.
+    pub node_constraints: Vec<NodeConstraint>,
     /// `extensionsUsed` entries this loader does not read (logged as warnings at load).
     pub ignored_extensions: Vec<String>,
 }
@@ -129,6 +136,8 @@ impl Default for Scene {
             bounds: Aabb::EMPTY,
             front: glam::Vec3::Z,
             avatar: None,
+            spring_bones: SpringBones::default(),
+            node_constraints: Vec::new(),
             ignored_extensions: Vec::new(),
         }
     }

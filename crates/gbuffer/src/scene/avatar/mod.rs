@@ -1,9 +1,12 @@
 //! A VRM avatar (VRM 0.x `VRM` or VRM 1.0 `VRMC_vrm`), read into one typed, validated
 //! description: meta and licence, humanoid bones with their rest pose, expressions, lookAt
-//! and first-person annotations. Every index in it was checked against the scene at load.
+//! and first-person annotations. Spring bones and node constraints are modelled here too
+//! but live on the [`crate::scene::Scene`]: `VRMC_springBone` and `VRMC_node_constraint`
+//! do not need a `VRMC_vrm` avatar. Every index in it was checked against the scene at load.
 //!
 //! Names follow VRM 1.0; VRM 0.x values are mapped on load (see `docs/vrm-avatar.md`).
 
+mod constraint;
 mod expressions;
 mod first_person;
 mod human_bone;
@@ -11,7 +14,9 @@ mod humanoid;
 mod look_at;
 mod meta;
 mod names;
+mod spring;
 
+pub use constraint::{AimAxis, ConstraintKind, NodeConstraint, RollAxis};
 pub use expressions::{
     Expression, ExpressionOverride, ExpressionPreset, MaterialColorBind, MaterialColorType,
     MorphTargetBind, TextureTransformBind,
@@ -25,6 +30,10 @@ pub use meta::{
     LicenseName, Meta, Modification, Usage,
 };
 pub use names::VrmEnum;
+pub use spring::{
+    Collider, ColliderGroup, ColliderShape, Spring, SpringBones, SpringJoint, SpringTail,
+    MAX_SPRING_FORCE, V0_TAIL_LENGTH,
+};
 
 /// Which VRM version an avatar was read from.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -63,9 +72,6 @@ pub struct Avatar {
     pub look_at: LookAt,
     /// First-person rendering annotations.
     pub first_person: FirstPerson,
-    /// Spring-bone groups declared (0.x `secondaryAnimation.boneGroups`, 1.0
-    /// `VRMC_springBone.springs`): counted only, not simulated.
-    pub spring_bone_groups: usize,
 }
 
 impl Avatar {

@@ -6,7 +6,13 @@ use crate::scene::{Avatar, VrmVersion};
 use gltf::json::Root;
 
 /// Extensions read besides those of [`SUPPORTED_REQUIRED`].
-const READ_TOO: &[&str] = &["VRM", "VRMC_vrm"];
+const READ_TOO: &[&str] = &[
+    "VRM",
+    "VRMC_vrm",
+    "VRMC_springBone",
+    "VRMC_springBone_extended_collider",
+    "VRMC_node_constraint",
+];
 
 /// The `extensionsUsed` entries not read, each logged with `tracing::warn!`. `VRM` counts
 /// as not read when a `VRMC_vrm` avatar was read instead.

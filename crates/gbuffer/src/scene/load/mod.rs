@@ -133,6 +133,8 @@ fn load_gltf(path: &Path, limits: &Limits) -> Result<Scene, SceneError> {
     let placed = nodes::place(&root, &meshes.by_mesh, &meshes.primitives, &ctx)?;
     let heads = toon_ext::heads(&root, &ctx)?;
     let avatar = vrm::avatar(&root, &placed.nodes, &ctx)?;
+    let spring_bones = vrm::spring_bones(&root, &placed.nodes, avatar.as_ref(), &ctx)?;
+    let node_constraints = vrm::constraints(&root, &placed.nodes, &ctx)?;
     let ignored_extensions = ignored::extensions(&root, avatar.as_ref(), &ctx);
     Ok(Scene {
         source: path.to_path_buf(),
@@ -159,6 +161,8 @@ fn load_gltf(path: &Path, limits: &Limits) -> Result<Scene, SceneError> {
             None => glam::Vec3::Z,
         },
         avatar,
+        spring_bones,
+        node_constraints,
         ignored_extensions,
     })
 }

@@ -7,6 +7,12 @@
 //! node constraints and spring bones. [`Pose::world_transforms`] and
 //! [`Pose::joint_matrices`] then give what skinning needs.
 
+mod constraint;
+pub mod spring;
+
+pub use constraint::apply_constraints;
+pub use spring::{SpringSimulation, TailState, SPRING_STEP};
+
 use crate::scene::{MaterialColorType, Scene};
 use glam::{Mat4, Quat, Vec2, Vec3, Vec4};
 

@@ -3,7 +3,11 @@
 //! range; errors are content errors naming the extension and the field path.
 
 mod bones;
+mod constraint;
 mod json;
+mod spring_v0;
+mod spring_v1;
+mod springs;
 mod targets;
 mod v0;
 mod v0_expressions;
@@ -11,7 +15,7 @@ mod v1;
 mod v1_expressions;
 
 use super::Ctx;
-use crate::scene::{Avatar, Node, SceneError};
+use crate::scene::{Avatar, Node, NodeConstraint, SceneError, SpringBones};
 use gltf::json::Root;
 
 /// Most expressions an avatar may declare.
@@ -42,6 +46,25 @@ pub(crate) fn avatar(root: &Root, nodes: &[Node], ctx: &Ctx) -> Result<Option<Av
         return v0::read(value, root, nodes, ctx).map(Some);
     }
     Ok(None)
+}
+
+/// The spring bones: `VRMC_springBone`, else the 0.x avatar's `secondaryAnimation`.
+pub(crate) fn spring_bones(
+    root: &Root,
+    nodes: &[Node],
+    avatar: Option<&Avatar>,
+    ctx: &Ctx,
+) -> Result<SpringBones, SceneError> {
+    springs::read(root, nodes, avatar, ctx)
+}
+
+/// The `VRMC_node_constraint` extensions of the nodes, in evaluation order.
+pub(crate) fn constraints(
+    root: &Root,
+    nodes: &[Node],
+    ctx: &Ctx,
+) -> Result<Vec<NodeConstraint>, SceneError> {
+    constraint::read(root, nodes, ctx)
 }
 
 /// Counts the expressions and binds read so far against [`MAX_EXPRESSIONS`] and

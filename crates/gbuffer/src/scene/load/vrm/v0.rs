@@ -39,10 +39,6 @@ pub(crate) fn read(
         Some(fp) => (look_at(fp)?, first_person(fp, root)?),
         None => (look_at_absent(), FirstPerson::default()),
     };
-    let spring_bone_groups = match ext.child("secondaryAnimation")? {
-        Some(s) => s.list("boneGroups", MAX_LIST)?.len(),
-        None => 0,
-    };
     Ok(Avatar {
         version: VrmVersion::V0 { spec_version },
         meta,
@@ -50,7 +46,6 @@ pub(crate) fn read(
         expressions,
         look_at,
         first_person,
-        spring_bone_groups,
     })
 }
 

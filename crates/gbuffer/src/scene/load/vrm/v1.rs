@@ -42,13 +42,6 @@ pub(crate) fn read(
         Some(fp) => first_person(&fp, root)?,
         None => FirstPerson::default(),
     };
-    let spring_bone_groups = root
-        .extensions
-        .as_ref()
-        .and_then(|e| e.others.get("VRMC_springBone"))
-        .and_then(|s| s.get("springs"))
-        .and_then(Value::as_array)
-        .map_or(0, Vec::len);
     Ok(Avatar {
         version: VrmVersion::V1,
         meta,
@@ -56,7 +49,6 @@ pub(crate) fn read(
         expressions,
         look_at,
         first_person,
-        spring_bone_groups,
     })
 }
 
