@@ -55,7 +55,9 @@ fn aim(scene: &Scene, c: &NodeConstraint, worlds: &[Mat4]) -> Quat {
     let dst_rest = scene.nodes[c.destination].rest.rotation;
     let parent = scene.nodes[c.destination]
         .parent
-        .map_or(Quat::IDENTITY, |p| worlds[p].to_scale_rotation_translation().1.normalize());
+        .map_or(Quat::IDENTITY, |p| {
+            worlds[p].to_scale_rotation_translation().1.normalize()
+        });
     let from = (parent * dst_rest * axis.vector()).normalize();
     let to = worlds[c.source].w_axis.truncate() - worlds[c.destination].w_axis.truncate();
     let Some(to) = to.try_normalize() else {

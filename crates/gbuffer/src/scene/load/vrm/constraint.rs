@@ -19,7 +19,11 @@ pub(crate) fn read(
 ) -> Result<Vec<NodeConstraint>, SceneError> {
     let mut found = Vec::new();
     for (i, node) in root.nodes.iter().enumerate() {
-        let Some(value) = node.extensions.as_ref().and_then(|e| e.others.get(EXTENSION)) else {
+        let Some(value) = node
+            .extensions
+            .as_ref()
+            .and_then(|e| e.others.get(EXTENSION))
+        else {
             continue;
         };
         let ext = Obj::new(value, format!("nodes[{i}].extensions.{EXTENSION}"), ctx)?;
@@ -50,7 +54,10 @@ fn one(c: &Obj, destination: usize, count: usize) -> Result<NodeConstraint, Scen
     };
     let source = body.index("source", count, "node")?;
     if source == destination {
-        return Err(body.fail("source", format!("node {source} is the constrained node itself")));
+        return Err(body.fail(
+            "source",
+            format!("node {source} is the constrained node itself"),
+        ));
     }
     let weight = body.num("weight", 1.0)?;
     if !(0.0..=1.0).contains(&weight) {
@@ -90,11 +97,7 @@ fn order(
     let n = found.len();
     let deps: Vec<Vec<usize>> = found
         .iter()
-        .map(|(c, _)| {
-            (0..n)
-                .filter(|&k| depends(c, &found[k].0, nodes))
-                .collect()
-        })
+        .map(|(c, _)| (0..n).filter(|&k| depends(c, &found[k].0, nodes)).collect())
         .collect();
     let mut mark = vec![Mark::New; n];
     let mut out = Vec::with_capacity(n);

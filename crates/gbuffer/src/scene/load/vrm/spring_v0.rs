@@ -53,8 +53,12 @@ pub(crate) fn read(s: &Obj, nodes: &[Node]) -> Result<SpringBones, SceneError> {
                 drag_force: g.num("dragForce", 0.4)?,
             })
         };
-        let collider_groups =
-            springs::indices(&g, "colliderGroups", out.collider_groups.len(), "collider group")?;
+        let collider_groups = springs::indices(
+            &g,
+            "colliderGroups",
+            out.collider_groups.len(),
+            "collider group",
+        )?;
         let roots = springs::indices(&g, "bones", nodes.len(), "node")?;
         for (k, &root) in roots.iter().enumerate() {
             let mut joints = Vec::new();

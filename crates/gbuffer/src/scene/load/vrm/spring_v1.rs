@@ -54,7 +54,10 @@ fn spring(
     for j in &items {
         let node = j.index("node", nodes.len(), "node")?;
         if taken.has(node) || heads.contains(&node) {
-            return Err(j.fail("node", format!("node {node} is a joint of another spring already")));
+            return Err(j.fail(
+                "node",
+                format!("node {node} is a joint of another spring already"),
+            ));
         }
         heads.push(node);
     }
@@ -76,7 +79,13 @@ fn spring(
             gravity_dir: Vec3::from_array(j.nums::<3>("gravityDir")?.unwrap_or([0.0, -1.0, 0.0])),
             drag_force: j.num("dragForce", 0.5)?,
         };
-        joints.push(springs::joint(j, &KEYS, head, SpringTail::Node(tail), params)?);
+        joints.push(springs::joint(
+            j,
+            &KEYS,
+            head,
+            SpringTail::Node(tail),
+            params,
+        )?);
     }
     if let Some(&last) = heads.last() {
         taken.take(last).map_err(|p| s.too_large("joints", p))?;
@@ -101,12 +110,19 @@ fn spring(
 fn collider(c: &Obj, nodes: &[Node]) -> Result<Collider, SceneError> {
     let node = c.index("node", nodes.len(), "node")?;
     let extended = match c.child("extensions")? {
-        Some(e) => e.child(EXTENDED)?.map(|x| x.child("shape")).transpose()?.flatten(),
+        Some(e) => e
+            .child(EXTENDED)?
+            .map(|x| x.child("shape"))
+            .transpose()?
+            .flatten(),
         None => None,
     };
+    // The base shape is checked even when the extended one replaces it (it is the
+    // fallback other readers use).
+    let base = base_shape(&c.req_child("shape")?)?;
     let shape = match extended {
         Some(shape) => extended_shape(&shape)?,
-        None => base_shape(&c.req_child("shape")?)?,
+        None => base,
     };
     Ok(Collider { node, shape })
 }

@@ -5,8 +5,7 @@ use super::json::{check_index, Obj};
 use super::{spring_v0, spring_v1, MAX_LIST};
 use crate::scene::load::Ctx;
 use crate::scene::{
-    Avatar, Node, SceneError, SpringBones, SpringJoint, SpringTail, VrmVersion,
-    MAX_SPRING_FORCE,
+    Avatar, Node, SceneError, SpringBones, SpringJoint, SpringTail, VrmVersion, MAX_SPRING_FORCE,
 };
 use glam::Vec3;
 use gltf::json::Root;
@@ -61,10 +60,16 @@ pub(crate) fn joint(
     p: Params,
 ) -> Result<SpringJoint, SceneError> {
     if p.hit_radius < 0.0 {
-        return Err(o.fail(keys.hit_radius, format!("{} must be at least 0", p.hit_radius)));
+        return Err(o.fail(
+            keys.hit_radius,
+            format!("{} must be at least 0", p.hit_radius),
+        ));
     }
     if p.stiffness < 0.0 {
-        return Err(o.fail(keys.stiffness, format!("{} must be at least 0", p.stiffness)));
+        return Err(o.fail(
+            keys.stiffness,
+            format!("{} must be at least 0", p.stiffness),
+        ));
     }
     if !(0.0..=1.0).contains(&p.drag_force) {
         tracing::warn!(
@@ -105,8 +110,7 @@ pub(crate) fn indices(
         return Err(o.too_large(key, format!("more than the cap of {MAX_LIST} entries")));
     }
     for (k, &i) in list.iter().enumerate() {
-        check_index(i, count, what)
-            .map_err(|p| o.fail_at(&format!("{}[{k}]", o.at(key)), p))?;
+        check_index(i, count, what).map_err(|p| o.fail_at(&format!("{}[{k}]", o.at(key)), p))?;
     }
     Ok(list)
 }
@@ -151,7 +155,9 @@ impl Taken {
         self.nodes[node] = true;
         self.joints += 1;
         if self.joints > MAX_LIST {
-            return Err(format!("more than the cap of {MAX_LIST} joints in all springs"));
+            return Err(format!(
+                "more than the cap of {MAX_LIST} joints in all springs"
+            ));
         }
         Ok(())
     }

@@ -8,7 +8,12 @@ use glam::{Mat3, Mat4, Vec3};
 
 /// The distance and push direction of a tail sphere at `p` (world space) of radius
 /// `hit_radius` against `shape` placed by the collider node's world transform `world`.
-pub(crate) fn collide(shape: &ColliderShape, world: &Mat4, p: Vec3, hit_radius: f32) -> (f32, Vec3) {
+pub(crate) fn collide(
+    shape: &ColliderShape,
+    world: &Mat4,
+    p: Vec3,
+    hit_radius: f32,
+) -> (f32, Vec3) {
     match *shape {
         ColliderShape::Sphere {
             offset,

@@ -7,6 +7,11 @@ use crate::scene::motion::{Pose, Trs};
 use crate::scene::{Scene, SpringJoint, SpringTail};
 use glam::{Mat4, Quat, Vec3};
 
+/// Most collider passes per step. The reference algorithm makes one: each push-out is
+/// followed by the length constraint, which can move the tail back into the collider; the
+/// passes repeat while a collider still overlaps (the first pass is the reference).
+pub(crate) const COLLISION_PASSES: usize = 16;
+
 /// What a joint needs that does not change while it runs.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct JointSetup {
@@ -56,10 +61,21 @@ pub(crate) fn tail_local(scene: &Scene, pose: &Pose, joint: &SpringJoint) -> Vec
 
 /// The joint's world transform with its rest rotation (the pose's translation and scale)
 /// under the parent world transform of `worlds`.
-pub(crate) fn initial_world(scene: &Scene, pose: &Pose, setup: &JointSetup, worlds: &[Mat4]) -> Mat4 {
+pub(crate) fn initial_world(
+    scene: &Scene,
+    pose: &Pose,
+    setup: &JointSetup,
+    worlds: &[Mat4],
+) -> Mat4 {
     let node = setup.joint.node;
-    let parent = scene.nodes[node].parent.map_or(Mat4::IDENTITY, |p| worlds[p]);
-    let local = pose.locals.get(node).copied().unwrap_or(scene.nodes[node].rest);
+    let parent = scene.nodes[node]
+        .parent
+        .map_or(Mat4::IDENTITY, |p| worlds[p]);
+    let local = pose
+        .locals
+        .get(node)
+        .copied()
+        .unwrap_or(scene.nodes[node].rest);
     let init = Trs {
         rotation: setup.rest_rotation,
         ..local
@@ -96,26 +112,42 @@ pub(crate) fn step(
     let head = init.w_axis.truncate();
     let length = init.transform_vector3(tail_local(scene, pose, j)).length();
     let (to_center, from_center) = center_space(setup.center, worlds);
-    let axis_world = init.transform_vector3(setup.bone_axis).normalize_or(Vec3::Y);
+    let axis_world = init
+        .transform_vector3(setup.bone_axis)
+        .normalize_or(Vec3::Y);
     let axis_center = to_center.transform_vector3(axis_world).normalize_or_zero();
     let moved = state.current
         + (state.current - state.prev) * (1.0 - j.drag_force)
         + axis_center * (j.stiffness * dt);
     let gravity = j.gravity_dir * (j.gravity_power * dt);
-    let mut next = keep_length(head, from_center.transform_point3(moved) + gravity, length, axis_world);
-    for &c in &setup.colliders {
-        let Some(collider) = scene.spring_bones.colliders.get(c) else {
-            continue;
-        };
-        let world = worlds.get(collider.node).copied().unwrap_or(Mat4::IDENTITY);
-        let (distance, dir) = collide(&collider.shape, &world, next, j.hit_radius);
-        if distance < 0.0 {
-            next = keep_length(head, next - dir * distance, length, axis_world);
+    let mut next = keep_length(
+        head,
+        from_center.transform_point3(moved) + gravity,
+        length,
+        axis_world,
+    );
+    for _ in 0..COLLISION_PASSES {
+        let mut touched = false;
+        for &c in &setup.colliders {
+            let Some(collider) = scene.spring_bones.colliders.get(c) else {
+                continue;
+            };
+            let world = worlds.get(collider.node).copied().unwrap_or(Mat4::IDENTITY);
+            let (distance, dir) = collide(&collider.shape, &world, next, j.hit_radius);
+            if distance < 0.0 {
+                next = keep_length(head, next - dir * distance, length, axis_world);
+                touched = true;
+            }
+        }
+        if !touched {
+            break;
         }
     }
     state.prev = state.current;
     state.current = to_center.transform_point3(next);
     let to = init.inverse().transform_point3(next).try_normalize();
-    let turn = to.map_or(Quat::IDENTITY, |to| Quat::from_rotation_arc(setup.bone_axis, to));
+    let turn = to.map_or(Quat::IDENTITY, |to| {
+        Quat::from_rotation_arc(setup.bone_axis, to)
+    });
     (setup.rest_rotation * turn).normalize()
 }

@@ -140,7 +140,11 @@ impl SpringSimulation {
         self.setups
             .iter()
             .zip(&self.tails)
-            .map(|(s, t)| joint::center_space(s.center, worlds).1.transform_point3(t.current))
+            .map(|(s, t)| {
+                joint::center_space(s.center, worlds)
+                    .1
+                    .transform_point3(t.current)
+            })
             .collect()
     }
 }
@@ -151,6 +155,12 @@ fn refresh_subtree(scene: &Scene, pose: &Pose, worlds: &mut [Mat4], node: usize)
     while let Some(i) = stack.pop() {
         let parent = scene.nodes[i].parent.map_or(Mat4::IDENTITY, |p| worlds[p]);
         worlds[i] = parent * pose.locals[i].matrix();
-        stack.extend(scene.nodes[i].children.iter().copied().filter(|&c| c < worlds.len()));
+        stack.extend(
+            scene.nodes[i]
+                .children
+                .iter()
+                .copied()
+                .filter(|&c| c < worlds.len()),
+        );
     }
 }
