@@ -212,11 +212,12 @@ fn unread_extensions_are_listed_not_fatal() {
     let tmp = TempDir::new("vrm-ignored");
     let path = mutate_glb(&dir.join(VRM1), tmp.path(), "ignored.vrm", |j| {
         let used = j["extensionsUsed"].as_array_mut().unwrap();
-        used.push("VRMC_springBone".into());
+        used.push("VRMC_springBone_limit".into());
+        used.push("EXT_not_read_by_sumi".into());
         used.push("VRMC_node_constraint".into());
     });
     let scene = scene::load(&path, None, &Limits::default()).unwrap();
-    for ext in ["VRMC_springBone", "VRMC_node_constraint"] {
+    for ext in ["VRMC_springBone_limit", "EXT_not_read_by_sumi"] {
         assert!(
             scene.ignored_extensions.iter().any(|e| e == ext),
             "{:?}",
@@ -226,5 +227,5 @@ fn unread_extensions_are_listed_not_fatal() {
     assert!(!scene
         .ignored_extensions
         .iter()
-        .any(|e| e == "VRMC_vrm" || e == "KHR_materials_unlit"));
+        .any(|e| e == "VRMC_vrm" || e == "KHR_materials_unlit" || e == "VRMC_node_constraint"));
 }
