@@ -154,12 +154,9 @@ impl MotionArgs {
     }
 }
 
-/// Whether `scene`'s avatar declares spring bones.
+/// Whether `scene` declares spring bones (VRM 0.x or `VRMC_springBone`).
 fn has_springs(scene: &Scene) -> bool {
-    scene
-        .avatar
-        .as_ref()
-        .is_some_and(|a| a.spring_bone_groups > 0)
+    !scene.spring_bones.is_empty()
 }
 
 /// The animation `which` (a name or an index) of `scene`.
@@ -249,7 +246,15 @@ mod tests {
             parse_expressions("happy=1, blink=0.5"),
             Ok(vec![("happy".into(), 1.0), ("blink".into(), 0.5)])
         );
-        for bad in ["happy", "=1", "happy=2", "happy=nan", "a=1,a=0", "", "happy=-0.1"] {
+        for bad in [
+            "happy",
+            "=1",
+            "happy=2",
+            "happy=nan",
+            "a=1,a=0",
+            "",
+            "happy=-0.1",
+        ] {
             assert!(parse_expressions(bad).is_err(), "{bad}");
         }
     }

@@ -16,9 +16,9 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use sumi::capture::{Aov, ExrCompression, ExrHeader};
 use sumi::{FrameRequest, Renderer};
+use sumi_core::{Device, DeviceOptions};
 use sumi_gbuffer::scene::motion::MotionPlayer;
 use sumi_gbuffer::scene::Pose;
-use sumi_core::{Device, DeviceOptions};
 use sumi_post::{PostSettings, Tonemap};
 use writer::{Encoding, WriteJob, Writer};
 

@@ -177,6 +177,8 @@ pub(crate) fn load_gltf_and_root(
     let animations = animation::animations(&root, &accessors, &placed.nodes, &meshes, &ctx)?;
     let heads = toon_ext::heads(&root, &ctx)?;
     let avatar = vrm::avatar(&root, &placed.nodes, &ctx)?;
+    let spring_bones = vrm::spring_bones(&root, &placed.nodes, avatar.as_ref(), &ctx)?;
+    let node_constraints = vrm::constraints(&root, &placed.nodes, &ctx)?;
     let ignored_extensions = ignored::extensions(&root, avatar.as_ref(), &ctx);
     let scene = Scene {
         source: path.to_path_buf(),
@@ -203,6 +205,8 @@ pub(crate) fn load_gltf_and_root(
             None => glam::Vec3::Z,
         },
         avatar,
+        spring_bones,
+        node_constraints,
         ignored_extensions,
     };
     Ok((scene, root))

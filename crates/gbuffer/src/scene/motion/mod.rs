@@ -9,6 +9,7 @@
 //! [`Pose::joint_matrices`] then give what skinning needs.
 
 mod bounds;
+mod constraint;
 mod deform;
 mod error;
 mod expressions;
@@ -16,9 +17,11 @@ mod humanoid_pose;
 mod look_at;
 mod player;
 mod pose_file;
+pub mod spring;
 pub mod vrma;
 
 pub use bounds::PosedBounds;
+pub use constraint::apply_constraints;
 pub use deform::{cofactor, deform_instance, deform_primitive, posed_bounds};
 pub use error::MotionError;
 pub use expressions::{apply_expressions, base_color, find_expression, AppliedExpressions};
@@ -26,6 +29,7 @@ pub use humanoid_pose::{avatar_frame, HumanoidPose, APOSE_ARM_DEGREES};
 pub use look_at::{apply_look_at, look_at, look_at_angles};
 pub use player::{MotionPlayer, MotionSpec};
 pub use pose_file::{load_pose_file, parse_pose, PoseFile, MAX_POSE_FILE_BYTES};
+pub use spring::{SpringSimulation, TailState, SPRING_STEP};
 pub use vrma::{VrmaClip, VrmaSample};
 
 use crate::scene::{MaterialColorType, Scene};

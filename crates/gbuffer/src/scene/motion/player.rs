@@ -4,10 +4,11 @@
 //! (see [`MotionPlayer::pose_at`]).
 
 use super::{
-    apply_expressions, apply_look_at, look_at, HumanoidPose, MotionError, Pose, VrmaClip,
+    apply_constraints, apply_expressions, apply_look_at, find_expression, look_at, HumanoidPose,
+    MotionError, Pose, SpringSimulation, VrmaClip, SPRING_STEP,
 };
 use crate::scene::{Playback, Scene};
-use glam::Vec3;
+use glam::{Quat, Vec3};
 
 /// What moves the scene over a render.
 #[derive(Debug, Clone, Default)]
@@ -26,9 +27,25 @@ pub struct MotionSpec {
     pub springs: bool,
 }
 
+/// The spring bones' state: the simulation after `steps` fixed steps from time 0, and the
+/// spring joints' local rotations it gave.
+struct SpringState {
+    simulation: SpringSimulation,
+    steps: Option<u64>,
+    joints: Vec<usize>,
+    rotations: Vec<Quat>,
+}
+
 /// Plays a [`MotionSpec`] on a scene.
 pub struct MotionPlayer {
     spec: MotionSpec,
+    springs: Option<SpringState>,
+}
+
+/// The number of whole spring steps in `time` seconds (a frame time that is a multiple of
+/// the step within rounding counts as that multiple).
+fn steps_at(time: f32) -> u64 {
+    (f64::from(time.max(0.0)) / f64::from(SPRING_STEP) + 1e-3).floor() as u64
 }
 
 impl MotionPlayer {
@@ -39,7 +56,16 @@ impl MotionPlayer {
             let mut probe = Pose::rest(scene);
             apply_expressions(scene, &spec.expressions, &mut probe)?;
         }
-        Ok(MotionPlayer { spec })
+        let springs = match spec.springs {
+            true => SpringSimulation::new(scene).map(|simulation| SpringState {
+                joints: simulation.joint_nodes(),
+                simulation,
+                steps: None,
+                rotations: Vec::new(),
+            }),
+            false => None,
+        };
+        Ok(MotionPlayer { spec, springs })
     }
 
     /// Whether the pose changes with time (a clip plays, or springs move).
@@ -48,13 +74,54 @@ impl MotionPlayer {
     }
 
     /// The pose at `time` seconds with the eyes on `look_target` (world space), if given.
+    ///
+    /// Spring bones are simulated at [`SPRING_STEP`] from time 0 over the animated pose of
+    /// each step (without the look target), so the pose at a time does not depend on which
+    /// times were asked before: a frame range rendered alone equals the same frames of a
+    /// longer run, bit for bit. Going back in time restarts from 0.
     pub fn pose_at(
         &mut self,
         scene: &Scene,
         time: f32,
         look_target: Option<Vec3>,
     ) -> Result<Pose, MotionError> {
-        self.animated(scene, time, look_target)
+        let mut pose = self.animated(scene, time, look_target)?;
+        let target = steps_at(time);
+        let Some(mut state) = self.springs.take() else {
+            return Ok(pose);
+        };
+        let result = (|| {
+            if state.steps.is_none_or(|done| done > target) {
+                let start = self.animated(scene, 0.0, None)?;
+                state.simulation.reset(scene, &start);
+                state.rotations = state
+                    .joints
+                    .iter()
+                    .map(|&j| start.locals.get(j).map_or(Quat::IDENTITY, |l| l.rotation))
+                    .collect();
+                state.steps = Some(0);
+            }
+            let mut done = state.steps.unwrap_or(0);
+            while done < target {
+                done += 1;
+                let mut step = self.animated(scene, done as f32 * SPRING_STEP, None)?;
+                state.simulation.step(scene, &mut step, SPRING_STEP);
+                for (r, &j) in state.rotations.iter_mut().zip(&state.joints) {
+                    if let Some(local) = step.locals.get(j) {
+                        *r = local.rotation;
+                    }
+                }
+            }
+            state.steps = Some(done);
+            Ok(())
+        })();
+        for (r, &j) in state.rotations.iter().zip(&state.joints) {
+            if let Some(local) = pose.locals.get_mut(j) {
+                local.rotation = *r;
+            }
+        }
+        self.springs = Some(state);
+        result.map(|()| pose)
     }
 
     /// The pose at `time` from every source but the spring bones.
@@ -91,8 +158,19 @@ impl MotionPlayer {
                 None => expressions.push((name, weight)),
             }
         }
-        if !expressions.is_empty() && scene.avatar.is_some() {
-            apply_expressions(scene, &expressions, &mut pose)?;
+        if let Some(avatar) = &scene.avatar {
+            // A clip or the gaze may name expressions this avatar lacks: those are skipped
+            // (names given by the user were checked in `new`).
+            expressions.retain(|(name, _)| {
+                find_expression(avatar, name).is_some()
+                    || spec.expressions.iter().any(|(n, _)| n == name)
+            });
+            if !expressions.is_empty() {
+                apply_expressions(scene, &expressions, &mut pose)?;
+            }
+        }
+        if !scene.node_constraints.is_empty() {
+            apply_constraints(scene, &mut pose);
         }
         Ok(pose)
     }
