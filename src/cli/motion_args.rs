@@ -27,6 +27,10 @@ pub enum PoseArg {
     File(PathBuf),
 }
 
+/// `--expression`'s `name=weight` pairs, in the order given.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExpressionList(pub Vec<(String, f32)>);
+
 /// Loop or hold a clip after its end.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum PlaybackArg {
@@ -56,7 +60,7 @@ pub struct MotionArgs {
     /// Expression weights, `name=weight` comma separated, weights 0..=1 (VRM 1.0 preset
     /// names, VRM 0.x names, or the avatar's custom names), e.g. `happy=1,blink=0.5`.
     #[arg(long, value_name = "NAME=W,...", value_parser = parse_expressions)]
-    pub expression: Option<Vec<(String, f32)>>,
+    pub expression: Option<ExpressionList>,
     /// Turn the eyes toward `camera` or a world point `X,Y,Z` (the avatar's lookAt).
     #[arg(long, value_name = "camera|X,Y,Z", value_parser = parse_look_at, allow_hyphen_values = true)]
     pub look_at: Option<LookTarget>,
@@ -122,7 +126,7 @@ impl MotionArgs {
         if self.expression.is_some() || !expressions.is_empty() {
             needs_avatar("--expression")?;
         }
-        for (name, weight) in self.expression.iter().flatten() {
+        for (name, weight) in self.expression.iter().flat_map(|e| &e.0) {
             match expressions.iter_mut().find(|(n, _)| n == name) {
                 Some(slot) => slot.1 = *weight,
                 None => expressions.push((name.clone(), *weight)),
@@ -197,7 +201,7 @@ pub fn parse_pose(text: &str) -> std::result::Result<PoseArg, String> {
 }
 
 /// Parses `--expression`: `name=weight` pairs, weights finite in 0..=1, each name once.
-pub fn parse_expressions(text: &str) -> std::result::Result<Vec<(String, f32)>, String> {
+pub fn parse_expressions(text: &str) -> std::result::Result<ExpressionList, String> {
     let mut out: Vec<(String, f32)> = Vec::new();
     for item in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
         let (name, weight) = item
@@ -217,7 +221,7 @@ pub fn parse_expressions(text: &str) -> std::result::Result<Vec<(String, f32)>, 
     if out.is_empty() {
         return Err(format!("{text:?}: no name=weight pairs"));
     }
-    Ok(out)
+    Ok(ExpressionList(out))
 }
 
 /// Parses `--look-at`: `camera` or `X,Y,Z` (finite, within ±1e6 m).
@@ -244,7 +248,10 @@ mod tests {
     fn expression_lists_are_checked() {
         assert_eq!(
             parse_expressions("happy=1, blink=0.5"),
-            Ok(vec![("happy".into(), 1.0), ("blink".into(), 0.5)])
+            Ok(ExpressionList(vec![
+                ("happy".into(), 1.0),
+                ("blink".into(), 0.5)
+            ]))
         );
         for bad in [
             "happy",

@@ -72,7 +72,8 @@ pub struct GpuScene {
     pub instance_rows: Vec<usize>,
     /// Skinning and morph buffers, when the scene deforms.
     pub deform: Option<crate::deform::GpuDeform>,
-    /// The material table ([`MaterialParams`] per material).
+    /// The material table ([`MaterialParams`] per material), host-visible: expression
+    /// binds rewrite rows in place.
     pub materials: Buffer,
     /// The frame uniforms ([`FrameUniforms`]), host-visible, rewritten by
     /// [`GpuScene::set_view`].
@@ -101,6 +102,9 @@ pub struct GpuScene {
     pub eyebrow_bounds: crate::scene::Aabb,
     /// What the bounds are recomputed from when the pose changes.
     pub posed_bounds: crate::scene::motion::PosedBounds,
+    /// Materials the last pose's expression binds changed (their rows are rewritten, and
+    /// restored when a later pose no longer binds them).
+    pub bound_materials: Vec<usize>,
 }
 
 /// Whether instance `i` is drawn with a toon eyebrow material.
@@ -291,7 +295,6 @@ impl GpuScene {
                 location: MemoryLocation::CpuToGpu,
             },
         )?;
-        let usage = vk::BufferUsageFlags::STORAGE_BUFFER;
         let mut gpu = GpuScene {
             vertices: storage(
                 device,
@@ -315,10 +318,9 @@ impl GpuScene {
             )?,
             instance_rows,
             deform,
-            materials: storage(
+            materials: host_table(
                 device,
                 "material table",
-                usage,
                 MaterialParams::slice_as_bytes(&material_params),
             )?,
             frame,
@@ -334,6 +336,7 @@ impl GpuScene {
             bounds: scene.bounds,
             eyebrow_bounds: eyebrow_bounds(scene),
             posed_bounds: crate::scene::motion::PosedBounds::new(scene),
+            bound_materials: Vec::new(),
         };
         gpu.set_view(&View::default())?;
         gpu.set_pose(scene, &crate::scene::Pose::rest(scene))?;
@@ -371,6 +374,23 @@ impl GpuScene {
         if let Some(deform) = &mut self.deform {
             deform.write_pose(scene, pose, &worlds)?;
         }
+        let bound = crate::scene::motion::bound_materials(pose);
+        let mut rows: Vec<usize> = bound.iter().chain(&self.bound_materials).copied().collect();
+        rows.sort_unstable();
+        rows.dedup();
+        let size = std::mem::size_of::<MaterialParams>();
+        for m in rows {
+            let Some(material) = scene.materials.get(m) else {
+                continue;
+            };
+            let posed = crate::scene::motion::posed_material(material, m, pose);
+            let row = material_params(scene, &posed, &self.ramp_atlas);
+            self.materials.write((m * size) as u64, row.as_bytes())?;
+            if let Some(slot) = self.material_params.get_mut(m) {
+                *slot = row;
+            }
+        }
+        self.bound_materials = bound;
         self.bounds = self.posed_bounds.bounds(scene, pose, &worlds, |_| true);
         self.eyebrow_bounds = self
             .posed_bounds

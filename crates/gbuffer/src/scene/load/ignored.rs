@@ -12,6 +12,8 @@ const READ_TOO: &[&str] = &[
     "VRMC_springBone",
     "VRMC_springBone_extended_collider",
     "VRMC_node_constraint",
+    // Read by `load_vrma` (a VRMA clip is a glTF file with this extension).
+    "VRMC_vrm_animation",
 ];
 
 /// The `extensionsUsed` entries not read, each logged with `tracing::warn!`. `VRM` counts
