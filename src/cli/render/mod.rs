@@ -220,10 +220,10 @@ fn render_frames(args: &RenderArgs, frames: &[u32], paths: &[PathBuf]) -> Result
         Some(spec) => Some(MotionPlayer::new(renderer.scene(), spec)?),
         None => None,
     };
-    // The camera frames the pose of the first frame (a fixed camera over the sequence).
-    let first_time = args.time + frames.first().copied().unwrap_or(0) as f32 / args.fps;
+    // The camera frames the pose of frame 0 (at `--time`), whichever frames are rendered: a
+    // fixed camera over the sequence, the same for every chunk of a range.
     let framing_pose = match &mut motion {
-        Some(player) => player.pose_at(renderer.scene(), first_time, None)?,
+        Some(player) => player.pose_at(renderer.scene(), args.time, None)?,
         None => Pose::rest(renderer.scene()),
     };
     renderer.set_pose(&framing_pose)?;
