@@ -12,6 +12,7 @@ use sumi::capture::{ExrCompression, ExrHeader};
 use sumi::{FrameRequest, Renderer};
 use sumi_core::{Device, DeviceOptions};
 use sumi_gbuffer::camera::View;
+use sumi_gbuffer::scene::motion::MotionPlayer;
 use sumi_toon::LightRig;
 
 fn header() -> ExrHeader {
@@ -83,9 +84,21 @@ pub fn run(
     writer.finish()?;
     let startup = start.elapsed().as_secs_f64() * 1e3;
 
+    let mut motion = match args.motion.spec(renderer.scene())? {
+        Some(spec) => Some(MotionPlayer::new(renderer.scene(), spec)?),
+        None => None,
+    };
+    let mut pose = |renderer: &mut Renderer, f: usize| -> Result<()> {
+        if let Some(player) = &mut motion {
+            let pose = player.pose_at(renderer.scene(), f as f32 / super::BENCH_FPS, None)?;
+            renderer.set_pose(&pose)?;
+        }
+        Ok(())
+    };
     let render_only = Instant::now();
     for f in 0..frames {
         renderer.set_view(&turntable_view(&renderer, f, frames, w, h))?;
+        pose(&mut renderer, f)?;
         std::hint::black_box(renderer.render(&request)?);
     }
     let render_fps = frames as f64 / render_only.elapsed().as_secs_f64();
@@ -94,6 +107,7 @@ pub fn run(
     let mut writer = Writer::start(encoding);
     for f in 0..frames {
         renderer.set_view(&turntable_view(&renderer, f, frames, w, h))?;
+        pose(&mut renderer, f)?;
         let frame = renderer.render(&request)?;
         writer.push(job(dir.join(format!("turn_{f:04}.exr")), frame))?;
     }

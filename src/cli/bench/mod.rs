@@ -72,7 +72,14 @@ pub struct BenchArgs {
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
+    /// Motion, as `sumi render` takes it: measured frame N is at clip time N / 30 s, and
+    /// the pose evaluation and upload are reported as `cpu: pose`.
+    #[command(flatten)]
+    motion: super::motion_args::MotionArgs,
 }
+
+/// Frames per second of the benchmarks' clip time.
+const BENCH_FPS: f32 = 30.0;
 
 impl BenchArgs {
     /// The frame size: `--size`, else 1920x1080.

@@ -7,6 +7,7 @@ use glam::Vec3;
 use std::path::Path;
 use sumi::{FrameRequest, Renderer};
 use sumi_core::{Device, DeviceOptions};
+use sumi_gbuffer::scene::motion::MotionPlayer;
 use sumi_gbuffer::scene::LightKind;
 use sumi_toon::{LightRig, LightingVariant, RigLight, ShadowSettings};
 
@@ -56,12 +57,25 @@ pub fn run(args: &BenchArgs, model: &Path) -> Result<Report> {
             LightingArg::Compute => LightingVariant::Compute,
         },
     };
+    let mut motion = match args.motion.spec(renderer.scene())? {
+        Some(spec) => Some(MotionPlayer::new(renderer.scene(), spec)?),
+        None => None,
+    };
     let mut per_pass: Vec<(String, Vec<f64>)> = Vec::new();
-    let (mut gpu_total, mut wall) = (Vec::new(), Vec::new());
+    let (mut gpu_total, mut wall, mut pose_ms) = (Vec::new(), Vec::new(), Vec::new());
     let mut objects_before = 0;
     for frame in 0..args.warmup + args.frames {
         if frame == args.warmup {
             objects_before = device.objects_created();
+        }
+        if let Some(player) = &mut motion {
+            let start = std::time::Instant::now();
+            let time = frame as f32 / super::BENCH_FPS;
+            let pose = player.pose_at(renderer.scene(), time, args.motion.look_target(&view))?;
+            renderer.set_pose(&pose)?;
+            if frame >= args.warmup {
+                pose_ms.push(ms(start.elapsed()));
+            }
         }
         let start = std::time::Instant::now();
         let (timings, total) = renderer.render_timed(&request)?;
@@ -83,6 +97,9 @@ pub fn run(args: &BenchArgs, model: &Path) -> Result<Report> {
         .map(|(name, v)| Row::new(format!("gpu: {name}"), v))
         .collect();
     rows.push(Row::new("gpu: frame total", gpu_total));
+    if !pose_ms.is_empty() {
+        rows.push(Row::new("cpu: pose (evaluate + upload)", pose_ms));
+    }
     let fps: Vec<f64> = wall.iter().map(|ms| 1000.0 / ms.max(1e-6)).collect();
     rows.push(Row::new("wall: frame (build+run+wait)", wall));
     rows.push(Row::new("frames per second (render + readback)", fps));
