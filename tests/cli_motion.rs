@@ -69,10 +69,7 @@ fn every_motion_option_changes_the_picture() {
         ("apose", vec!["--pose", "apose"]),
         ("mouth", vec!["--expression", "aa=1,blink=1"]),
         ("clip", vec!["--clip", vrma, "--time", "0.5"]),
-        (
-            "look",
-            vec!["--look-at", "0,1.2,-0.4", "--expression", "neutral=0"],
-        ),
+        ("look", vec!["--look-at", "0,1.2,-0.4"]),
         ("tpose", vec!["--pose", "tpose", "--no-springs"]),
     ];
     for (name, extra) in &cases {
@@ -83,6 +80,18 @@ fn every_motion_option_changes_the_picture() {
         }
         assert_ne!(image, rest, "{name}: {extra:?} renders the rest pose");
     }
+    // The eyes follow a camera to the side (Godette's lookAt is expression-type).
+    let side = render(
+        &godette,
+        &s.0.join("side.png"),
+        &["--yaw", "40", "--no-springs"],
+    );
+    let looking = render(
+        &godette,
+        &s.0.join("side_look.png"),
+        &["--yaw", "40", "--no-springs", "--look-at", "camera"],
+    );
+    assert_ne!(looking, side, "--look-at camera does not turn the eyes");
     let fox = assets.join("gltf/Fox.glb");
     let still = render(&fox, &s.0.join("fox.png"), &[]);
     let a = render(
