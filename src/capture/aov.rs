@@ -95,85 +95,134 @@ pub fn beauty_halves(frame: &Frame) -> [Vec<half::f16>; 4] {
 }
 
 /// The layers of [`layers`] without the beauty's R, G, B, A (the main layer first, holding
-/// `Z` when asked for), for writers that take the beauty as half floats directly.
+/// `Z` when asked for), for writers that take the beauty as half floats directly. Each pixel
+/// of the G-buffer is decoded once, straight into the requested channels.
 pub fn aov_layers(frame: &Frame, aovs: &[Aov]) -> Vec<Layer> {
-    let pixels = frame.pixel_count();
-    let channel = |f: &dyn Fn(usize) -> f32| (0..pixels).map(f).collect::<Vec<f32>>();
     let mut main = Layer {
         name: "",
         channels: Vec::new(),
     };
-    let mut out = Vec::new();
     let Some(g) = frame.gbuffer.as_ref() else {
         return vec![main];
     };
-    let decoded: Vec<sumi_gbuffer::GBuffer> = (0..pixels).map(|i| g.decode(i)).collect();
-    let background = |i: usize| g.depth[i] >= 1.0;
-    let masked = |i: usize, v: f32| if background(i) { 0.0 } else { v };
-    for aov in aovs {
-        match aov {
-            Aov::Depth => main.channels.push(("Z", linear_depth(frame, g))),
-            Aov::Albedo => out.push(Layer {
-                name: "albedo",
-                channels: vec![
-                    ("R", channel(&|i| masked(i, decoded[i].base_color.x))),
-                    ("G", channel(&|i| masked(i, decoded[i].base_color.y))),
-                    ("B", channel(&|i| masked(i, decoded[i].base_color.z))),
-                ],
-            }),
-            Aov::Normal => out.push(Layer {
-                name: "N",
-                channels: vec![
-                    ("X", channel(&|i| masked(i, decoded[i].normal.x))),
-                    ("Y", channel(&|i| masked(i, decoded[i].normal.y))),
-                    ("Z", channel(&|i| masked(i, decoded[i].normal.z))),
-                ],
-            }),
-            Aov::Shading => out.push(Layer {
-                name: "shading",
-                channels: vec![
-                    (
-                        "model",
-                        channel(&|i| masked(i, f32::from(decoded[i].shading_model))),
-                    ),
-                    (
-                        "flags",
-                        channel(&|i| masked(i, f32::from(decoded[i].flags))),
-                    ),
-                ],
-            }),
-            Aov::Lines => out.push(Layer {
-                name: "lines",
-                channels: vec![
-                    (
-                        "outline",
-                        channel(&|i| masked(i, f32::from(decoded[i].outline_id))),
-                    ),
-                    ("lines", channel(&|i| masked(i, decoded[i].lines_mask))),
-                    ("hair", channel(&|i| masked(i, decoded[i].hair_mask))),
-                ],
-            }),
-            Aov::Material => out.push(Layer {
-                name: "material",
-                channels: vec![(
-                    "index",
-                    channel(&|i| {
-                        if background(i) {
-                            -1.0
-                        } else {
-                            f32::from(decoded[i].material_index)
-                        }
-                    }),
-                )],
-            }),
-            Aov::Ao => out.push(Layer {
-                name: "ao",
-                channels: vec![("Y", channel(&|i| masked(i, decoded[i].ao)))],
-            }),
+    if aovs.contains(&Aov::Depth) {
+        main.channels.push(("Z", linear_depth(frame, g)));
+    }
+    let specs: Vec<LayerSpec> = aovs.iter().filter_map(|&aov| layer_spec(aov)).collect();
+    let mut planes = decode_planes(g, frame.pixel_count(), &specs);
+    let mut out = vec![main];
+    for spec in &specs {
+        let channels = spec
+            .channels
+            .iter()
+            .map(|c| (c.name, planes.next().unwrap_or_default()))
+            .collect();
+        out.push(Layer {
+            name: spec.name,
+            channels,
+        });
+    }
+    out
+}
+
+/// One channel of a G-buffer AOV: its name, its value at a covered pixel and on background.
+struct ChannelSpec {
+    name: &'static str,
+    value: fn(&sumi_gbuffer::GBuffer) -> f32,
+    background: f32,
+}
+
+/// A G-buffer AOV layer: its name and channels.
+struct LayerSpec {
+    name: &'static str,
+    channels: Vec<ChannelSpec>,
+}
+
+/// A channel that is 0 on background.
+fn masked(name: &'static str, value: fn(&sumi_gbuffer::GBuffer) -> f32) -> ChannelSpec {
+    ChannelSpec {
+        name,
+        value,
+        background: 0.0,
+    }
+}
+
+/// The G-buffer layer of `aov` (`None` for depth, which comes from the depth buffer).
+fn layer_spec(aov: Aov) -> Option<LayerSpec> {
+    let (name, channels) = match aov {
+        Aov::Depth => return None,
+        Aov::Albedo => (
+            "albedo",
+            vec![
+                masked("R", |d| d.base_color.x),
+                masked("G", |d| d.base_color.y),
+                masked("B", |d| d.base_color.z),
+            ],
+        ),
+        Aov::Normal => (
+            "N",
+            vec![
+                masked("X", |d| d.normal.x),
+                masked("Y", |d| d.normal.y),
+                masked("Z", |d| d.normal.z),
+            ],
+        ),
+        Aov::Shading => (
+            "shading",
+            vec![
+                masked("model", |d| f32::from(d.shading_model)),
+                masked("flags", |d| f32::from(d.flags)),
+            ],
+        ),
+        Aov::Lines => (
+            "lines",
+            vec![
+                masked("outline", |d| f32::from(d.outline_id)),
+                masked("lines", |d| d.lines_mask),
+                masked("hair", |d| d.hair_mask),
+            ],
+        ),
+        Aov::Material => (
+            "material",
+            vec![ChannelSpec {
+                name: "index",
+                value: |d| f32::from(d.material_index),
+                background: -1.0,
+            }],
+        ),
+        Aov::Ao => ("ao", vec![masked("Y", |d| d.ao)]),
+    };
+    Some(LayerSpec { name, channels })
+}
+
+/// The planes of every channel of `specs`, in order, decoding each of the `pixels` pixels
+/// of `g` once.
+fn decode_planes(
+    g: &GBufferData,
+    pixels: usize,
+    specs: &[LayerSpec],
+) -> std::vec::IntoIter<Vec<f32>> {
+    let channels: Vec<&ChannelSpec> = specs.iter().flat_map(|s| &s.channels).collect();
+    let mut planes: Vec<Vec<f32>> = channels
+        .iter()
+        .map(|_| Vec::with_capacity(pixels))
+        .collect();
+    if channels.is_empty() {
+        return planes.into_iter();
+    }
+    for i in 0..pixels {
+        if g.depth[i] >= 1.0 {
+            for (plane, c) in planes.iter_mut().zip(&channels) {
+                plane.push(c.background);
+            }
+            continue;
+        }
+        let decoded = g.decode(i);
+        for (plane, c) in planes.iter_mut().zip(&channels) {
+            plane.push((c.value)(&decoded));
         }
     }
-    out.insert(0, main);
-    out
+    planes.into_iter()
 }
 
 /// Whether a channel holds IDs or depths that must not be averaged.

@@ -217,9 +217,13 @@ fn floats(bytes: &[u8]) -> Vec<f32> {
 }
 
 impl Renderer {
-    /// Uploads `scene` and creates the pipelines it needs.
-    pub fn new(device: &Device, scene: Scene) -> Result<Renderer> {
+    /// Uploads `scene` and creates the pipelines it needs. The decoded pixels of the scene's
+    /// images are released once uploaded (their names and sizes stay): the GPU holds them.
+    pub fn new(device: &Device, mut scene: Scene) -> Result<Renderer> {
         let gpu = GpuScene::upload(device, &scene).context("uploading the scene")?;
+        for image in &mut scene.images {
+            image.rgba8 = Vec::new();
+        }
         let base = BasePipelines::new(device, &gpu).context("creating base-pass pipelines")?;
         let lighting = ToonLighting::new(device).context("creating the lighting pass")?;
         Ok(Renderer {
@@ -242,7 +246,7 @@ impl Renderer {
         Renderer::new(device, scene)
     }
 
-    /// The loaded scene.
+    /// The loaded scene (its images without their pixels, which are on the GPU).
     pub fn scene(&self) -> &Scene {
         &self.scene
     }

@@ -314,8 +314,12 @@ fn render_frames(args: &RenderArgs, frames: &[u32], paths: &[PathBuf]) -> Result
                 bar.inc(1);
             }
         }
-        writer.finish()
+        Ok(())
     })();
+    // The GPU's images, buffers and textures are no longer needed while the last frames are
+    // written.
+    drop(renderer);
+    let result = result.and_then(|()| writer.finish());
     if let Some(bar) = progress {
         bar.finish_and_clear();
     }
