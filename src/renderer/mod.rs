@@ -62,7 +62,31 @@ impl GpuState {
 struct RenderReadbacks {
     beauty: ReadbackId,
     display: Option<ReadbackId>,
-    gbuffer: Option<(Vec<ReadbackId>, ReadbackId, ReadbackId)>,
+    gbuffer: Option<(Vec<Option<ReadbackId>>, ReadbackId, ReadbackId)>,
+}
+
+/// The G-buffer fields the AOVs decode (`sumi::capture::Aov`).
+const AOV_FIELDS: [&str; 12] = [
+    "base_color_r",
+    "base_color_g",
+    "base_color_b",
+    "ao",
+    "normal_oct_x",
+    "normal_oct_y",
+    "shading_model",
+    "flags",
+    "material_index",
+    "outline_id",
+    "lines_mask",
+    "hair_mask",
+];
+
+/// Whether G-buffer target `index` holds a field an AOV decodes (the others are not read
+/// back).
+fn aov_target(index: usize) -> bool {
+    sumi_gbuffer::layout::FIELDS
+        .iter()
+        .any(|f| f.target == index && AOV_FIELDS.contains(&f.name))
 }
 
 impl GpuState {
@@ -82,7 +106,8 @@ impl GpuState {
                 .gbuffer
                 .targets
                 .iter()
-                .map(|t| graph.readback(t))
+                .enumerate()
+                .map(|(i, t)| aov_target(i).then(|| graph.readback(t)))
                 .collect();
             let depth =
                 graph.readback_region(&passes.gbuffer.depth, full(vk::ImageAspectFlags::DEPTH));
@@ -172,7 +197,9 @@ pub struct HostImage {
 
 /// A G-buffer read back to the host.
 pub struct GBufferData {
-    /// Raw texels of each colour target (`sumi_gbuffer::layout::TARGETS` order).
+    /// Raw texels of each colour target (`sumi_gbuffer::layout::TARGETS` order); empty for
+    /// the targets no AOV reads (toon terms, emission), which are not read back, so those
+    /// fields decode as 0.
     pub targets: Vec<Vec<u8>>,
     /// Scene depth (0..1, 1 = background).
     pub depth: Vec<f32>,
@@ -304,7 +331,7 @@ impl Renderer {
         let gbuffer = ids.gbuffer.map(|(targets, depth, stencil)| GBufferData {
             targets: targets
                 .iter()
-                .map(|&id| out.readback(id).to_vec())
+                .map(|id| id.map_or_else(Vec::new, |id| out.readback(id).to_vec()))
                 .collect(),
             depth: floats(out.readback(depth)),
             stencil: out.readback(stencil).to_vec(),
@@ -444,5 +471,22 @@ impl Renderer {
             .map(|t| (t.name.clone(), t.gpu_ms))
             .collect();
         Ok((timings, out.total_gpu_ms()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_aov_field_is_in_the_layout_and_only_their_targets_are_read_back() {
+        let fields = sumi_gbuffer::layout::FIELDS;
+        for name in AOV_FIELDS {
+            assert!(fields.iter().any(|f| f.name == name), "{name}");
+        }
+        let read: Vec<usize> = (0..sumi_gbuffer::layout::TARGETS.len())
+            .filter(|&i| aov_target(i))
+            .collect();
+        assert_eq!(read, [0, 1, 2, 4]);
     }
 }
