@@ -7,6 +7,7 @@ use sumi_core::demo::DemoGraph;
 fn sumi() -> Command {
     let mut cmd = Command::new(env!("CARGO_BIN_EXE_sumi"));
     cmd.env("SUMI_VALIDATION", "1");
+    cmd.env("SUMI_PIPELINE_CACHE", "0");
     cmd
 }
 

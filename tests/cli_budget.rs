@@ -18,6 +18,7 @@ fn sumi(args: &[&str]) -> (Output, Duration) {
     let start = Instant::now();
     let out = Command::new(env!("CARGO_BIN_EXE_sumi"))
         .env("SUMI_VALIDATION", "1")
+        .env("SUMI_PIPELINE_CACHE", "0")
         .args(args)
         .output()
         .unwrap();

@@ -18,6 +18,7 @@ const QUADS: [(&str, [f32; 3], f32, f32); 2] = [
 fn sumi() -> Command {
     let mut cmd = Command::new(env!("CARGO_BIN_EXE_sumi"));
     cmd.env("SUMI_VALIDATION", "1");
+    cmd.env("SUMI_PIPELINE_CACHE", "0");
     cmd
 }
 

@@ -13,6 +13,7 @@ use vrm_support::{mutate_glb, GODETTE, VRM1};
 fn sumi(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_sumi"))
         .env("SUMI_VALIDATION", "1")
+        .env("SUMI_PIPELINE_CACHE", "0")
         .args(args)
         .output()
         .unwrap()

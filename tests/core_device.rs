@@ -18,8 +18,8 @@ use sumi_core::{
 #[test]
 fn forcing_a_missing_device_names_it_and_the_available_ones() {
     let options = DeviceOptions {
-        validation: Some(true),
         selector: Some(DeviceSelector::Name("no-such-gpu".into())),
+        ..DeviceOptions::validated()
     };
     let err = Device::new(&options).err().expect("no device matches");
     let text = err.to_string();

@@ -118,7 +118,7 @@ fn time_scene(device: &Device, label: &str, scene: &Scene, view: &View, lights: 
 fn timing_device() -> Device {
     Device::new(&DeviceOptions {
         validation: Some(false),
-        ..DeviceOptions::default()
+        ..DeviceOptions::validated()
     })
     .expect("device")
 }

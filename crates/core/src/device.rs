@@ -5,6 +5,7 @@ use crate::budget::{query_limits, MemoryLimits};
 use crate::error::{CoreError, Result, VkContext};
 use crate::instance::{create_instance, load_entry, InstanceParts};
 use crate::physical::{choose, inspect, DeviceSelector, REQUIRED_EXTENSIONS};
+use crate::pipeline::{PipelineCache, PipelineCacheDir};
 use crate::validation::ValidationLog;
 use ash::vk;
 use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
@@ -26,14 +27,19 @@ pub struct DeviceOptions {
     pub validation: Option<bool>,
     /// Which device. `None`: the `SUMI_DEVICE` env var, else [`DeviceSelector::Auto`].
     pub selector: Option<DeviceSelector>,
+    /// Where the persistent pipeline cache lives (default: from the environment, see
+    /// [`PipelineCacheDir::FromEnv`]).
+    pub pipeline_cache: PipelineCacheDir,
 }
 
 impl DeviceOptions {
-    /// Options with validation forced on (what tests use).
+    /// Options with validation forced on and no persistent pipeline cache (what tests use:
+    /// they never read or write the user's cache folder unless they name a folder).
     pub fn validated() -> Self {
         DeviceOptions {
             validation: Some(true),
             selector: None,
+            pipeline_cache: PipelineCacheDir::Off,
         }
     }
 
@@ -105,6 +111,7 @@ pub struct DeviceShared {
     heap_bytes: u64,
     one_shot_pool: Mutex<vk::CommandPool>,
     queue_lock: Mutex<()>,
+    pipeline_cache: PipelineCache,
 }
 
 /// A handle to the device. Cheap to clone.
@@ -129,7 +136,8 @@ impl Device {
         let mut parts = create_instance(entry, c"sumi", validation, &log)?;
         match Self::create_logical(&parts, &options.resolved_selector()) {
             Ok((physical, family, raw)) => {
-                Self::assemble(parts, true, physical, raw, (family, None), log)
+                let queue = (family, None);
+                Self::assemble(parts, true, physical, raw, queue, log, &options.pipeline_cache)
             }
             Err(e) => {
                 // SAFETY: the instance has no children yet.
@@ -143,6 +151,8 @@ impl Device {
     /// messages go to the host's messenger, not to [`DeviceShared::validation_log`]).
     /// sumi cannot query which features the host enabled; using a device without the ones
     /// listed on [`ExternalDevice`] is undefined behaviour reported by the host's layer.
+    /// sumi's pipelines share an in-memory pipeline cache that is not persisted (the host
+    /// owns its cache policy).
     pub fn from_external(external: ExternalDevice) -> Result<Device> {
         let debug_utils = external.debug_utils.then(|| crate::instance::DebugUtils {
             loader: ash::ext::debug_utils::Instance::new(&external.entry, &external.instance),
@@ -162,6 +172,7 @@ impl Device {
             external.device,
             (external.queue_family, Some(external.queue)),
             log,
+            &PipelineCacheDir::Off,
         )
     }
 
@@ -219,6 +230,7 @@ impl Device {
         raw: ash::Device,
         (queue_family, queue): (u32, Option<vk::Queue>),
         log: Arc<ValidationLog>,
+        cache_dir: &PipelineCacheDir,
     ) -> Result<Device> {
         let instance = &instance_parts.instance;
         // SAFETY: `physical` comes from this instance.
@@ -258,6 +270,7 @@ impl Device {
         // SAFETY: valid device and family.
         let pool =
             unsafe { raw.create_command_pool(&pool_info, None) }.vk("vkCreateCommandPool")?;
+        let pipeline_cache = PipelineCache::new(&raw, &properties, cache_dir);
         let device = Device {
             shared: Arc::new(DeviceShared {
                 instance_parts,
@@ -279,6 +292,7 @@ impl Device {
                 heap_bytes,
                 one_shot_pool: Mutex::new(pool),
                 queue_lock: Mutex::new(()),
+                pipeline_cache,
             }),
         };
         device.set_name(pool, "sumi one-shot command pool");
@@ -458,6 +472,17 @@ impl DeviceShared {
         }
     }
 
+    /// The pipeline cache every pipeline is created with (may be the null handle).
+    pub(crate) fn pipeline_cache(&self) -> vk::PipelineCache {
+        self.pipeline_cache.raw()
+    }
+
+    /// The file the pipeline cache is read from and saved to when the device is destroyed
+    /// (`None`: not persisted).
+    pub fn pipeline_cache_path(&self) -> Option<&std::path::Path> {
+        self.pipeline_cache.path()
+    }
+
     /// The memory allocator.
     pub(crate) fn allocator(&self) -> MutexGuard<'_, Allocator> {
         self.allocator.lock().unwrap_or_else(|p| p.into_inner())
@@ -476,6 +501,7 @@ impl Drop for DeviceShared {
                 .get_mut()
                 .unwrap_or_else(|p| p.into_inner());
             self.raw.destroy_command_pool(pool, None);
+            self.pipeline_cache.save_and_destroy(&self.raw);
             ManuallyDrop::drop(&mut self.allocator);
             if self.owns_device {
                 self.raw.destroy_device(None);

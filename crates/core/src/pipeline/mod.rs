@@ -1,7 +1,11 @@
 //! Graphics (dynamic rendering) and compute pipelines built from embedded shaders.
 
+mod cache;
+mod cache_file;
 mod layout;
 
+pub(crate) use cache::PipelineCache;
+pub use cache_file::{PipelineCacheDir, ENV_CACHE_DIR, ENV_PIPELINE_CACHE, MAX_CACHE_BYTES};
 pub use layout::{check_bindings, BindingDecl, LayoutBinding, PipelineLayout};
 
 use crate::device::{Device, DeviceShared};
@@ -305,7 +309,7 @@ impl Pipeline {
         let raw = unsafe {
             device
                 .raw
-                .create_graphics_pipelines(vk::PipelineCache::null(), &[info], None)
+                .create_graphics_pipelines(device.pipeline_cache(), &[info], None)
         }
         .map_err(|(_, result)| CoreError::Vulkan {
             call: "vkCreateGraphicsPipelines",
@@ -350,7 +354,7 @@ impl Pipeline {
         let raw = unsafe {
             device
                 .raw
-                .create_compute_pipelines(vk::PipelineCache::null(), &[info], None)
+                .create_compute_pipelines(device.pipeline_cache(), &[info], None)
         }
         .map_err(|(_, result)| CoreError::Vulkan {
             call: "vkCreateComputePipelines",
