@@ -219,9 +219,19 @@ fn floats(bytes: &[u8]) -> Vec<f32> {
 impl Renderer {
     /// Uploads `scene` and creates the pipelines it needs.
     pub fn new(device: &Device, scene: Scene) -> Result<Renderer> {
+        let start = std::time::Instant::now();
+        let ms = |t: std::time::Instant| t.elapsed().as_secs_f64() * 1e3;
         let gpu = GpuScene::upload(device, &scene).context("uploading the scene")?;
+        tracing::debug!("scene uploaded in {:.0} ms", ms(start));
+        let t = std::time::Instant::now();
         let base = BasePipelines::new(device, &gpu).context("creating base-pass pipelines")?;
+        tracing::debug!("{} base-pass pipelines in {:.0} ms", base.count(), ms(t));
+        let t = std::time::Instant::now();
         let lighting = ToonLighting::new(device).context("creating the lighting pass")?;
+        tracing::debug!("lighting pipelines in {:.0} ms", ms(t));
+        let t = std::time::Instant::now();
+        let post = PostPipelines::new(device).context("creating the post passes")?;
+        tracing::debug!("post pipelines in {:.0} ms", ms(t));
         Ok(Renderer {
             device: device.clone(),
             scene,
@@ -229,7 +239,7 @@ impl Renderer {
                 gpu,
                 base,
                 lighting,
-                post: PostPipelines::new(device).context("creating the post passes")?,
+                post,
             },
             executor: GraphExecutor::new(device)?,
             rig: LightRig::default(),

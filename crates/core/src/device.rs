@@ -137,7 +137,15 @@ impl Device {
         match Self::create_logical(&parts, &options.resolved_selector()) {
             Ok((physical, family, raw)) => {
                 let queue = (family, None);
-                Self::assemble(parts, true, physical, raw, queue, log, &options.pipeline_cache)
+                Self::assemble(
+                    parts,
+                    true,
+                    physical,
+                    raw,
+                    queue,
+                    log,
+                    &options.pipeline_cache,
+                )
             }
             Err(e) => {
                 // SAFETY: the instance has no children yet.

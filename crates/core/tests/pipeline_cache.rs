@@ -33,9 +33,19 @@ fn options(dir: &Path) -> DeviceOptions {
 fn drop_and_assert_clean(device: Device) {
     assert!(device.validation_enabled(), "validation must be on");
     let log = device.validation_log().clone();
-    assert_eq!(log.error_count() + log.warning_count(), 0, "{}", log.report());
+    assert_eq!(
+        log.error_count() + log.warning_count(),
+        0,
+        "{}",
+        log.report()
+    );
     drop(device);
-    assert_eq!(log.error_count() + log.warning_count(), 0, "at destruction: {}", log.report());
+    assert_eq!(
+        log.error_count() + log.warning_count(),
+        0,
+        "at destruction: {}",
+        log.report()
+    );
 }
 
 #[derive(Clone, Default)]
@@ -82,7 +92,10 @@ fn render_demo(device: Device) -> Vec<u8> {
         .zip(expected.iter().flatten())
         .map(|(&a, &b)| (i32::from(a) - i32::from(b)).abs())
         .max();
-    assert!(worst <= Some(1), "output matches the reference (worst {worst:?})");
+    assert!(
+        worst <= Some(1),
+        "output matches the reference (worst {worst:?})"
+    );
     drop_and_assert_clean(device);
     pixels
 }
@@ -91,7 +104,10 @@ fn render_demo(device: Device) -> Vec<u8> {
 fn run_once(dir: &Path) -> (PathBuf, Vec<u8>, String) {
     let ((path, pixels), log) = logged(|| {
         let device = Device::new(&options(dir)).expect("device");
-        let path = device.pipeline_cache_path().expect("persisted").to_path_buf();
+        let path = device
+            .pipeline_cache_path()
+            .expect("persisted")
+            .to_path_buf();
         (path, render_demo(device))
     });
     (path, pixels, log)
@@ -125,8 +141,14 @@ fn a_second_device_reads_the_saved_cache_and_renders_the_same() {
     let (again_path, second, log) = run_once(&dir);
     assert_eq!(again_path, path);
     assert!(!log.contains("WARN"), "{log}");
-    assert!(log.contains("pipeline cache: "), "the file was read:\n{log}");
-    assert_eq!(first, second, "pipelines from the cache give the same output");
+    assert!(
+        log.contains("pipeline cache: "),
+        "the file was read:\n{log}"
+    );
+    assert_eq!(
+        first, second,
+        "pipelines from the cache give the same output"
+    );
     let leftovers: Vec<_> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().file_name())
@@ -150,7 +172,11 @@ fn bad_cache_files_are_ignored_with_a_warning_and_replaced() {
         .collect();
     let cases: [(&str, Option<Vec<u8>>, &str); 6] = [
         ("random", Some(random), "header"),
-        ("truncated", Some(header[..20].to_vec()), "shorter than the header"),
+        (
+            "truncated",
+            Some(header[..20].to_vec()),
+            "shorter than the header",
+        ),
         ("uuid", Some(foreign_uuid), "another driver"),
         ("device", Some(foreign_device), "another device"),
         ("version", Some(bad_version), "version"),
@@ -178,7 +204,11 @@ fn bad_cache_files_are_ignored_with_a_warning_and_replaced() {
             "{case}: {warning}"
         );
         let replaced = std::fs::read(&path).unwrap();
-        assert_eq!(replaced[4..32], header[4..32], "{case}: a valid cache replaced it");
+        assert_eq!(
+            replaced[4..32],
+            header[4..32],
+            "{case}: a valid cache replaced it"
+        );
         let _ = std::fs::remove_dir_all(&dir);
     }
 }

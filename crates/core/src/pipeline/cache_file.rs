@@ -99,7 +99,10 @@ pub(crate) fn read_valid(path: &Path, props: &vk::PhysicalDeviceProperties) -> O
         Ok(f) => f,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return None,
         Err(e) => {
-            tracing::warn!("pipeline cache {}: cannot open ({e}); ignored", path.display());
+            tracing::warn!(
+                "pipeline cache {}: cannot open ({e}); ignored",
+                path.display()
+            );
             return None;
         }
     };
@@ -113,7 +116,10 @@ pub(crate) fn read_valid(path: &Path, props: &vk::PhysicalDeviceProperties) -> O
     }
     let mut bytes = Vec::new();
     if let Err(e) = file.take(MAX_CACHE_BYTES + 1).read_to_end(&mut bytes) {
-        tracing::warn!("pipeline cache {}: cannot read ({e}); ignored", path.display());
+        tracing::warn!(
+            "pipeline cache {}: cannot read ({e}); ignored",
+            path.display()
+        );
         return None;
     }
     let problem = if bytes.len() as u64 > MAX_CACHE_BYTES {
@@ -188,7 +194,9 @@ mod tests {
     fn a_matching_header_passes_and_anything_else_is_named() {
         let p = props();
         assert_eq!(header_problem(&header(&p), &p), None);
-        assert!(header_problem(&header(&p)[..31], &p).unwrap().contains("shorter"));
+        assert!(header_problem(&header(&p)[..31], &p)
+            .unwrap()
+            .contains("shorter"));
         let mut long = header(&p);
         long[0] = 200;
         assert!(header_problem(&long, &p).unwrap().contains("length"));
@@ -206,7 +214,10 @@ mod tests {
     #[test]
     fn the_file_name_holds_device_driver_and_uuid() {
         let name = file_name(&props());
-        assert!(name.starts_with("pipelines-10005-0007-00000000-0303"), "{name}");
+        assert!(
+            name.starts_with("pipelines-10005-0007-00000000-0303"),
+            "{name}"
+        );
         assert!(name.ends_with(".vkcache"), "{name}");
     }
 
