@@ -105,12 +105,21 @@ fn entries(dir: &Path) -> Vec<String> {
     names
 }
 
-/// Asserts `path` is a complete EXR of `width` x `height` with RGBA.
+/// Asserts `path` is a complete EXR of a `width` x `height` frame (its display window; the
+/// data window may be cropped to the covered pixels) with RGBA.
 fn assert_valid_exr(path: &Path, width: usize, height: usize) {
     let image = exr::prelude::read_all_flat_layers_from_file(path)
         .unwrap_or_else(|e| panic!("{} is not a valid EXR: {e}", path.display()));
+    let frame = image.attributes.display_window;
+    assert_eq!(frame.size, exr::prelude::Vec2(width, height), "{path:?}");
     let layer = &image.layer_data[0];
-    assert_eq!(layer.size, exr::prelude::Vec2(width, height), "{path:?}");
+    assert!(
+        frame.contains(exr::prelude::IntegerBounds::new(
+            layer.attributes.layer_position,
+            layer.size
+        )),
+        "{path:?}: the data window lies in the frame"
+    );
     let names: Vec<String> = layer
         .channel_data
         .list
@@ -188,8 +197,8 @@ fn out_of_range_option_values_are_refused_with_one_line_naming_option_value_and_
 fn a_full_disk_mid_sequence_fails_naming_the_file_and_keeps_every_earlier_frame() {
     let s = Scratch::new("full");
     let disk = s.0.join("disk");
-    // A 64x64 uncompressed half RGBA frame is 32 KiB plus its header (9 pages): 160 KiB
-    // holds four frames and runs out in the fifth.
+    // A 64x64 uncompressed whole-frame half RGBA frame is 32 KiB plus its header (9
+    // pages): 160 KiB holds four frames and runs out in the fifth.
     let Some(_mount) = Tmpfs::mount(&disk, "size=160k") else {
         return;
     };
@@ -203,6 +212,8 @@ fn a_full_disk_mid_sequence_fails_naming_the_file_and_keeps_every_earlier_frame(
         "64x64",
         "--compression",
         "none",
+        "--data-window",
+        "full",
         "--frames",
         "0..39",
     ]);

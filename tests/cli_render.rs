@@ -167,7 +167,7 @@ fn render_writes_a_multilayer_exr_that_the_exr_crate_and_exrheader_read() {
         "worldToCamera",
         "worldToNDC",
         "comments",
-        "zip",
+        "run-length",
     ] {
         assert!(text.contains(needle), "exrheader shows {needle}:\n{text}");
     }

@@ -2,6 +2,7 @@
 //! compression, the camera matrices and the render settings in the header.
 
 use super::aov::Layer;
+use super::data_window::{DataWindow, Rect};
 use super::write_atomically;
 use anyhow::{Context, Result};
 use exr::prelude::*;
@@ -13,10 +14,11 @@ use std::path::Path;
 pub enum ExrCompression {
     /// No compression (fastest to write).
     None,
-    /// Run-length encoding.
-    Rle,
-    /// ZIP over 16 scan lines (small, lossless; the default).
+    /// Run-length encoding (lossless; the default: the cheapest compression to write, a
+    /// quarter of ZIP's time for files about 1.6 times ZIP's size).
     #[default]
+    Rle,
+    /// ZIP over 16 scan lines (the smallest files of these, lossless).
     Zip,
     /// PIZ wavelet (lossless, good on noisy images).
     Piz,
@@ -44,59 +46,60 @@ pub struct ExrHeader {
     pub settings: String,
 }
 
+/// How an EXR file stores its samples.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct ExrFormat {
+    /// 32-bit float channels instead of half (depth `Z` is always 32-bit float).
+    pub float: bool,
+    /// The compression.
+    pub compression: ExrCompression,
+    /// The part of the frame the samples cover.
+    pub window: DataWindow,
+}
+
 /// Writes `layers` (all `width` x `height`) as one EXR image whose channels carry the
 /// conventional layer prefixes (`R`, `G`, `B`, `A`, `Z`, `albedo.R`, `N.X`, ...), as
-/// compositors expect, atomically. Channels are half floats unless `float` is set (depth `Z`
-/// is always 32-bit float).
+/// compositors expect, atomically, stored as `format` says.
 ///
 /// Header: the standard `worldToCamera` and `worldToNDC` attributes (Imath row-vector
 /// convention; NDC is sumi's Vulkan clip space: y down, depth 0..1), `software` and the
 /// render settings as the standard `comments` text. Only standard attributes are used: the
 /// crate keeps custom ones in a hash map, whose order would make the bytes differ between
-/// runs.
+/// runs. The display window is the whole frame; the data window is the whole frame or the
+/// rectangle [`DataWindow::Covered`] finds.
 pub fn write_exr_layers(
     path: &Path,
     width: u32,
     height: u32,
     layers: &[Layer],
-    float: bool,
-    compression: ExrCompression,
+    format: ExrFormat,
     header: &ExrHeader,
 ) -> Result<()> {
-    write_exr_with_halves(
-        path,
-        width,
-        height,
-        None,
-        layers,
-        float,
-        compression,
-        header,
-    )
+    write_exr_with_halves(path, width, height, None, layers, format, header)
 }
 
-/// Like [`write_exr_layers`], with the beauty's `R, G, B, A` given as half floats (as the GPU
-/// wrote them: no conversion) ahead of `layers`.
-#[allow(clippy::too_many_arguments)]
+/// Like [`write_exr_layers`], with the beauty's `R, G, B, A` given ahead of `layers` as the
+/// GPU wrote them (`R16G16B16A16_SFLOAT` bytes, row-major): the half floats go to the file
+/// unconverted, and only those inside the data window are touched.
 pub fn write_exr_with_halves(
     path: &Path,
     width: u32,
     height: u32,
-    rgba: Option<[Vec<f16>; 4]>,
+    rgba16f: Option<&[u8]>,
     layers: &[Layer],
-    float: bool,
-    compression: ExrCompression,
+    format: ExrFormat,
     header: &ExrHeader,
 ) -> Result<()> {
-    let size = (width as usize, height as usize);
+    let (full_width, full_height) = (width as usize, height as usize);
+    let rect = Rect::of(format.window, full_width, full_height, rgba16f, layers);
     let encoding = Encoding {
-        compression: compression.exr(),
+        compression: format.compression.exr(),
         ..Encoding::SMALL_LOSSLESS
     };
-    let halves = rgba.into_iter().flat_map(|planes| {
+    let halves = rgba16f.into_iter().flat_map(|bytes| {
         ["R", "G", "B", "A"]
             .into_iter()
-            .zip(planes)
+            .zip(rect.beauty_planes(bytes, full_width))
             .map(|(name, plane)| AnyChannel::new(name, FlatSamples::F16(plane)))
     });
     let channels: SmallVec<[AnyChannel<FlatSamples>; 4]> = halves
@@ -107,11 +110,12 @@ pub fn write_exr_with_halves(
                 } else {
                     format!("{}.{name}", layer.name)
                 };
-                let samples = if float || *name == "Z" && layer.name.is_empty() {
-                    FlatSamples::F32(values.clone())
+                let values = rect.crop(values, full_width);
+                let samples = if format.float || *name == "Z" && layer.name.is_empty() {
+                    FlatSamples::F32(values)
                 } else {
                     let mut halves = vec![f16::ZERO; values.len()];
-                    halves.convert_from_f32_slice(values);
+                    halves.convert_from_f32_slice(&values);
                     FlatSamples::F16(halves)
                 };
                 AnyChannel::new(full.as_str(), samples)
@@ -119,15 +123,21 @@ pub fn write_exr_with_halves(
         }))
         .collect();
     let attributes = LayerAttributes {
+        layer_position: Vec2(rect.x as i32, rect.y as i32),
         world_to_camera: Some(header.world_to_camera),
         world_to_normalized_device: Some(header.world_to_ndc),
         comments: Some(Text::from(header.settings.as_str())),
         software_name: Some(Text::from(concat!("sumi ", env!("CARGO_PKG_VERSION")))),
         ..LayerAttributes::default()
     };
-    let layer = exr::image::Layer::new(size, attributes, encoding, AnyChannels::sort(channels));
+    let layer = exr::image::Layer::new(
+        (rect.width, rect.height),
+        attributes,
+        encoding,
+        AnyChannels::sort(channels),
+    );
     let image = Image::new(
-        ImageAttributes::new(IntegerBounds::from_dimensions(size)),
+        ImageAttributes::new(IntegerBounds::from_dimensions((full_width, full_height))),
         layer,
     );
     write_atomically(path, |out| {

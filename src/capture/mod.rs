@@ -7,11 +7,15 @@
 
 mod aov;
 mod atomic;
+mod data_window;
 mod exr_layers;
 
 pub use aov::{aov_layers, beauty_halves, downsample, layers, linear_depth, Aov, Layer};
 pub use atomic::{check_writable_folder, write_atomically};
-pub use exr_layers::{write_exr_layers, write_exr_with_halves, ExrCompression, ExrHeader};
+pub use data_window::{DataWindow, Rect};
+pub use exr_layers::{
+    write_exr_layers, write_exr_with_halves, ExrCompression, ExrFormat, ExrHeader,
+};
 
 use anyhow::{bail, Context, Result};
 use std::path::Path;

@@ -8,7 +8,7 @@ use super::{BenchArgs, Row};
 use anyhow::{Context, Result};
 use std::path::Path;
 use std::time::Instant;
-use sumi::capture::{ExrCompression, ExrHeader};
+use sumi::capture::{ExrCompression, ExrFormat, ExrHeader};
 use sumi::{FrameRequest, Renderer};
 use sumi_core::{Device, DeviceOptions};
 use sumi_gbuffer::camera::View;
@@ -66,8 +66,11 @@ pub fn run(
     let dir = std::env::temp_dir().join(format!("sumi-bench-capture-{}", std::process::id()));
     std::fs::create_dir_all(&dir).with_context(|| format!("{}: cannot create", dir.display()))?;
     let encoding = Encoding {
-        float: false,
-        compression,
+        exr: ExrFormat {
+            float: false,
+            compression,
+            window: args.data_window,
+        },
         output: sumi_post::OutputParams::default(),
     };
     let request = FrameRequest::new(w, h);
@@ -79,7 +82,7 @@ pub fn run(
     renderer.set_lights(&LightRig::key_fill_rim())?;
     renderer.set_view(&turntable_view(&renderer, 0, frames, w, h))?;
     let first = renderer.render(&request)?;
-    let mut writer = Writer::start(encoding);
+    let mut writer = Writer::start(encoding)?;
     writer.push(job(dir.join("first.exr"), first))?;
     writer.finish()?;
     let startup = start.elapsed().as_secs_f64() * 1e3;
@@ -104,7 +107,7 @@ pub fn run(
     let render_fps = frames as f64 / render_only.elapsed().as_secs_f64();
 
     let capture = Instant::now();
-    let mut writer = Writer::start(encoding);
+    let mut writer = Writer::start(encoding)?;
     for f in 0..frames {
         renderer.set_view(&turntable_view(&renderer, f, frames, w, h))?;
         pose(&mut renderer, f)?;
@@ -122,7 +125,10 @@ pub fn run(
             render_fps,
         ),
         one(
-            format!("capture to EXR {compression:?} ({frames} frames, fps)"),
+            format!(
+                "capture to EXR {compression:?} {:?} ({frames} frames, fps)",
+                args.data_window
+            ),
             capture_fps,
         ),
         one(

@@ -61,8 +61,11 @@ pub struct BenchArgs {
     #[arg(long, requires = "model", value_parser = parse_frames)]
     capture: Option<usize>,
     /// EXR compression of the capture measurement.
-    #[arg(long, value_enum, default_value = "zip")]
+    #[arg(long, value_enum, default_value = "rle")]
     compression: sumi::capture::ExrCompression,
+    /// EXR data window of the capture measurement (as `sumi render --data-window`).
+    #[arg(long, value_enum, default_value = "covered")]
+    data_window: sumi::capture::DataWindow,
     /// Soak: an N-frame turntable of --model (default assets/demo.glb) with one shadowed
     /// light and every post pass; records RSS, live Vulkan objects, allocated device memory
     /// and frame time after each frame, and reports them at frames 100, N/2 and N with

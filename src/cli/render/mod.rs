@@ -6,6 +6,7 @@
 mod frames;
 mod interrupt;
 mod output;
+mod priority;
 mod values;
 pub(crate) mod writer;
 
@@ -14,7 +15,7 @@ use anyhow::{Context, Result};
 use frames::{frame_path, parse_range, FrameRange};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use sumi::capture::{Aov, ExrCompression, ExrHeader};
+use sumi::capture::{Aov, DataWindow, ExrCompression, ExrFormat, ExrHeader};
 use sumi::{FrameRequest, Renderer};
 use sumi_core::{Device, DeviceOptions};
 use sumi_gbuffer::scene::motion::MotionPlayer;
@@ -67,9 +68,13 @@ pub struct RenderArgs {
     /// 32-bit float EXR channels instead of half.
     #[arg(long)]
     float: bool,
-    /// EXR compression.
-    #[arg(long, value_enum, default_value = "zip")]
+    /// EXR compression (all lossless).
+    #[arg(long, value_enum, default_value = "rle")]
     compression: ExrCompression,
+    /// The EXR data window: `covered`, the rectangle holding every pixel that is not
+    /// transparent black (readers take the rest of the frame as 0), or the `full` frame.
+    #[arg(long, value_enum, default_value = "covered")]
+    data_window: DataWindow,
     /// Also write a PNG preview next to each EXR.
     #[arg(long)]
     preview: bool,
@@ -245,8 +250,11 @@ fn render_frames(args: &RenderArgs, frames: &[u32], paths: &[PathBuf]) -> Result
         ..FrameRequest::new(w * n, h * n)
     };
     let encoding = Encoding {
-        float: args.float,
-        compression: args.compression,
+        exr: ExrFormat {
+            float: args.float,
+            compression: args.compression,
+            window: args.data_window,
+        },
         output: post.output,
     };
     let progress = (frames.len() > 1 && std::io::stderr().is_terminal()).then(|| {
@@ -259,7 +267,7 @@ fn render_frames(args: &RenderArgs, frames: &[u32], paths: &[PathBuf]) -> Result
         );
         bar
     });
-    let mut writer = Writer::start(encoding);
+    let mut writer = Writer::start(encoding)?;
     let mut queued = 0;
     let result = (|| -> Result<()> {
         for (frame, path) in frames.iter().zip(paths) {

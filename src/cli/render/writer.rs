@@ -1,13 +1,13 @@
 //! Writing frames on a background thread, so turning frame N into layers and encoding it
 //! overlaps rendering frame N+1.
 
-use anyhow::{anyhow, Result};
+use anyhow::{anyhow, Context, Result};
 use std::path::PathBuf;
 use std::sync::mpsc::{sync_channel, SyncSender};
 use std::thread::JoinHandle;
 use sumi::capture::{
-    aov_layers, beauty_halves, downsample, layers, write_exr_layers, write_exr_with_halves,
-    write_png, Aov, ExrCompression, ExrHeader, Layer,
+    aov_layers, downsample, layers, write_exr_layers, write_exr_with_halves, write_png, Aov,
+    ExrFormat, ExrHeader, Layer,
 };
 use sumi::Frame;
 use sumi_post::output::display_bytes;
@@ -32,10 +32,8 @@ pub struct WriteJob {
 /// How files are encoded.
 #[derive(Debug, Clone, Copy)]
 pub struct Encoding {
-    /// 32-bit float channels.
-    pub float: bool,
-    /// EXR compression.
-    pub compression: ExrCompression,
+    /// How EXR files store their samples.
+    pub exr: ExrFormat,
     /// The display transform of PNG files made on the CPU (supersampled frames; else the
     /// GPU's display image is written).
     pub output: OutputParams,
@@ -88,16 +86,15 @@ fn write(job: &WriteJob, encoding: Encoding) -> Result<()> {
     if is_png {
         return png(&job.path);
     }
-    if n == 1 && !encoding.float {
+    if n == 1 && !encoding.exr.float {
         // The beauty goes to the file as the half floats the GPU wrote.
         write_exr_with_halves(
             &job.path,
             width,
             height,
-            Some(beauty_halves(&job.frame)),
+            Some(&job.frame.beauty_rgba16f),
             &aov_layers(&job.frame, &job.aovs),
-            false,
-            encoding.compression,
+            encoding.exr,
             &job.header,
         )?;
     } else {
@@ -107,8 +104,7 @@ fn write(job: &WriteJob, encoding: Encoding) -> Result<()> {
             width,
             height,
             &downsample(&full, job.frame.width, job.frame.height, n),
-            encoding.float,
-            encoding.compression,
+            encoding.exr,
             &job.header,
         )?;
     }
@@ -119,19 +115,23 @@ fn write(job: &WriteJob, encoding: Encoding) -> Result<()> {
 }
 
 impl Writer {
-    /// Starts the writer thread.
-    pub fn start(encoding: Encoding) -> Writer {
+    /// Starts the writer thread (`sumi-writer`, at a lower priority than the renderer's).
+    pub fn start(encoding: Encoding) -> Result<Writer> {
         let (sender, receiver) = sync_channel::<WriteJob>(2);
-        let thread = std::thread::spawn(move || -> Result<()> {
-            for job in receiver {
-                write(&job, encoding)?;
-            }
-            Ok(())
-        });
-        Writer {
+        let thread = std::thread::Builder::new()
+            .name("sumi-writer".into())
+            .spawn(move || -> Result<()> {
+                super::priority::yield_to_renderer();
+                for job in receiver {
+                    write(&job, encoding)?;
+                }
+                Ok(())
+            })
+            .context("cannot start the writer thread")?;
+        Ok(Writer {
             sender: Some(sender),
             thread: Some(thread),
-        }
+        })
     }
 
     /// Queues a frame (blocks while two frames are already waiting).
