@@ -65,21 +65,27 @@ fn every_motion_option_changes_the_picture() {
     let vrma = assets.join("three-vrm/test.vrma");
     let vrma = vrma.to_str().expect("utf-8 path");
     let rest = render(&godette, &s.0.join("rest.png"), &[]);
-    let cases: [(&str, Vec<&str>); 5] = [
+    let cases: [(&str, Vec<&str>); 4] = [
         ("apose", vec!["--pose", "apose"]),
         ("mouth", vec!["--expression", "aa=1,blink=1"]),
         ("clip", vec!["--clip", vrma, "--time", "0.5"]),
         ("look", vec!["--look-at", "0,1.2,-0.4"]),
-        ("tpose", vec!["--pose", "tpose", "--no-springs"]),
     ];
     for (name, extra) in &cases {
         let image = render(&godette, &s.0.join(format!("{name}.png")), extra);
-        if *name == "tpose" {
-            // Godette's rest pose is a T-pose: without springs nothing moves.
-            continue;
-        }
         assert_ne!(image, rest, "{name}: {extra:?} renders the rest pose");
     }
+    // Godette's rest pose is a T-pose: without springs `--pose tpose` changes nothing.
+    let still = render(&godette, &s.0.join("still.png"), &["--no-springs"]);
+    let tpose = render(
+        &godette,
+        &s.0.join("tpose.png"),
+        &["--pose", "tpose", "--no-springs"],
+    );
+    assert_eq!(
+        tpose, still,
+        "--pose tpose moves Godette away from her rest pose"
+    );
     // The eyes follow a camera to the side (Godette's lookAt is expression-type).
     let side = render(
         &godette,

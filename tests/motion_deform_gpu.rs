@@ -23,15 +23,8 @@ fn node(name: &str, parent: Option<usize>, translation: Vec3, children: Vec<usiz
         ..Trs::IDENTITY
     };
     Node {
-        name: name.into(),
-        parent,
-        local: rest.matrix(),
-        world: Mat4::IDENTITY,
-        rest,
-        mesh: None,
-        skin: None,
-        weights: Vec::new(),
         children,
+        ..Node::new(name, parent, rest)
     }
 }
 

@@ -55,10 +55,9 @@ fn host(device: &Device, name: &str, bytes: u64) -> Result<Buffer> {
 }
 
 impl GpuDeform {
-    /// The deform buffers of `scene` (`first_vertex[p]`: primitive `p`'s first vertex in the
-    /// scene's vertex buffer), or `None` when nothing in it deforms.
-    pub fn new(device: &Device, scene: &Scene, first_vertex: &[u32]) -> Result<Option<GpuDeform>> {
-        let layout = DeformLayout::build(scene, first_vertex);
+    /// The deform buffers of `scene` for its `layout` (see [`DeformLayout::build`]), or
+    /// `None` when nothing in it deforms.
+    pub fn new(device: &Device, scene: &Scene, layout: DeformLayout) -> Result<Option<GpuDeform>> {
         if layout.instances.is_empty() {
             return Ok(None);
         }

@@ -26,6 +26,25 @@ pub struct Node {
     pub children: Vec<usize>,
 }
 
+impl Node {
+    /// A node with local transform `rest` under `parent`, placing nothing, with no
+    /// children listed and an identity world transform (what code that builds a scene by
+    /// hand starts from; `Pose::world_transforms` gives the real world transforms).
+    pub fn new(name: impl Into<String>, parent: Option<usize>, rest: crate::scene::Trs) -> Node {
+        Node {
+            name: name.into(),
+            parent,
+            local: rest.matrix(),
+            world: Mat4::IDENTITY,
+            rest,
+            mesh: None,
+            skin: None,
+            weights: Vec::new(),
+            children: Vec::new(),
+        }
+    }
+}
+
 /// One draw: a primitive under a node.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Instance {

@@ -118,23 +118,14 @@ fn is_eyebrow(scene: &Scene, i: usize) -> bool {
         .is_some_and(|t| t.model == ToonModel::Eyebrow)
 }
 
-/// World-space bounds of the instances whose material is a toon eyebrow (rest pose).
-fn eyebrow_bounds(scene: &Scene) -> crate::scene::Aabb {
-    scene
-        .instances
-        .iter()
-        .enumerate()
-        .filter(|&(i, _)| is_eyebrow(scene, i))
-        .filter_map(|(_, inst)| {
-            let p = scene.primitives.get(inst.primitive)?;
-            Some(p.bounds.transformed(&inst.world))
-        })
-        .fold(crate::scene::Aabb::EMPTY, |a, b| a.union(&b))
-}
-
-/// The draws, the instance-table rows, the `Scene::instances` index of each row, and each
-/// primitive's first vertex.
-type DrawList = (Vec<Draw>, Vec<InstanceData>, Vec<usize>, Vec<u32>);
+/// The draws, the instance-table rows, the `Scene::instances` index of each row, and the
+/// deform pass's layout.
+type DrawList = (
+    Vec<Draw>,
+    Vec<InstanceData>,
+    Vec<usize>,
+    crate::deform::DeformLayout,
+);
 
 /// The instance-table row of instance `i` with node world transforms `worlds`: skinned
 /// deformed instances are already in world space (identity).
@@ -219,7 +210,7 @@ fn draw_list(scene: &Scene) -> Result<DrawList> {
         });
     }
     draws.sort_by_key(|d| d.key);
-    Ok((draws, instances, rows, first_vertex))
+    Ok((draws, instances, rows, deform))
 }
 
 /// A host-visible storage buffer holding `bytes` (rewritten in place between frames).
@@ -259,8 +250,8 @@ impl GpuScene {
             .iter()
             .flat_map(|p| p.indices.iter().copied())
             .collect();
-        let (draws, instances, instance_rows, first_vertex) = draw_list(scene)?;
-        let deform = crate::deform::GpuDeform::new(device, scene, &first_vertex)?;
+        let (draws, instances, instance_rows, layout) = draw_list(scene)?;
+        let deform = crate::deform::GpuDeform::new(device, scene, layout)?;
         let ramp_atlas = RampAtlas::build(scene);
         let material_params: Vec<MaterialParams> = scene
             .materials
@@ -333,8 +324,9 @@ impl GpuScene {
             ramp_sampler: Sampler::new(device, "ramp sampler", SamplerDesc::LINEAR_CLAMP)?,
             textures,
             view: View::default(),
-            bounds: scene.bounds,
-            eyebrow_bounds: eyebrow_bounds(scene),
+            // Both are set by the `set_pose` of the rest pose below.
+            bounds: crate::scene::Aabb::EMPTY,
+            eyebrow_bounds: crate::scene::Aabb::EMPTY,
             posed_bounds: crate::scene::motion::PosedBounds::new(scene),
             bound_materials: Vec::new(),
         };

@@ -2,7 +2,7 @@
 //! spring joints on it) and loading the shared files. CPU only.
 #![allow(dead_code)]
 
-use glam::{Mat4, Quat, Vec3};
+use glam::{Quat, Vec3};
 use std::path::PathBuf;
 use sumi_gbuffer::scene::motion::Trs;
 use sumi_gbuffer::scene::{self, Limits, Node, Scene, SpringJoint, SpringTail};
@@ -15,17 +15,7 @@ pub fn node(name: &str, parent: Option<usize>, translation: Vec3, rotation: Quat
         rotation,
         scale: Vec3::ONE,
     };
-    Node {
-        name: name.into(),
-        parent,
-        local: rest.matrix(),
-        world: Mat4::IDENTITY,
-        rest,
-        mesh: None,
-        skin: None,
-        weights: Vec::new(),
-        children: Vec::new(),
-    }
+    Node::new(name, parent, rest)
 }
 
 /// Fills the children lists and rest world transforms of `nodes` (parents listed first).

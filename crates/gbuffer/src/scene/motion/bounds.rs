@@ -75,8 +75,16 @@ impl PosedBounds {
         out
     }
 
-    /// World bounds of instance `i` under `pose` (node world transforms `worlds`).
-    pub fn instance(&self, scene: &Scene, i: usize, pose: &Pose, worlds: &[Mat4]) -> Aabb {
+    /// World bounds of instance `i` under `pose` (node world transforms `worlds`, and
+    /// `joints[s]` the joint matrices of skin `s` under them).
+    fn instance(
+        &self,
+        scene: &Scene,
+        i: usize,
+        pose: &Pose,
+        worlds: &[Mat4],
+        joints: &[Vec<Mat4>],
+    ) -> Aabb {
         let (Some(shape), Some(inst)) = (self.shapes.get(i), scene.instances.get(i)) else {
             return Aabb::EMPTY;
         };
@@ -95,10 +103,9 @@ impl PosedBounds {
             Shape::Rigid(b) => b.transformed(&world),
             Shape::Morphed(b) => grow(b).transformed(&world),
             Shape::Skinned(boxes) => {
-                let Some(skin) = inst.skin else {
+                let Some(joints) = inst.skin.and_then(|s| joints.get(s)) else {
                     return Aabb::EMPTY;
                 };
-                let joints = Pose::joint_matrices(scene, skin, worlds);
                 boxes
                     .iter()
                     .filter_map(|(j, b)| joints.get(*j).map(|m| grow(b).transformed(m)))
@@ -115,9 +122,12 @@ impl PosedBounds {
         worlds: &[Mat4],
         keep: impl Fn(usize) -> bool,
     ) -> Aabb {
+        let joints: Vec<Vec<Mat4>> = (0..scene.skins.len())
+            .map(|s| Pose::joint_matrices(scene, s, worlds))
+            .collect();
         (0..scene.instances.len())
             .filter(|&i| keep(i))
-            .map(|i| self.instance(scene, i, pose, worlds))
+            .map(|i| self.instance(scene, i, pose, worlds, &joints))
             .fold(Aabb::EMPTY, |a, b| a.union(&b))
     }
 }

@@ -174,17 +174,7 @@ mod tests {
     use crate::scene::Node;
 
     fn node(name: &str, parent: Option<usize>, rest: Trs) -> Node {
-        Node {
-            name: name.into(),
-            parent,
-            local: rest.matrix(),
-            world: Mat4::IDENTITY,
-            rest,
-            mesh: None,
-            skin: None,
-            weights: Vec::new(),
-            children: Vec::new(),
-        }
+        Node::new(name, parent, rest)
     }
 
     #[test]

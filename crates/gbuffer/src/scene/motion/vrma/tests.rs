@@ -10,15 +10,8 @@ use std::f32::consts::FRAC_PI_2;
 
 fn node(name: &str, parent: Option<usize>, rest: Trs, children: Vec<usize>) -> Node {
     Node {
-        name: name.into(),
-        parent,
-        local: rest.matrix(),
-        world: Mat4::IDENTITY,
-        rest,
-        mesh: None,
-        skin: None,
-        weights: Vec::new(),
         children,
+        ..Node::new(name, parent, rest)
     }
 }
 
