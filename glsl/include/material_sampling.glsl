@@ -22,6 +22,7 @@ vec2 material_uv(uint material, uvec4 ids, uint slot, vec2 uv0, vec2 uv1) {
                 dot(materials[material].uv_transform[slot * 2u + 1u].xyz, h));
 }
 
+#ifndef SUMI_NO_DERIVATIVES // defined by vertex shaders, which have no dFdx
 // Screen-space UV gradients of both sets, taken once in uniform control flow: texture reads
 // inside the material's branches use them (textureGrad), because implicit derivatives in
 // non-uniform control flow are undefined and give wrong mip levels along triangle edges on
@@ -56,5 +57,6 @@ vec4 material_sample(sampler2D tex, uint material, uvec4 ids, uint slot, vec2 uv
     material_gradients(material, ids, slot, g, dx, dy);
     return textureGrad(tex, material_uv(material, ids, slot, uv0, uv1), dx, dy);
 }
+#endif
 
 #endif

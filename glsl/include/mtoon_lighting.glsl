@@ -42,7 +42,8 @@ vec3 mtoon_gi(vec3 n, vec3 sky, vec3 ground, float equalization) {
 }
 
 // The lit colour of an MToon pixel of material `mi` at `p`, seen along `v`.
-vec3 shade_mtoon(GBuffer g, uint mi, vec3 p, vec3 v) {
+// `main_only` skips the additional lights (MToon's outline pass).
+vec3 shade_mtoon(GBuffer g, uint mi, vec3 p, vec3 v, bool main_only) {
     vec3 lit = g.base_color;
     vec3 shade = mtoon_shade_color(g);
     vec4 shade_params = materials[mi].mtoon_shade;
@@ -61,7 +62,7 @@ vec3 shade_mtoon(GBuffer g, uint mi, vec3 p, vec3 v) {
     for (uint i = 0u; i < count; i++) {
         LightData light = lights[i];
         vec4 la = light_direction_attenuation(light, p);
-        if (la.w <= 0.0 && i != main_light) {
+        if ((la.w <= 0.0 || main_only) && i != main_light) {
             continue;
         }
         vec3 radiance = light.color.rgb * la.w * scale;

@@ -1,6 +1,7 @@
 // One G-buffer pixel lit by every light: the per-model BxDFs of toon_brdf.glsl combined by
 // the documented multi-light rule (docs/lighting.md). Rust twin: crates/toon/src/twin/shade.rs.
-// The including shader declares the bindings named below.
+// The including shader declares `frame`, `materials[]`, `lights[]`, `params`, `u_ramp` and
+// `u_shadow`.
 #ifndef SUMI_TOON_SHADE
 #define SUMI_TOON_SHADE
 #include "gbuffer.glsl"
@@ -31,15 +32,16 @@ float toon_value(GBuffer g, uint model, uint mi, vec4 toon, vec3 l, float visibi
 }
 
 // The lit colour of a pixel of shading model `model` (a constant in the specialised
-// per-model pipelines, so the branches below fold away) and material row `mi`.
-vec3 shade_pixel(GBuffer g, uint model, uint mi, vec3 p, vec3 v) {
+// per-model pipelines, so the branches below fold away) and material row `mi`;
+// `main_only` lights it by the main light alone (MToon's outline pass does).
+vec3 shade_pixel(GBuffer g, uint model, uint mi, vec3 p, vec3 v, bool main_only) {
     vec3 base = g.base_color;
     vec3 emission = materials[mi].emissive_cutoff.rgb * g.emission;
     if (model == SHADING_MODEL_UNLIT) {
         return base + emission;
     }
     if (model == SHADING_MODEL_MTOON) {
-        return shade_mtoon(g, mi, p, v) + emission;
+        return shade_mtoon(g, mi, p, v, main_only) + emission;
     }
     uint count = min(params.counts.x, uint(lights.length()));
     uint main_light = params.counts.y;
@@ -53,7 +55,7 @@ vec3 shade_pixel(GBuffer g, uint model, uint mi, vec3 p, vec3 v) {
     for (uint i = 0u; i < count; i++) {
         LightData light = lights[i];
         vec4 la = light_direction_attenuation(light, p);
-        if (la.w <= 0.0 && i != main_light) {
+        if ((la.w <= 0.0 || main_only) && i != main_light) {
             continue; // out of range or outside the cone: this light does not touch the pixel
         }
         vec3 l = la.xyz;
@@ -84,39 +86,6 @@ vec3 shade_pixel(GBuffer g, uint model, uint mi, vec3 p, vec3 v) {
         total += rim;
     }
     return total + emission;
-}
-
-// The lit colour of pixel `px` (alpha 0 on background). `model_class` 0 branches on the
-// pixel's shading model; 1 body, 2 face, 3 hair fix it; 4 = the non-toon models; 5 MToon.
-vec4 light_pixel(ivec2 px, vec2 size, uint model_class) {
-    float depth = texelFetch(u_depth, px, 0).r;
-    if (depth >= 1.0) {
-        return vec4(0.0);
-    }
-    GBuffer g = decode_gbuffer(
-        texelFetch(u_color, px, 0),
-        texelFetch(u_normal, px, 0),
-        texelFetch(u_surface, px, 0),
-        texelFetch(u_toon, px, 0),
-        vec4(0.0), // the masks target is for the post passes
-        texelFetch(u_emission, px, 0));
-    vec4 ndc = vec4((vec2(px) + 0.5) / size * 2.0 - 1.0, depth, 1.0);
-    vec4 world = frame.inv_view_proj * ndc;
-    vec3 p = world.xyz / world.w;
-    vec3 v = normalize(frame.camera_position.xyz - p);
-    uint model = g.shading_model;
-    if (model_class == 1u) {
-        model = SHADING_MODEL_TOON_BODY;
-    } else if (model_class == 2u) {
-        model = SHADING_MODEL_TOON_FACE;
-    } else if (model_class == 3u) {
-        model = SHADING_MODEL_TOON_HAIR;
-    } else if (model_class == 4u) {
-        model = model == SHADING_MODEL_UNLIT ? SHADING_MODEL_UNLIT : SHADING_MODEL_DEFAULT_LIT;
-    } else if (model_class == 5u) {
-        model = SHADING_MODEL_MTOON;
-    }
-    return vec4(shade_pixel(g, model, g.material_index, p, v), 1.0);
 }
 
 #endif

@@ -1,7 +1,7 @@
 #version 460
 // Deferred toon lighting, compute variant (kept to measure against the full-screen one).
 #include "toon_lighting_bindings.glsl"
-#include "toon_shade.glsl"
+#include "toon_deferred.glsl"
 
 layout(local_size_x = 16, local_size_y = 8) in;
 layout(binding = 12, rgba16f) uniform writeonly image2D o_color;

@@ -2,7 +2,7 @@
 // Deferred toon lighting, full-screen variant: G-buffer -> HDR scene colour, one draw per
 // shading-model class selected by the stencil, background rejected by the depth test.
 #include "toon_lighting_bindings.glsl"
-#include "toon_shade.glsl"
+#include "toon_deferred.glsl"
 
 // 0: branch on the pixel's model; 1 body, 2 face, 3 hair, 4 non-toon (the stencil test of
 // the pipeline admits only pixels of that class, so each variant is branch-free).

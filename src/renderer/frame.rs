@@ -5,7 +5,7 @@ use sumi_gbuffer::base_pass::{add_base_passes_with, BasePipelines, GBufferTarget
 use sumi_gbuffer::deform::add_deform_pass;
 use sumi_gbuffer::upload::GpuScene;
 use sumi_post::{add_post_passes, PostPipelines, PostSettings};
-use sumi_toon::{LightingVariant, ToonLighting};
+use sumi_toon::{add_forward_passes, ForwardPipelines, ForwardTargets, LightingVariant, ToonLighting};
 
 /// What one frame renders.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -61,11 +61,14 @@ pub struct FramePipelines<'a> {
     pub base: &'a BasePipelines,
     /// Lighting and shadow map.
     pub lighting: &'a ToonLighting,
+    /// Hull outlines and transparent materials.
+    pub forward: &'a ForwardPipelines,
     /// Post passes.
     pub post: &'a PostPipelines,
 }
 
-/// Adds shadow map, base passes, lighting and the post passes for `request` to `graph`.
+/// Adds shadow map, base passes, lighting, the forward passes (hull outlines, transparent
+/// materials) and the post passes for `request` to `graph`.
 pub fn add_frame_passes<'a>(
     graph: &mut RenderGraph<'a>,
     scene: &'a GpuScene,
@@ -76,7 +79,7 @@ pub fn add_frame_passes<'a>(
     let geometry = add_deform_pass(graph, scene, pipelines.base.deform());
     let shadow_map = lighting.add_shadow_pass(graph, scene, pipelines.base, &geometry);
     // The colour targets are read outside drawn pixels only when the G-buffer is read back.
-    let gbuffer = add_base_passes_with(
+    let mut gbuffer = add_base_passes_with(
         graph,
         scene,
         pipelines.base,
@@ -85,12 +88,24 @@ pub fn add_frame_passes<'a>(
         request.height,
         request.gbuffer,
     );
-    let lit = lighting.add_lighting_pass(
+    let mut lit = lighting.add_lighting_pass(
         graph,
         scene,
         &gbuffer,
         shadow_map.as_ref(),
         request.lighting,
+    );
+    add_forward_passes(
+        graph,
+        scene,
+        pipelines.forward,
+        lighting,
+        &geometry,
+        shadow_map.as_ref(),
+        ForwardTargets {
+            lit: &mut lit,
+            depth: &mut gbuffer.depth,
+        },
     );
     let mut post = request.post;
     if !request.hair_shadow_light_fixed {

@@ -25,7 +25,7 @@ use sumi_gbuffer::inspect::{add_pixel_readback, PixelInfo};
 use sumi_gbuffer::scene::{self, Limits, Pose, Scene};
 use sumi_gbuffer::upload::GpuScene;
 use sumi_post::PostPipelines;
-use sumi_toon::{LightRig, ToonLighting};
+use sumi_toon::{ForwardPipelines, LightRig, ToonLighting};
 
 /// A scene on the GPU with everything needed to render it.
 pub struct Renderer {
@@ -43,6 +43,7 @@ struct GpuState {
     gpu: GpuScene,
     base: BasePipelines,
     lighting: ToonLighting,
+    forward: ForwardPipelines,
     post: PostPipelines,
 }
 
@@ -52,6 +53,7 @@ impl GpuState {
         let pipelines = FramePipelines {
             base: &self.base,
             lighting: &self.lighting,
+            forward: &self.forward,
             post: &self.post,
         };
         add_frame_passes(graph, &self.gpu, pipelines, request)
@@ -261,6 +263,10 @@ impl Renderer {
         let lighting = ToonLighting::new(device).context("creating the lighting pass")?;
         tracing::debug!("lighting pipelines in {:.0} ms", ms(t));
         let t = std::time::Instant::now();
+        let forward =
+            ForwardPipelines::new(device, &gpu).context("creating the forward pipelines")?;
+        tracing::debug!("{} forward pipelines in {:.0} ms", forward.count(), ms(t));
+        let t = std::time::Instant::now();
         let post = PostPipelines::new(device).context("creating the post passes")?;
         tracing::debug!("post pipelines in {:.0} ms", ms(t));
         Ok(Renderer {
@@ -270,6 +276,7 @@ impl Renderer {
                 gpu,
                 base,
                 lighting,
+                forward,
                 post,
             },
             executor: GraphExecutor::new(device)?,

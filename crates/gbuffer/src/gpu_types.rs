@@ -55,8 +55,10 @@ pub const TEXTURE_SLOTS: [&str; 10] = [
     "emissive",
 ];
 
-/// What the toon slots 4..9 hold on an MToon material, in slot order.
-pub const MTOON_SLOTS: [(&str, usize); 5] = [
+/// What the slots MToon does not use for glTF textures hold on an MToon material (the
+/// metallic-roughness slot and the toon slots 4..8), in slot order.
+pub const MTOON_SLOTS: [(&str, usize); 6] = [
+    ("outline_width_multiply", 1),
     ("shade_multiply", 4),
     ("shading_shift", 5),
     ("matcap", 6),
@@ -100,6 +102,11 @@ gpu_struct! {
         mtoon_matcap: vec4,
         /// MToon: UV scroll speed x, y (UV units/s), rotation speed (rad/s), outline lighting mix.
         mtoon_uv_animation: vec4,
+        /// Hull outline: width mode (0 none, 1 world metres, 2 screen-height fraction), width,
+        /// outline lighting mix, 1 when the outline-width texture is in slot 1.
+        hull: vec4,
+        /// Hull outline colour (linear rgb).
+        hull_color: vec4,
         /// Per slot two rows (a, b, c), (d, e, f) of the KHR_texture_transform: uv' = (a u + b v + c, d u + e v + f).
         uv_transform: [vec4; 20],
     }

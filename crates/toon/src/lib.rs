@@ -8,6 +8,7 @@
 extern crate sumi_core;
 
 pub mod error;
+pub mod forward;
 pub mod gpu_types;
 pub mod lighting_pass;
 pub mod lights;
@@ -19,5 +20,6 @@ pub mod shaders {
 }
 
 pub use error::{Result, ToonError};
+pub use forward::{add_forward_passes, ForwardPipelines, ForwardTargets};
 pub use lighting_pass::{LightingVariant, ToonLighting, HDR_FORMAT};
 pub use lights::{LightRig, RigLight, ShadowSettings};

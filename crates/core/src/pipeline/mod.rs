@@ -23,6 +23,9 @@ pub enum BlendMode {
     Alpha,
     /// `src * dst` (colour), alpha kept: multiplies the image in place.
     Multiply,
+    /// The over operator on premultiplied colour: `src + dst * (1 - src_alpha)` for colour
+    /// and alpha alike (the shader outputs colour already multiplied by its alpha).
+    Premultiplied,
 }
 
 /// Depth test and write state.
@@ -251,6 +254,12 @@ impl Pipeline {
                 let (src, dst, src_alpha, dst_alpha) = match desc.blend_mode {
                     BlendMode::Alpha => (
                         vk::BlendFactor::SRC_ALPHA,
+                        vk::BlendFactor::ONE_MINUS_SRC_ALPHA,
+                        vk::BlendFactor::ONE,
+                        vk::BlendFactor::ONE_MINUS_SRC_ALPHA,
+                    ),
+                    BlendMode::Premultiplied => (
+                        vk::BlendFactor::ONE,
                         vk::BlendFactor::ONE_MINUS_SRC_ALPHA,
                         vk::BlendFactor::ONE,
                         vk::BlendFactor::ONE_MINUS_SRC_ALPHA,

@@ -5,8 +5,10 @@ mod passes;
 mod pipelines;
 
 pub use passes::{
-    add_base_passes, add_base_passes_with, add_depth_pass, DepthPass, GBufferTargets,
+    add_base_passes, add_base_passes_with, add_depth_pass, read_geometry, record_draws,
+    DepthPass, DrawBinding, GBufferTargets,
 };
 pub use pipelines::{
-    BasePipelines, CUSTOM_DEPTH_FORMAT, DEPTH_FORMAT, SLOT_BINDINGS, TABLE_BINDINGS,
+    raster_state, vertex_input, BasePipelines, CUSTOM_DEPTH_FORMAT, DEPTH_FORMAT, SLOT_BINDINGS,
+    TABLE_BINDINGS,
 };

@@ -46,20 +46,37 @@ fn missing(kind: &str) -> CoreError {
     ))
 }
 
-/// Records `draws` with the pipeline `pick` gives each, binding the tables once per pipeline
-/// and the material's textures per draw. Deformed instances read the posed vertex buffer
-/// when `posed` (the frame ran the deform pass), the rest vertices otherwise.
-#[allow(clippy::too_many_arguments)]
-fn record_draws<'p>(
+/// How [`record_draws`] binds and draws: which vertices, the bindings of the material's
+/// texture slots, whether draws set the stencil reference, the frame uniforms.
+#[derive(Clone, Copy)]
+pub struct DrawBinding<'b> {
+    /// Deformed instances read the posed vertex buffer (the frame ran the deform pass);
+    /// otherwise every draw reads the rest vertices.
+    pub posed: bool,
+    /// Binding of each texture slot, in slot order (a shorter list binds fewer slots).
+    pub slot_bindings: &'b [u32],
+    /// Set each draw's stencil reference (the pipelines have dynamic stencil reference).
+    pub stencil: bool,
+    /// Uniform buffer of the `FrameUniforms` to render with.
+    pub frame_uniforms: vk::Buffer,
+}
+
+/// Records `draws` with the pipeline `pick` gives each, binding the frame uniforms and the
+/// instance and material tables ([`TABLE_BINDINGS`]) once per pipeline with the pass's own
+/// descriptors, and the material's textures per draw.
+pub fn record_draws<'p>(
     ctx: &mut PassContext<'_>,
     scene: &GpuScene,
-    posed: bool,
     draws: impl Iterator<Item = &'p Draw>,
     pick: impl Fn(&Draw) -> Option<&'p Pipeline>,
-    slot_bindings: &[u32],
-    stencil: bool,
-    frame_uniforms: vk::Buffer,
+    binding: DrawBinding<'_>,
 ) -> sumi_core::Result<()> {
+    let DrawBinding {
+        posed,
+        slot_bindings,
+        stencil,
+        frame_uniforms,
+    } = binding;
     let [frame, instances, materials] = TABLE_BINDINGS;
     let mut tables = scene.table_descriptors(frame, instances, materials);
     tables[0] = StaticDescriptor::buffer(frame, DescriptorKind::UniformBuffer, frame_uniforms);
@@ -112,7 +129,7 @@ pub fn add_base_passes<'a>(
 }
 
 /// Declares that the pass reads the frame's posed vertices, if any.
-fn read_geometry(pass: &mut sumi_core::graph::PassBuilder<'_, '_>, geometry: &SceneGeometry) {
+pub fn read_geometry(pass: &mut sumi_core::graph::PassBuilder<'_, '_>, geometry: &SceneGeometry) {
     if let Some(posed) = &geometry.posed {
         pass.read_buffer(posed, Access::VertexBuffer);
     }
@@ -165,12 +182,14 @@ pub fn add_base_passes_with<'a>(
         record_draws(
             ctx,
             scene,
-            posed,
-            scene.draws.iter(),
+            scene.draws.iter().filter(|d| d.opaque()),
             |d| pipelines.gbuffer(d.key),
-            &SLOT_BINDINGS[..TEXTURE_SLOTS.len()],
-            true,
-            scene.frame.raw,
+            DrawBinding {
+                posed,
+                slot_bindings: &SLOT_BINDINGS[..TEXTURE_SLOTS.len()],
+                stencil: true,
+                frame_uniforms: scene.frame.raw,
+            },
         )
     });
 
@@ -185,7 +204,7 @@ pub fn add_base_passes_with<'a>(
             width,
             height,
         },
-        |d| d.eyebrow,
+        |d| d.eyebrow && d.opaque(),
     );
     let hair_depth = add_depth_pass(
         graph,
@@ -198,7 +217,7 @@ pub fn add_base_passes_with<'a>(
             width,
             height,
         },
-        |d| d.hair,
+        |d| d.hair && d.opaque(),
     );
     GBufferTargets {
         targets,
@@ -253,12 +272,14 @@ pub fn add_depth_pass<'a>(
         record_draws(
             ctx,
             scene,
-            posed,
             scene.draws.iter().filter(|d| select(d)),
             |d| pipelines.depth(d.key),
-            &[depth_only_frag::T_BASE_COLOR],
-            false,
-            frame,
+            DrawBinding {
+                posed,
+                slot_bindings: &[depth_only_frag::T_BASE_COLOR],
+                stencil: false,
+                frame_uniforms: frame,
+            },
         )
     });
     target

@@ -44,7 +44,9 @@ const TABLES: [BindingDecl; 3] = [
     BindingDecl::new(TABLE_BINDINGS[2], DescriptorKind::StorageBuffer),
 ];
 
-fn vertex_input() -> (
+/// The vertex input of the scene's vertex buffer ([`Vertex`], one binding, six attributes),
+/// shared by every pipeline that draws the scene.
+pub fn vertex_input() -> (
     [vk::VertexInputBindingDescription; 1],
     [vk::VertexInputAttributeDescription; 6],
 ) {
@@ -87,7 +89,9 @@ fn vertex_input() -> (
 /// Vertex locations `depth_only.vert` reads: position, UV0, UV1, colour (for the alpha test).
 const DEPTH_ONLY_LOCATIONS: [u32; 4] = [0, 3, 4, 5];
 
-fn raster_state(key: PipelineKey) -> (vk::CullModeFlags, vk::FrontFace) {
+/// Cull mode (back faces, none when double-sided) and front face (clockwise under a
+/// mirroring transform) of a draw variant.
+pub fn raster_state(key: PipelineKey) -> (vk::CullModeFlags, vk::FrontFace) {
     let cull = if key.double_sided {
         vk::CullModeFlags::NONE
     } else {

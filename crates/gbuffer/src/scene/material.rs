@@ -1,6 +1,7 @@
 //! glTF metallic-roughness materials.
 
 use super::mtoon::MToonMaterial;
+use super::outline_style::OutlineOverride;
 use super::toon::ToonMaterial;
 use glam::{Mat3, Vec2, Vec3, Vec4};
 
@@ -12,8 +13,8 @@ pub enum AlphaMode {
     Opaque,
     /// Alpha tested against the cutoff.
     Mask,
-    /// Alpha blended. The deferred G-buffer holds one surface per pixel, so the base pass
-    /// draws blended materials alpha-tested at their cutoff (see docs/gbuffer.md).
+    /// Alpha blended: drawn by the forward transparent pass after the deferred lighting,
+    /// not into the G-buffer (see docs/forward.md).
     Blend,
 }
 
@@ -94,7 +95,7 @@ pub struct Material {
     pub emissive_texture: Option<TextureRef>,
     /// Alpha mode.
     pub alpha_mode: AlphaMode,
-    /// Alpha cutoff for MASK (and BLEND, drawn alpha-tested).
+    /// Alpha cutoff for MASK (and for BLEND materials in the shadow map, which is alpha-tested).
     pub alpha_cutoff: f32,
     /// Both faces drawn, back faces with flipped normals.
     pub double_sided: bool,
@@ -106,6 +107,9 @@ pub struct Material {
     /// MToon 1.0 inputs (`VRMC_materials_mtoon`, or VRM 0.x MToon migrated); used when
     /// `toon` is `None` (a look file's toon setup takes precedence).
     pub mtoon: Option<MToonMaterial>,
+    /// The look file's outline choice (`[[outlines]]`); `None` = the model's data decides
+    /// ([`Material::outline_style`]).
+    pub outline_override: Option<OutlineOverride>,
 }
 
 impl Default for Material {
@@ -129,6 +133,7 @@ impl Default for Material {
             unlit: false,
             toon: None,
             mtoon: None,
+            outline_override: None,
         }
     }
 }

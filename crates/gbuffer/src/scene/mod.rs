@@ -16,9 +16,11 @@ mod morph;
 pub mod motion;
 mod mtoon;
 mod nodes;
+mod outline_style;
 mod skin;
 mod texture;
 mod toon;
+mod transparency;
 
 pub use animation::{Animation, Channel, ChannelPath, Interpolation, Playback};
 pub use avatar::{
@@ -42,6 +44,8 @@ pub use nodes::{Camera, Head, Instance, Light, LightKind, Node, Projection};
 pub use skin::{Skin, SkinWeights, MAX_INFLUENCES};
 pub use texture::{Filter, ImageData, SamplerInfo, Texture, Wrap};
 pub use toon::{RampRef, ToonMaterial, ToonModel, ToonNumber};
+pub use outline_style::{HullOutline, OutlineOverride, OutlineStyle};
+pub use transparency::{MAX_QUEUE_OFFSET, QUEUE_TRANSPARENT, QUEUE_TRANSPARENT_WITH_Z_WRITE};
 
 use std::path::PathBuf;
 

@@ -5,6 +5,7 @@
 mod ramp_atlas;
 mod tables;
 mod textures;
+mod transparent_order;
 
 pub use ramp_atlas::{RampAtlas, DEFAULT_RAMP, RAMP_WIDTH};
 pub use tables::{
@@ -12,6 +13,7 @@ pub use tables::{
     stencil_bits,
 };
 pub use textures::{sampler_desc, GpuTextures};
+pub use transparent_order::{sort_transparent, TransparentDraw};
 
 use crate::camera::View;
 use crate::error::{GBufferError, Result};
@@ -57,6 +59,19 @@ pub struct Draw {
     pub eyebrow: bool,
     /// Drawn into the hair depth.
     pub hair: bool,
+    /// A BLEND material's draw: drawn by the forward transparent pass, not into the
+    /// G-buffer or the custom depths (the shadow map draws it alpha-tested).
+    pub transparent: Option<TransparentDraw>,
+    /// Its material has a hull outline (drawn by the outline pass, or right after the
+    /// surface by the transparent pass).
+    pub hull: bool,
+}
+
+impl Draw {
+    /// Whether the draw goes into the G-buffer (it is not transparent).
+    pub fn opaque(&self) -> bool {
+        self.transparent.is_none()
+    }
 }
 
 /// A scene uploaded to the GPU.
@@ -102,6 +117,13 @@ pub struct GpuScene {
     pub eyebrow_bounds: crate::scene::Aabb,
     /// What the bounds are recomputed from when the pose changes.
     pub posed_bounds: crate::scene::motion::PosedBounds,
+    /// Per draw, the world-space centre of its instance's posed bounds (the transparent
+    /// sort key).
+    pub draw_centres: Vec<glam::Vec3>,
+    /// Indices into `draws` of the transparent draws, in drawing order
+    /// ([`sort_transparent`]), kept current by [`GpuScene::set_view`] and
+    /// [`GpuScene::set_pose`].
+    pub transparent_order: Vec<usize>,
     /// Materials the last pose's expression binds changed (their rows are rewritten, and
     /// restored when a later pose no longer binds them).
     pub bound_materials: Vec<usize>,
@@ -207,6 +229,11 @@ fn draw_list(scene: &Scene) -> Result<DrawList> {
             posed_vertex_offset,
             eyebrow: model == Some(ToonModel::Eyebrow),
             hair: model == Some(ToonModel::Hair),
+            transparent: m.is_transparent().then(|| TransparentDraw {
+                queue: m.render_queue(),
+                z_write: m.transparent_z_write(),
+            }),
+            hull: m.hull_outline().is_some(),
         });
     }
     draws.sort_by_key(|d| d.key);
@@ -328,6 +355,8 @@ impl GpuScene {
             bounds: crate::scene::Aabb::EMPTY,
             eyebrow_bounds: crate::scene::Aabb::EMPTY,
             posed_bounds: crate::scene::motion::PosedBounds::new(scene),
+            draw_centres: Vec::new(),
+            transparent_order: Vec::new(),
             bound_materials: Vec::new(),
         };
         gpu.set_view(&View::default())?;
@@ -348,6 +377,12 @@ impl GpuScene {
     pub fn set_view(&mut self, view: &View) -> Result<()> {
         self.view = *view;
         self.frame.write(0, view.uniforms().as_bytes())?;
+        sort_transparent(
+            &self.draws,
+            &self.draw_centres,
+            &self.view,
+            &mut self.transparent_order,
+        );
         Ok(())
     }
 
@@ -383,10 +418,30 @@ impl GpuScene {
             }
         }
         self.bound_materials = bound;
-        self.bounds = self.posed_bounds.bounds(scene, pose, &worlds, |_| true);
-        self.eyebrow_bounds = self
-            .posed_bounds
-            .bounds(scene, pose, &worlds, |i| is_eyebrow(scene, i));
+        let boxes = self.posed_bounds.instance_bounds(scene, pose, &worlds);
+        let union = |keep: &dyn Fn(usize) -> bool| {
+            boxes
+                .iter()
+                .enumerate()
+                .filter(|&(i, _)| keep(i))
+                .fold(crate::scene::Aabb::EMPTY, |a, (_, b)| a.union(b))
+        };
+        self.bounds = union(&|_| true);
+        self.eyebrow_bounds = union(&|i| is_eyebrow(scene, i));
+        let rows = &self.instance_rows;
+        self.draw_centres.clear();
+        self.draw_centres.extend(self.draws.iter().map(|d| {
+            rows.get(d.instance as usize)
+                .and_then(|&i| boxes.get(i))
+                .filter(|b| !b.is_empty())
+                .map_or(glam::Vec3::ZERO, |b| b.center())
+        }));
+        sort_transparent(
+            &self.draws,
+            &self.draw_centres,
+            &self.view,
+            &mut self.transparent_order,
+        );
         Ok(())
     }
 

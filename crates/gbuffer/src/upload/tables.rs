@@ -23,7 +23,7 @@ pub fn material_slots(m: &Material) -> [(Option<TextureRef>, bool); 10] {
         let shade = t.shade_multiply_texture.filter(|_| !shade_is_base(m, t));
         return [
             (m.base_color_texture, true),
-            (None, false),
+            (t.outline_width_texture, false),
             (m.normal_texture, false),
             (None, false),
             (shade, true),
@@ -51,9 +51,9 @@ pub fn material_slots(m: &Material) -> [(Option<TextureRef>, bool); 10] {
 
 /// The shading model and flags a material writes.
 pub fn model_and_flags(m: &Material) -> (ShadingModel, u8) {
-    if let (None, Some(t)) = (&m.toon, &m.mtoon) {
-        let outline = t.outline_width_mode != OutlineWidthMode::None && t.outline_width > 0.0;
-        return (ShadingModel::MToon, if outline { FLAG_OUTLINE } else { 0 });
+    let post_outline = m.outline_style().post();
+    if let (None, Some(_)) = (&m.toon, &m.mtoon) {
+        return (ShadingModel::MToon, if post_outline { FLAG_OUTLINE } else { 0 });
     }
     let Some(t) = &m.toon else {
         let model = if m.unlit {
@@ -69,7 +69,7 @@ pub fn model_and_flags(m: &Material) -> (ShadingModel, u8) {
         ToonModel::Hair => (ShadingModel::ToonHair, 0),
         ToonModel::Eyebrow => (ShadingModel::ToonBody, FLAG_EYEBROW),
     };
-    if t.outline {
+    if post_outline {
         flags |= FLAG_OUTLINE;
     }
     if t.receives_hair_shadow {
@@ -180,7 +180,7 @@ pub fn material_params(scene: &Scene, m: &Material, atlas: &RampAtlas) -> Materi
         p.rim_params = [
             t.rim_threshold,
             if t.receives_shadows { 1.0 } else { 0.0 },
-            if t.outline { 1.0 / 255.0 } else { 0.0 },
+            if m.outline_style().post() { 1.0 / 255.0 } else { 0.0 },
             if t.hair_mask { 1.0 } else { 0.0 },
         ];
         p.outline = v4(t.outline_color, t.outline_width);
@@ -189,15 +189,26 @@ pub fn material_params(scene: &Scene, m: &Material, atlas: &RampAtlas) -> Materi
     } else {
         p.rim_params = [1.0, 1.0, 0.0, 0.0];
     }
+    if let Some(h) = m.hull_outline() {
+        let mode = match h.mode {
+            OutlineWidthMode::None => 0.0,
+            OutlineWidthMode::WorldCoordinates => 1.0,
+            OutlineWidthMode::ScreenCoordinates => 2.0,
+        };
+        let textured = m.toon.is_none() && h.width_texture.is_some();
+        p.hull = [mode, h.width, h.lighting_mix, if textured { 1.0 } else { 0.0 }];
+        p.hull_color = v4(h.color, 1.0);
+    }
     p
 }
 
 /// The outline width of an MToon material as the post outlines read it: pixels at 1080p for
 /// `screenCoordinates` (a fraction of the image height), minus the width in metres for
-/// `worldCoordinates` (the edge pass converts it with the pixel's depth).
+/// `worldCoordinates` (the edge pass converts it with the pixel's depth); 2 pixels when the
+/// material has no outline mode but a look file asks for post outlines.
 pub fn mtoon_outline_width(t: &MToonMaterial) -> f32 {
     match t.outline_width_mode {
-        OutlineWidthMode::None => 0.0,
+        OutlineWidthMode::None => 2.0,
         OutlineWidthMode::ScreenCoordinates => t.outline_width * 1080.0,
         OutlineWidthMode::WorldCoordinates => -t.outline_width,
     }
@@ -210,7 +221,7 @@ fn shade_is_base(m: &Material, t: &MToonMaterial) -> bool {
 }
 
 fn mtoon_params(p: &mut MaterialParams, m: &Material, t: &MToonMaterial) {
-    let outline = t.outline_width_mode != OutlineWidthMode::None && t.outline_width > 0.0;
+    let outline = m.outline_style().post();
     p.rim_params = [1.0, 1.0, if outline { 1.0 / 255.0 } else { 0.0 }, 0.0];
     p.outline = v4(t.outline_color, mtoon_outline_width(t));
     p.mtoon_shade = v4(t.shade_color, t.shading_toony);

@@ -263,6 +263,7 @@ pub(crate) fn materials(root: &json::Root, ctx: &Ctx) -> Result<Vec<Material>, S
             unlit: mtoon.is_none() && ext.is_some_and(|e| e.unlit.is_some()),
             toon,
             mtoon,
+            outline_override: None,
         });
     }
     mtoon_v0::migrate(root, &mut out, count, ctx)?;

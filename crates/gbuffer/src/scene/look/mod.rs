@@ -1,6 +1,7 @@
 //! Look files: TOML that assigns toon models and inputs to a model's materials by name glob,
 //! and head frames by node name, without editing the model. See `docs/toon-materials.md`.
 
+mod outlines;
 mod schema;
 
 use crate::scene::load::{image, material, toon_ext, unresolved_head, uri};
@@ -49,6 +50,7 @@ pub fn apply_look(scene: &mut Scene, look_path: &Path, limits: &Limits) -> Resul
     for (key, count) in [
         ("heads", look.heads.len()),
         ("materials", look.materials.len()),
+        ("outlines", look.outlines.len()),
     ] {
         if count > MAX_LOOK_ENTRIES {
             return Err(look_err(format!(
@@ -135,7 +137,7 @@ pub fn apply_look(scene: &mut Scene, look_path: &Path, limits: &Limits) -> Resul
     if let Some(problem) = unresolved_head(scene) {
         return Err(look_err(problem));
     }
-    Ok(())
+    outlines::apply(scene, &look.outlines).map_err(look_err)
 }
 
 /// A TOML error as one line: `line L, column C: message`.
@@ -152,7 +154,7 @@ pub(crate) fn toml_message(e: &toml::de::Error, text: &str) -> String {
     }
 }
 
-fn material_names(scene: &Scene) -> String {
+pub(super) fn material_names(scene: &Scene) -> String {
     let mut names: Vec<String> = scene
         .materials
         .iter()

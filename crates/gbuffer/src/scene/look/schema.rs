@@ -14,6 +14,38 @@ pub(super) struct LookFile {
     pub heads: Vec<LookHead>,
     #[serde(default)]
     pub materials: Vec<LookMaterial>,
+    #[serde(default)]
+    pub outlines: Vec<LookOutline>,
+}
+
+/// An outline style as written in look files.
+#[derive(Deserialize, Debug, Clone, Copy)]
+#[serde(rename_all = "lowercase")]
+pub(super) enum StyleName {
+    None,
+    Post,
+    Hull,
+    Both,
+}
+
+/// A hull width mode as written in look files.
+#[derive(Deserialize, Debug, Clone, Copy)]
+#[serde(rename_all = "lowercase")]
+pub(super) enum WidthModeName {
+    World,
+    Screen,
+}
+
+/// An `[[outlines]]` entry: a material glob, its outline style and hull values.
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub(super) struct LookOutline {
+    #[serde(rename = "match")]
+    pub pattern: String,
+    pub style: StyleName,
+    pub width_mode: Option<WidthModeName>,
+    pub width: Option<f32>,
+    pub color: Option<[f32; 3]>,
 }
 
 /// A `[[heads]]` entry.

@@ -122,12 +122,21 @@ impl PosedBounds {
         worlds: &[Mat4],
         keep: impl Fn(usize) -> bool,
     ) -> Aabb {
+        self.instance_bounds(scene, pose, worlds)
+            .into_iter()
+            .enumerate()
+            .filter(|&(i, _)| keep(i))
+            .fold(Aabb::EMPTY, |a, (_, b)| a.union(&b))
+    }
+
+    /// World bounds of every instance under `pose`, in `Scene::instances` order (each
+    /// skin's joint matrices computed once).
+    pub fn instance_bounds(&self, scene: &Scene, pose: &Pose, worlds: &[Mat4]) -> Vec<Aabb> {
         let joints: Vec<Vec<Mat4>> = (0..scene.skins.len())
             .map(|s| Pose::joint_matrices(scene, s, worlds))
             .collect();
         (0..scene.instances.len())
-            .filter(|&i| keep(i))
             .map(|i| self.instance(scene, i, pose, worlds, &joints))
-            .fold(Aabb::EMPTY, |a, b| a.union(&b))
+            .collect()
     }
 }

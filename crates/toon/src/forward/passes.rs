@@ -1,0 +1,132 @@
+//! Adds the hull-outline and transparent passes to a frame's render graph.
+
+use super::pipelines::{ForwardKey, ForwardPipelines, SLOT_BINDINGS};
+use crate::lighting_pass::ToonLighting;
+use crate::shaders::forward_frag as f;
+use sumi_core::graph::{ImageHandle, LoadOp, PassBuilder, PassKind, RenderGraph};
+use sumi_core::{vk, DescriptorKind};
+use sumi_gbuffer::base_pass::{read_geometry, record_draws, DrawBinding};
+use sumi_gbuffer::deform::SceneGeometry;
+use sumi_gbuffer::upload::{Draw, GpuScene};
+
+/// The images the forward passes draw into: the lit HDR colour and the scene depth (tested,
+/// and written by outlines and `transparentWithZWrite` materials). Both handles advance to
+/// the passes' writes.
+pub struct ForwardTargets<'h> {
+    /// The lighting pass's output.
+    pub lit: &'h mut ImageHandle,
+    /// The base pass's depth-stencil.
+    pub depth: &'h mut ImageHandle,
+}
+
+/// Binds what every forward pipeline reads besides the draws' tables and textures: the
+/// ramp atlas, the shadow map (a 1x1 "lit" map without one), the lighting parameters and
+/// the lights.
+fn bind_lighting<'a>(
+    pass: &mut PassBuilder<'_, 'a>,
+    scene: &'a GpuScene,
+    lighting: &'a ToonLighting,
+    shadow_map: Option<&ImageHandle>,
+) {
+    let nearest = lighting.nearest.raw;
+    pass.bind_static_image(f::U_RAMP, scene.ramp_image.view, Some(nearest));
+    match shadow_map {
+        Some(map) => pass.bind_sampled_with(f::U_SHADOW, map, nearest),
+        None => pass.bind_static_image(f::U_SHADOW, lighting.no_shadow.view, Some(nearest)),
+    };
+    let whole = vk::WHOLE_SIZE;
+    pass.bind_static_buffer(
+        f::PARAMS,
+        DescriptorKind::UniformBuffer,
+        lighting.params.raw,
+        0,
+        whole,
+    )
+    .bind_static_buffer(
+        f::LIGHTS,
+        DescriptorKind::StorageBuffer,
+        lighting.lights.raw,
+        0,
+        whole,
+    );
+}
+
+fn binding(scene: &GpuScene, posed: bool) -> DrawBinding<'static> {
+    DrawBinding {
+        posed,
+        slot_bindings: &SLOT_BINDINGS,
+        stencil: false,
+        frame_uniforms: scene.frame.raw,
+    }
+}
+
+/// Adds the hull-outline pass (opaque materials' outlines, when any) and the transparent
+/// pass (when the scene has BLEND materials) after the lighting pass, drawing over
+/// `targets`. `geometry` is the frame's deformed vertices, `shadow_map` the main light's.
+pub fn add_forward_passes<'a>(
+    graph: &mut RenderGraph<'a>,
+    scene: &'a GpuScene,
+    pipelines: &'a ForwardPipelines,
+    lighting: &'a ToonLighting,
+    geometry: &SceneGeometry,
+    shadow_map: Option<&ImageHandle>,
+    targets: ForwardTargets<'_>,
+) {
+    let posed = geometry.posed.is_some();
+    let outlined = |d: &&Draw| d.hull && d.opaque();
+    if scene.draws.iter().any(|d| outlined(&d)) {
+        let mut pass = graph.add_pass("hull outlines", PassKind::Raster);
+        pass.color(targets.lit, LoadOp::Load);
+        pass.depth(targets.depth, LoadOp::Load);
+        read_geometry(&mut pass, geometry);
+        bind_lighting(&mut pass, scene, lighting, shadow_map);
+        pass.execute(move |ctx| {
+            record_draws(
+                ctx,
+                scene,
+                scene.draws.iter().filter(outlined),
+                |d| pipelines.get(ForwardKey::of(d, true)),
+                binding(scene, posed),
+            )
+        });
+    }
+    if scene.transparent_order.is_empty() {
+        return;
+    }
+    let mut pass = graph.add_pass("transparent", PassKind::Raster);
+    pass.color(targets.lit, LoadOp::Load);
+    let writes_depth = scene
+        .transparent_order
+        .iter()
+        .filter_map(|&i| scene.draws.get(i))
+        .any(|d| d.transparent.is_some_and(|t| t.z_write));
+    if writes_depth {
+        pass.depth(targets.depth, LoadOp::Load);
+    } else {
+        pass.depth_read_only(targets.depth);
+    }
+    read_geometry(&mut pass, geometry);
+    bind_lighting(&mut pass, scene, lighting, shadow_map);
+    pass.execute(move |ctx| {
+        for draw in scene
+            .transparent_order
+            .iter()
+            .filter_map(|&i| scene.draws.get(i))
+        {
+            // Each surface, then its outline (UniVRM's pass order within a material).
+            for outline in [false, true] {
+                if outline && !draw.hull {
+                    continue;
+                }
+                record_draws(
+                    ctx,
+                    scene,
+                    std::iter::once(draw),
+                    |d| pipelines.get(ForwardKey::of(d, outline)),
+                    binding(scene, posed),
+                )?;
+            }
+        }
+        Ok(())
+    });
+}

@@ -1,0 +1,155 @@
+//! The forward pipelines: one per variant the scene's transparent and hull-outlined draws
+//! need (surface or outline x blended x depth write x cull state), created once.
+
+use crate::error::Result;
+use crate::lighting_pass::HDR_FORMAT;
+use crate::shaders::{self, forward_frag as f};
+use std::collections::btree_map::{BTreeMap, Entry};
+use sumi_core::pipeline::DepthState;
+use sumi_core::vk;
+use sumi_core::{BindingDecl, BlendMode, DescriptorKind, Device, GraphicsPipelineDesc, Pipeline};
+use sumi_gbuffer::base_pass::{raster_state, vertex_input, DEPTH_FORMAT};
+use sumi_gbuffer::upload::{Draw, GpuScene, PipelineKey};
+
+/// Which forward pipeline a draw needs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub struct ForwardKey {
+    /// The draw's base variant (alpha test, double-sided, mirrored).
+    pub base: PipelineKey,
+    /// The hull outline rather than the surface.
+    pub outline: bool,
+    /// Premultiplied blending (BLEND materials); opaque outlines replace the colour.
+    pub blend: bool,
+    /// Writes depth.
+    pub z_write: bool,
+}
+
+impl ForwardKey {
+    /// The key of `draw`'s surface (a transparent draw) or of its outline.
+    pub fn of(draw: &Draw, outline: bool) -> ForwardKey {
+        let transparent = draw.transparent;
+        ForwardKey {
+            base: draw.key,
+            outline,
+            blend: transparent.is_some(),
+            z_write: transparent.map_or(true, |t| t.z_write),
+        }
+    }
+}
+
+/// Texture-slot bindings of the forward fragment shader, in slot order.
+pub(super) const SLOT_BINDINGS: [u32; 10] = [
+    f::T_BASE_COLOR,
+    f::T_METALLIC_ROUGHNESS,
+    f::T_NORMAL,
+    f::T_OCCLUSION,
+    f::T_SHADOW_MASK,
+    f::T_TOON_AO,
+    f::T_FACE_SDF,
+    f::T_HIGHLIGHT_MASK,
+    f::T_LINES_MASK,
+    f::T_EMISSIVE,
+];
+
+fn decls() -> Vec<BindingDecl> {
+    let mut d = vec![
+        BindingDecl::new(f::FRAME, DescriptorKind::UniformBuffer),
+        BindingDecl::new(
+            shaders::outline_vert::INSTANCES,
+            DescriptorKind::StorageBuffer,
+        ),
+        BindingDecl::new(f::MATERIALS, DescriptorKind::StorageBuffer),
+        BindingDecl::new(f::U_RAMP, DescriptorKind::CombinedImageSampler),
+        BindingDecl::new(f::U_SHADOW, DescriptorKind::CombinedImageSampler),
+        BindingDecl::new(f::PARAMS, DescriptorKind::UniformBuffer),
+        BindingDecl::new(f::LIGHTS, DescriptorKind::StorageBuffer),
+    ];
+    d.extend(
+        SLOT_BINDINGS
+            .iter()
+            .map(|&b| BindingDecl::new(b, DescriptorKind::CombinedImageSampler)),
+    );
+    d
+}
+
+fn pipeline(device: &Device, key: ForwardKey) -> Result<Pipeline> {
+    let (bindings, attributes) = vertex_input();
+    let decls = decls();
+    let (cull, front) = raster_state(key.base);
+    // The outline draws the hull's back faces, whatever the material's sidedness.
+    let cull = if key.outline {
+        vk::CullModeFlags::FRONT
+    } else {
+        cull
+    };
+    let name = format!(
+        "forward {}{}{}{}",
+        if key.outline { "outline" } else { "surface" },
+        if key.blend { " blended" } else { "" },
+        if key.z_write { " z-write" } else { "" },
+        if key.base.double_sided && !key.outline {
+            " double-sided"
+        } else {
+            ""
+        },
+    );
+    let vertex = if key.outline {
+        &shaders::OUTLINE_VERT
+    } else {
+        &sumi_gbuffer::shaders::BASE_VERT
+    };
+    let mut desc = GraphicsPipelineDesc::new(&name, vertex, Some(&shaders::FORWARD_FRAG));
+    desc.bindings = &decls;
+    desc.vertex_bindings = &bindings;
+    desc.vertex_attributes = &attributes;
+    desc.color_formats = &[HDR_FORMAT];
+    desc.blend = if key.blend { &[true] } else { &[false] };
+    desc.blend_mode = BlendMode::Premultiplied;
+    desc.depth_format = Some(DEPTH_FORMAT);
+    desc.depth = Some(DepthState {
+        test: true,
+        write: key.z_write,
+        compare: vk::CompareOp::LESS_OR_EQUAL,
+    });
+    desc.cull_mode = cull;
+    desc.front_face = front;
+    let alpha_test = key.base.alpha_test && !key.blend;
+    let spec = [(0, u32::from(alpha_test)), (1, u32::from(key.outline))];
+    desc.specialization = &spec;
+    Ok(Pipeline::graphics(device, &desc)?)
+}
+
+/// The forward pipelines a scene's draws use.
+pub struct ForwardPipelines {
+    pipelines: BTreeMap<ForwardKey, Pipeline>,
+}
+
+impl ForwardPipelines {
+    /// Creates the variants of `scene`'s transparent draws and hull outlines (none for a
+    /// scene with neither).
+    pub fn new(device: &Device, scene: &GpuScene) -> Result<ForwardPipelines> {
+        let mut pipelines = BTreeMap::new();
+        for d in &scene.draws {
+            let keys = [
+                d.transparent.map(|_| ForwardKey::of(d, false)),
+                d.hull.then(|| ForwardKey::of(d, true)),
+            ];
+            for key in keys.into_iter().flatten() {
+                if let Entry::Vacant(slot) = pipelines.entry(key) {
+                    slot.insert(pipeline(device, key)?);
+                }
+            }
+        }
+        Ok(ForwardPipelines { pipelines })
+    }
+
+    /// The pipeline of `key`.
+    pub fn get(&self, key: ForwardKey) -> Option<&Pipeline> {
+        self.pipelines.get(&key)
+    }
+
+    /// Number of pipelines created.
+    pub fn count(&self) -> usize {
+        self.pipelines.len()
+    }
+}

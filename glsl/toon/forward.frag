@@ -1,0 +1,59 @@
+#version 460
+// Forward shading inside the deferred frame: a transparent (BLEND) surface, or a hull
+// outline, lit at once with the lighting pass's functions (toon_shade.glsl) and written as
+// premultiplied colour over the lit HDR image. Rust twin: crates/toon/src/twin/forward.rs.
+#include "gbuffer.glsl"
+#include "scene_types.glsl"
+#include "toon_types.glsl"
+
+layout(constant_id = 0) const bool ALPHA_TEST = false;
+// The hull outline of the material instead of its surface.
+layout(constant_id = 1) const bool OUTLINE = false;
+
+layout(push_constant) uniform Draw {
+    uint instance;
+    uint material;
+} draw;
+
+layout(binding = 0, std140) uniform Frame {
+    FrameUniforms frame;
+};
+
+layout(binding = 2, std430) readonly buffer Materials {
+    MaterialParams materials[];
+};
+
+layout(binding = 13) uniform sampler2D u_ramp;
+layout(binding = 14) uniform sampler2D u_shadow;
+layout(binding = 15, std140) uniform Params {
+    LightingParams params;
+};
+layout(binding = 16, std430) readonly buffer Lights {
+    LightData lights[];
+};
+
+#include "material_surface.glsl"
+#include "toon_shade.glsl"
+
+layout(location = 0) out vec4 o_color;
+
+void main() {
+    GBuffer g;
+    float alpha;
+    // The outline draws the hull's back faces; its normal already points outwards.
+    material_surface(OUTLINE || gl_FrontFacing, ALPHA_TEST, g, alpha);
+    uint mi = draw.material;
+    vec4 ndc = vec4(gl_FragCoord.xy * frame.viewport.zw * 2.0 - 1.0, gl_FragCoord.z, 1.0);
+    vec4 world = frame.inv_view_proj * ndc;
+    vec3 p = world.xyz / world.w;
+    vec3 v = normalize(frame.camera_position.xyz - p);
+    vec3 lit = shade_pixel(g, g.shading_model, mi, p, v, OUTLINE);
+    if (OUTLINE) {
+        vec4 hull = materials[mi].hull;
+        lit = materials[mi].hull_color.rgb * mix(vec3(1.0), lit, hull.z);
+    }
+    // Opaque and alpha-tested materials' outlines are opaque; BLEND keeps its alpha.
+    bool blend = (materials[mi].ids.w & 255u) == 2u;
+    float a = blend ? clamp(alpha, 0.0, 1.0) : 1.0;
+    o_color = vec4(lit * a, a);
+}
