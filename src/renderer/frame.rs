@@ -5,7 +5,9 @@ use sumi_gbuffer::base_pass::{add_base_passes_with, BasePipelines, GBufferTarget
 use sumi_gbuffer::deform::add_deform_pass;
 use sumi_gbuffer::upload::GpuScene;
 use sumi_post::{add_post_passes, PostPipelines, PostSettings};
-use sumi_toon::{add_forward_passes, ForwardPipelines, ForwardTargets, LightingVariant, ToonLighting};
+use sumi_toon::{
+    add_forward_passes, ForwardPipelines, ForwardTargets, LightingVariant, ToonLighting,
+};
 
 /// What one frame renders.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -144,6 +144,7 @@ impl Lit {
             params: &self.params,
             ramp: &self.ramp,
             shadow_map,
+            main_only: false,
         };
         Some(shade_pixel(
             &g,

@@ -53,6 +53,7 @@ fn shade(g: &GBuffer, l: Vec3, v: Vec3) -> Vec3 {
         params: &params,
         ramp: &ramp,
         shadow_map: None,
+        main_only: false,
     };
     shade_pixel(g, &material(), Vec3::ZERO, v, &inputs)
 }

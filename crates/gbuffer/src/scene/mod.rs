@@ -41,10 +41,10 @@ pub use morph::{Mesh, MorphTarget};
 pub use motion::{Pose, Trs};
 pub use mtoon::{MToonMaterial, MToonSource, OutlineWidthMode};
 pub use nodes::{Camera, Head, Instance, Light, LightKind, Node, Projection};
+pub use outline_style::{HullOutline, OutlineOverride, OutlineStyle};
 pub use skin::{Skin, SkinWeights, MAX_INFLUENCES};
 pub use texture::{Filter, ImageData, SamplerInfo, Texture, Wrap};
 pub use toon::{RampRef, ToonMaterial, ToonModel, ToonNumber};
-pub use outline_style::{HullOutline, OutlineOverride, OutlineStyle};
 pub use transparency::{MAX_QUEUE_OFFSET, QUEUE_TRANSPARENT, QUEUE_TRANSPARENT_WITH_Z_WRITE};
 
 use std::path::PathBuf;

@@ -53,7 +53,10 @@ pub fn material_slots(m: &Material) -> [(Option<TextureRef>, bool); 10] {
 pub fn model_and_flags(m: &Material) -> (ShadingModel, u8) {
     let post_outline = m.outline_style().post();
     if let (None, Some(_)) = (&m.toon, &m.mtoon) {
-        return (ShadingModel::MToon, if post_outline { FLAG_OUTLINE } else { 0 });
+        return (
+            ShadingModel::MToon,
+            if post_outline { FLAG_OUTLINE } else { 0 },
+        );
     }
     let Some(t) = &m.toon else {
         let model = if m.unlit {
@@ -180,7 +183,11 @@ pub fn material_params(scene: &Scene, m: &Material, atlas: &RampAtlas) -> Materi
         p.rim_params = [
             t.rim_threshold,
             if t.receives_shadows { 1.0 } else { 0.0 },
-            if m.outline_style().post() { 1.0 / 255.0 } else { 0.0 },
+            if m.outline_style().post() {
+                1.0 / 255.0
+            } else {
+                0.0
+            },
             if t.hair_mask { 1.0 } else { 0.0 },
         ];
         p.outline = v4(t.outline_color, t.outline_width);
@@ -196,7 +203,12 @@ pub fn material_params(scene: &Scene, m: &Material, atlas: &RampAtlas) -> Materi
             OutlineWidthMode::ScreenCoordinates => 2.0,
         };
         let textured = m.toon.is_none() && h.width_texture.is_some();
-        p.hull = [mode, h.width, h.lighting_mix, if textured { 1.0 } else { 0.0 }];
+        p.hull = [
+            mode,
+            h.width,
+            h.lighting_mix,
+            if textured { 1.0 } else { 0.0 },
+        ];
         p.hull_color = v4(h.color, 1.0);
     }
     p

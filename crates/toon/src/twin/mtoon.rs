@@ -108,7 +108,7 @@ pub fn shade_mtoon(g: &GBuffer, m: &MaterialParams, p: Vec3, inputs: &LightingIn
     let mut additional_rim = Vec3::ZERO;
     for (i, light) in inputs.lights[..count].iter().enumerate() {
         let (l, att) = light_direction_attenuation(light, p);
-        if att <= 0.0 && i != main_light {
+        if (att <= 0.0 || inputs.main_only) && i != main_light {
             continue;
         }
         let radiance = v3(&light.color) * att * scale;

@@ -24,6 +24,8 @@ pub struct LightingInputs<'a> {
     pub ramp: &'a RampAtlas,
     /// The main light's shadow map, if shadows are on.
     pub shadow_map: Option<ShadowMapView<'a>>,
+    /// Light by the main light alone (MToon's outline pass; GLSL `main_only`).
+    pub main_only: bool,
 }
 
 /// The toon shading value of the pixel's model for one light.
@@ -78,7 +80,7 @@ pub fn shade_pixel(
     let mut main_l = Vec3::ZERO;
     for (i, light) in inputs.lights[..count].iter().enumerate() {
         let (l, att) = light_direction_attenuation(light, p);
-        if att <= 0.0 && i != main_light {
+        if (att <= 0.0 || inputs.main_only) && i != main_light {
             continue;
         }
         let radiance = v3(&light.color) * att;

@@ -50,7 +50,11 @@ pub(super) fn apply(scene: &mut Scene, entries: &[LookOutline]) -> Result<(), St
             .compile_matcher();
         let choice = entry_override(entry).map_err(what)?;
         let mut matched = false;
-        for m in scene.materials.iter_mut().filter(|m| glob.is_match(&m.name)) {
+        for m in scene
+            .materials
+            .iter_mut()
+            .filter(|m| glob.is_match(&m.name))
+        {
             m.outline_override = Some(choice);
             matched = true;
         }

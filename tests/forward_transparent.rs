@@ -1,0 +1,266 @@
+//! The transparent pass on lavapipe with validation: BLEND materials drawn forward after the
+//! lighting pass, premultiplied over the lit image (the Rust twin's over operator), by render
+//! queue then back to front, `transparentWithZWrite` occluding what is drawn after it, and a
+//! half-transparent surface's alpha in the EXR.
+
+mod common;
+
+use common::cli::sumi;
+use common::post_scenes::cube;
+use common::scenes::{quad, scene_of};
+use common::validated_device;
+use glam::{Mat4, Vec3, Vec4};
+use sumi::renderer::{FrameRequest, Renderer};
+use sumi_gbuffer::camera::View;
+use sumi_gbuffer::scene::{AlphaMode, MToonMaterial, Material, Primitive, Scene};
+use sumi_post::PostSettings;
+use sumi_toon::twin::forward::{over, premultiplied};
+use sumi_toon::LightRig;
+
+const SIZE: u32 = 160;
+
+fn view_from(z: f32) -> View {
+    View::look_at(
+        Vec3::new(0.0, 0.0, z),
+        Vec3::ZERO,
+        40f32.to_radians(),
+        SIZE,
+        SIZE,
+    )
+}
+
+/// The scene's beauty from `view` (no post passes), lit by one directional light.
+fn render(scene: Scene, view: &View) -> Vec<Vec4> {
+    let device = validated_device();
+    let mut renderer = Renderer::new(&device, scene).expect("renderer");
+    renderer.set_view(view).expect("view");
+    renderer
+        .set_lights(&LightRig::single(Vec3::new(-0.3, -0.5, -0.8)))
+        .expect("lights");
+    let mut request = FrameRequest::new(view.width, view.height);
+    request.post = PostSettings::none();
+    let frame = renderer.render(&request).expect("frame");
+    let beauty = frame.beauty().into_iter().map(Vec4::from_array).collect();
+    drop(renderer);
+    common::drop_and_assert_clean(device);
+    beauty
+}
+
+/// The pixel of `view` that sees world point `p`.
+fn pixel(view: &View, p: Vec3) -> usize {
+    let (x, y, _) = view.project(p).expect("in front of the camera");
+    y as usize * view.width as usize + x as usize
+}
+
+fn close(got: Vec4, want: Vec4, tolerance: f32, what: &str) {
+    let e = (got - want).abs().max_element();
+    assert!(e <= tolerance, "{what}: got {got}, want {want} (error {e})");
+}
+
+fn lit(name: &str, color: Vec4, alpha_mode: AlphaMode) -> Material {
+    Material {
+        name: name.into(),
+        base_color_factor: color,
+        metallic_factor: 0.0,
+        roughness_factor: 0.6,
+        alpha_mode,
+        ..Material::default()
+    }
+}
+
+fn unlit(name: &str, color: Vec4, double_sided: bool) -> Material {
+    Material {
+        name: name.into(),
+        base_color_factor: color,
+        alpha_mode: AlphaMode::Blend,
+        unlit: true,
+        double_sided,
+        ..Material::default()
+    }
+}
+
+#[test]
+fn a_transparent_quad_over_a_lit_cube_is_its_lit_colour_premultiplied_over_the_cube() {
+    let view = view_from(4.0);
+    let cube_only = || cube("cube", 0.5, Mat4::IDENTITY, 0);
+    let glass = |alpha_mode| {
+        lit(
+            "glass",
+            Vec4::new(
+                0.9,
+                0.35,
+                0.1,
+                if alpha_mode == AlphaMode::Blend {
+                    0.4
+                } else {
+                    1.0
+                },
+            ),
+            alpha_mode,
+        )
+    };
+    let grey = lit("grey", Vec4::new(0.6, 0.6, 0.6, 1.0), AlphaMode::Opaque);
+    let pane = || quad("pane", Vec3::new(0.5, 0.0, 0.8), [0.6, 0.4], 1);
+    let scene =
+        |prims: Vec<Primitive>, mode| scene_of(prims, vec![grey.clone(), glass(mode)], vec![]);
+
+    let behind = render(scene(vec![cube_only()], AlphaMode::Opaque), &view);
+    let opaque = render(scene(vec![cube_only(), pane()], AlphaMode::Opaque), &view);
+    let blended = render(scene(vec![cube_only(), pane()], AlphaMode::Blend), &view);
+
+    let over_cube = pixel(&view, Vec3::new(0.2, 0.0, 0.8));
+    let over_nothing = pixel(&view, Vec3::new(0.95, 0.0, 0.8));
+    assert_eq!(
+        behind[over_cube].w, 1.0,
+        "the cube is behind the pane there"
+    );
+    assert_eq!(
+        behind[over_nothing],
+        Vec4::ZERO,
+        "nothing is behind the pane there"
+    );
+    for at in [over_cube, over_nothing] {
+        // The opaque pane is lit by the deferred pass (its twin is checked elsewhere); the
+        // blended one by the forward pass with the same functions, then composited.
+        let want = over(premultiplied(opaque[at].truncate(), 0.4), behind[at]);
+        close(blended[at], want, 0.012, "pane over the lit frame");
+    }
+    assert!(
+        (blended[over_nothing].w - 0.4).abs() < 1e-3,
+        "alpha over the background"
+    );
+}
+
+#[test]
+fn overlapping_transparent_quads_composite_back_to_front_from_either_side() {
+    let colors = [
+        Vec4::new(1.0, 0.1, 0.1, 0.5),
+        Vec4::new(0.1, 1.0, 0.1, 0.5),
+        Vec4::new(0.1, 0.1, 1.0, 0.6),
+    ];
+    let depths = [0.0f32, 0.3, -0.3];
+    // Declared middle, near, far: the order is wrong from both sides unless sorted.
+    let scene = || {
+        let prims = depths
+            .iter()
+            .enumerate()
+            .map(|(i, &z)| quad("q", Vec3::new(0.0, 0.0, z), [0.5, 0.5], i))
+            .collect();
+        let materials = colors.iter().map(|&c| unlit("layer", c, true)).collect();
+        scene_of(prims, materials, vec![])
+    };
+    for eye_z in [4.0f32, -4.0] {
+        let view = view_from(eye_z);
+        let beauty = render(scene(), &view);
+        let mut order: Vec<usize> = (0..3).collect();
+        // Far to near along the view.
+        order.sort_by(|&a, &b| (depths[a] * eye_z).total_cmp(&(depths[b] * eye_z)));
+        let want = order.iter().fold(Vec4::ZERO, |dst, &i| {
+            over(premultiplied(colors[i].truncate(), colors[i].w), dst)
+        });
+        let centre = pixel(&view, Vec3::ZERO);
+        close(
+            beauty[centre],
+            want,
+            2e-3,
+            &format!("three layers seen from z = {eye_z}"),
+        );
+    }
+}
+
+#[test]
+fn transparent_with_z_write_hides_the_transparent_surfaces_behind_it() {
+    let view = view_from(4.0);
+    let scene = |z_write: bool| {
+        let front = Material {
+            name: "front".into(),
+            base_color_factor: Vec4::new(0.2, 0.5, 0.9, 0.5),
+            alpha_mode: AlphaMode::Blend,
+            mtoon: Some(MToonMaterial {
+                transparent_with_z_write: z_write,
+                shade_color: Vec3::new(0.1, 0.25, 0.45),
+                ..MToonMaterial::default()
+            }),
+            ..Material::default()
+        };
+        let rear = unlit("rear", Vec4::new(1.0, 0.8, 0.1, 0.5), false);
+        scene_of(
+            vec![
+                quad("front", Vec3::new(0.4, 0.0, 0.3), [0.3, 0.3], 0),
+                quad("rear", Vec3::new(0.0, 0.0, 0.0), [0.4, 0.4], 1),
+            ],
+            vec![front, rear],
+            vec![],
+        )
+    };
+    let overlap = pixel(&view, Vec3::new(0.2, 0.0, 0.3));
+    let front_only = pixel(&view, Vec3::new(0.62, 0.0, 0.3));
+    let rear_only = pixel(&view, Vec3::new(-0.3, 0.0, 0.0));
+
+    let written = render(scene(true), &view);
+    close(
+        written[overlap],
+        written[front_only],
+        2e-3,
+        "z-write: the rear quad is hidden",
+    );
+    let rear = over(premultiplied(Vec3::new(1.0, 0.8, 0.1), 0.5), Vec4::ZERO);
+    close(written[rear_only], rear, 2e-3, "the rear quad alone");
+
+    let plain = render(scene(false), &view);
+    let want = over(
+        premultiplied(plain[front_only].truncate() / plain[front_only].w, 0.5),
+        rear,
+    );
+    close(
+        plain[overlap],
+        want,
+        4e-3,
+        "no z-write: the front quad over the rear one",
+    );
+    assert!((plain[overlap] - written[overlap]).abs().max_element() > 0.05);
+}
+
+#[test]
+fn the_exr_alpha_of_a_half_transparent_surface_over_the_background_is_its_alpha() {
+    let dir = std::env::temp_dir().join(format!("sumi-fwd-alpha-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let quads = [("Glass", [0.0f32, 0.0, 0.0], 1.0f32, 1.0f32)];
+    let material = r#"{"name":"Glass","alphaMode":"BLEND","doubleSided":true,"pbrMetallicRoughness":{"baseColorFactor":[0.8,0.9,1.0,0.5],"metallicFactor":0.0}}"#;
+    let glb = common::glb::quads_glb_with(&quads, &[material.to_string()]);
+    let model = dir.join("glass.glb");
+    std::fs::write(&model, glb).unwrap();
+    let out = dir.join("glass.exr");
+    let run = sumi(&[
+        "render",
+        model.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--size",
+        "64x64",
+        "--data-window",
+        "full",
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let image = exr::prelude::read_all_flat_layers_from_file(&out).unwrap();
+    let layer = &image.layer_data[0];
+    let alpha = layer
+        .channel_data
+        .list
+        .iter()
+        .find(|c| c.name.to_string() == "A")
+        .expect("an A channel");
+    let at = |x: usize, y: usize| alpha.sample_data.value_by_flat_index(y * 64 + x).to_f32();
+    assert!(
+        (at(32, 32) - 0.5).abs() < 1e-3,
+        "centre alpha {}",
+        at(32, 32)
+    );
+    assert_eq!(at(0, 0), 0.0, "corner alpha");
+    let _ = std::fs::remove_dir_all(&dir);
+}
