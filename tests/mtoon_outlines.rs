@@ -1,7 +1,8 @@
-//! MToon outlines drawn as sumi's post outlines until the hull pass exists: an MToon
-//! material with an outline mode gets outer outlines in its outline colour, one without gets
-//! none, and a `worldCoordinates` width (metres) is projected per pixel exactly as the twin
-//! does; a `screenCoordinates` width stays the same fraction of the image height.
+//! MToon outlines drawn as sumi's post outlines (a look file's `style = "post"`; by default
+//! MToon outlines are hulls, tests/hull_outlines.rs): an MToon material with an outline mode
+//! gets outer outlines in its outline colour, one without gets none, and a
+//! `worldCoordinates` width (metres) is projected per pixel exactly as the twin does; a
+//! `screenCoordinates` width stays the same fraction of the image height.
 
 mod common;
 
@@ -9,7 +10,9 @@ use common::post_render::render_post;
 use common::scenes::{scene_of, sphere};
 use glam::{Vec3, Vec4};
 use sumi_gbuffer::camera::View;
-use sumi_gbuffer::scene::{MToonMaterial, Material, OutlineWidthMode, Scene};
+use sumi_gbuffer::scene::{
+    MToonMaterial, Material, OutlineOverride, OutlineStyle, OutlineWidthMode, Scene,
+};
 use sumi_post::gpu_types::KIND_OUTER;
 use sumi_post::outline::{edge_constants, metres_to_1080};
 use sumi_post::twin::outline::{edges, side_kind};
@@ -32,12 +35,22 @@ fn spheres(mode: OutlineWidthMode, width: f32) -> Scene {
         mtoon: Some(t),
         ..Material::default()
     };
+    let post = |mut m: Material| {
+        m.outline_override = Some(OutlineOverride {
+            style: OutlineStyle::Post,
+            ..OutlineOverride::default()
+        });
+        m
+    };
     scene_of(
         vec![
             sphere("outlined", Vec3::new(-0.8, 0.0, 0.0), 0.6, 24, 48, 0),
             sphere("plain", Vec3::new(0.8, 0.0, 0.0), 0.6, 24, 48, 1),
         ],
-        vec![material("outlined", outlined), material("plain", plain)],
+        vec![
+            post(material("outlined", outlined)),
+            material("plain", plain),
+        ],
         vec![],
     )
 }
