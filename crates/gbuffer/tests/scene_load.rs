@@ -7,7 +7,10 @@ mod scene_support;
 use glam::{Vec2, Vec3};
 use scene_support::*;
 use serde_json::json;
-use sumi_gbuffer::scene::{self, AlphaMode, Filter, Limits, Scene, ToonMaterial, ToonModel, Wrap};
+use sumi_gbuffer::scene::{
+    self, AlphaMode, Filter, Limits, OutlineStyle, OutlineWidthMode, Scene, ToonMaterial,
+    ToonModel, Wrap,
+};
 
 fn load(path: &std::path::Path) -> Scene {
     scene::load(path, None, &Limits::default())
@@ -697,4 +700,68 @@ fn percent_encoded_file_names_and_glb_images() {
     check_invariants(&s);
     assert_eq!((s.images[0].width, s.images[0].height), (5, 1));
     assert_eq!(s.images[0].name, "image 0");
+}
+
+#[test]
+fn look_outlines_choose_each_materials_outline_style_and_hull_values() {
+    let dir = TempDir::new("outlines");
+    let model = toon_model(&dir);
+    let look = dir.write(
+        "o.toml",
+        "[[outlines]]\nmatch = \"*\"\nstyle = \"none\"\n\n\
+         [[outlines]]\nmatch = \"Body\"\nstyle = \"both\"\nwidth_mode = \"world\"\nwidth = 0.004\ncolor = [0.1, 0.2, 0.3]\n",
+    );
+    let mut s = load(&model);
+    let hair = s.material_by_name("Hair").unwrap();
+    s.materials[hair].toon.as_mut().expect("toon hair").outline = true;
+    assert_eq!(
+        s.materials[hair].outline_style(),
+        OutlineStyle::Post,
+        "a toon material's default"
+    );
+    scene::apply_look(&mut s, &look, &Limits::default()).unwrap();
+    assert_eq!(s.materials[hair].outline_style(), OutlineStyle::None);
+    assert!(s.materials[hair].hull_outline().is_none());
+    let body = &s.materials[s.material_by_name("Body").unwrap()];
+    assert_eq!(body.outline_style(), OutlineStyle::Both);
+    let hull = body.hull_outline().expect("a hull");
+    assert_eq!(hull.mode, OutlineWidthMode::WorldCoordinates);
+    assert_eq!(hull.width, 0.004);
+    assert_eq!(hull.color, Vec3::new(0.1, 0.2, 0.3));
+}
+
+#[test]
+fn bad_look_outlines_are_errors_naming_the_entry_and_the_problem() {
+    let dir = TempDir::new("bad-outlines");
+    let model = toon_model(&dir);
+    for (text, expect) in [
+        (
+            "[[outlines]]\nmatch = \"Body\"\nstyle = \"thick\"\n",
+            "thick",
+        ),
+        (
+            "[[outlines]]\nmatch = \"Body\"\nstyle = \"hull\"\nwidth = 2.0\n",
+            "outlines[0]: width = 2",
+        ),
+        (
+            "[[outlines]]\nmatch = \"Body\"\nstyle = \"hull\"\nwidth = nan\n",
+            "outlines[0]: width = NaN",
+        ),
+        (
+            "[[outlines]]\nmatch = \"Nope*\"\nstyle = \"post\"\n",
+            "outlines[0]: match \"Nope*\" matches no material",
+        ),
+        (
+            "[[outlines]]\nmatch = \"Body\"\nstyle = \"post\"\nwidht = 1\n",
+            "widht",
+        ),
+    ] {
+        let look = dir.write("bad.toml", text);
+        let mut s = load(&model);
+        let e = scene::apply_look(&mut s, &look, &Limits::default())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(expect), "{text:?}: {e}");
+        assert!(e.contains("bad.toml"), "{e}");
+    }
 }
