@@ -264,3 +264,48 @@ fn the_exr_alpha_of_a_half_transparent_surface_over_the_background_is_its_alpha(
     assert_eq!(at(0, 0), 0.0, "corner alpha");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A quad through the origin tilted about Y: z = slope * x, x and y in -0.5..0.5.
+fn tilted_quad(slope: f32, material: usize) -> Primitive {
+    let mut p = quad("tilted", Vec3::ZERO, [0.5, 0.5], material);
+    let normal = Vec3::new(-slope, 0.0, 1.0).normalize();
+    for v in &mut p.vertices {
+        v.position[2] = slope * v.position[0];
+        v.normal = normal.to_array();
+    }
+    p.bounds = sumi_gbuffer::scene::Aabb::EMPTY;
+    for v in &p.vertices {
+        p.bounds.add_point(Vec3::from_array(v.position));
+    }
+    p
+}
+
+/// The known limit of sorted transparency: two transparent quads that intersect are ordered
+/// per draw, not per pixel, so where the later-drawn one is behind, the composite is in the
+/// wrong order. Measured here: right of the intersection the result is exact, left of it it
+/// is the draw order's (docs/forward.md).
+#[test]
+fn intersecting_transparent_quads_are_ordered_per_draw_not_per_pixel() {
+    let view = view_from(4.0);
+    let (red, blue) = (Vec4::new(1.0, 0.1, 0.1, 0.5), Vec4::new(0.1, 0.2, 1.0, 0.5));
+    let scene = scene_of(
+        vec![quad("flat", Vec3::ZERO, [0.5, 0.5], 0), tilted_quad(0.8, 1)],
+        vec![unlit("red", red, true), unlit("blue", blue, true)],
+        vec![],
+    );
+    let beauty = render(scene, &view);
+    let layer = |c: Vec4| premultiplied(c.truncate(), c.w);
+    let blue_over_red = over(layer(blue), over(layer(red), Vec4::ZERO));
+    let red_over_blue = over(layer(red), over(layer(blue), Vec4::ZERO));
+    // Equal centres: draw order (red, then blue) decides on both sides.
+    let front = pixel(&view, Vec3::new(0.3, 0.0, 0.0));
+    let behind = pixel(&view, Vec3::new(-0.3, 0.0, 0.0));
+    close(beauty[front], blue_over_red, 2e-3, "blue in front: exact");
+    close(
+        beauty[behind],
+        blue_over_red,
+        2e-3,
+        "blue behind: still drawn over red",
+    );
+    assert!((beauty[behind] - red_over_blue).abs().max_element() > 0.1);
+}

@@ -52,8 +52,12 @@ void main() {
         vec4 hull = materials[mi].hull;
         lit = materials[mi].hull_color.rgb * mix(vec3(1.0), lit, hull.z);
     }
-    // Opaque and alpha-tested materials' outlines are opaque; BLEND keeps its alpha.
+    // Opaque and alpha-tested materials' outlines are opaque; BLEND keeps its alpha, and
+    // (as UniVRM) a fragment under 1/1024 is dropped, so it writes no depth either.
     bool blend = (materials[mi].ids.w & 255u) == 2u;
+    if (blend && alpha < 1.0 / 1024.0) {
+        discard;
+    }
     float a = blend ? clamp(alpha, 0.0, 1.0) : 1.0;
     o_color = vec4(lit * a, a);
 }

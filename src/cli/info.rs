@@ -63,12 +63,26 @@ pub fn run(args: &InfoArgs) -> Result<()> {
                 },
             )
         });
+        let queue = if m.is_transparent() {
+            format!(
+                " queue {}{}",
+                m.render_queue(),
+                if m.transparent_z_write() {
+                    " z-write"
+                } else {
+                    ""
+                }
+            )
+        } else {
+            String::new()
+        };
         println!(
-            "  {i:3} {:30} {model:?} flags {flags} stencil {} {:?}{}{}",
+            "  {i:3} {:30} {model:?} flags {flags} stencil {} {:?}{}{queue} outlines {}{}",
             m.name,
             stencil_bits(m),
             m.alpha_mode,
             if m.double_sided { " double-sided" } else { "" },
+            m.outline_style().name(),
             toon
         );
         if let Some(line) = super::info_vrm::mtoon_line(m.mtoon.as_ref()) {
