@@ -131,6 +131,9 @@ fn render_writes_a_multilayer_exr_that_the_exr_crate_and_exrheader_read() {
         "lines.hair",
         "material.index",
         "ao.Y",
+        "emission.R",
+        "emission.G",
+        "emission.B",
     ] {
         assert!(
             names.iter().any(|n| n == expected),
@@ -155,6 +158,7 @@ fn render_writes_a_multilayer_exr_that_the_exr_crate_and_exrheader_read() {
     assert!(at("Z", 48, 40).is_finite() && at("Z", 48, 40) > 0.0);
     assert!(at("Z", 1, 1).is_infinite(), "background depth is infinite");
     assert_eq!(at("material.index", 1, 1), -1.0);
+    assert_eq!(at("emission.R", 48, 40), 0.0, "the quads do not emit");
     let header = Command::new("exrheader")
         .arg(&out)
         .output()

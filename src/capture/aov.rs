@@ -22,11 +22,16 @@ pub enum Aov {
     Material,
     /// Ambient occlusion, layer `ao` (`Y`).
     Ao,
+    /// Linear emitted radiance (the material's emissive factor times its emissive texture,
+    /// as lighting adds it; 0 on background), layer `emission` (R, G, B). Needs the
+    /// emission target read back (`Renderer::set_emission_readback`); without it the layer
+    /// is left out, with a warning.
+    Emission,
 }
 
 impl Aov {
     /// Every AOV.
-    pub const ALL: [Aov; 7] = [
+    pub const ALL: [Aov; 8] = [
         Aov::Depth,
         Aov::Albedo,
         Aov::Normal,
@@ -34,6 +39,7 @@ impl Aov {
         Aov::Lines,
         Aov::Material,
         Aov::Ao,
+        Aov::Emission,
     ];
 }
 
@@ -108,7 +114,17 @@ pub fn aov_layers(frame: &Frame, aovs: &[Aov]) -> Vec<Layer> {
     if aovs.contains(&Aov::Depth) {
         main.channels.push(("Z", linear_depth(frame, g)));
     }
-    let specs: Vec<LayerSpec> = aovs.iter().filter_map(|&aov| layer_spec(aov)).collect();
+    if aovs.contains(&Aov::Emission) && !g.has_emission() {
+        tracing::warn!(
+            "no emission layer: the emission target was not read back \
+             (Renderer::set_emission_readback)"
+        );
+    }
+    let specs: Vec<LayerSpec> = aovs
+        .iter()
+        .filter(|&&aov| aov != Aov::Emission || g.has_emission())
+        .filter_map(|&aov| layer_spec(aov))
+        .collect();
     let mut planes = decode_planes(g, frame.pixel_count(), &specs);
     let mut out = vec![main];
     for spec in &specs {
@@ -125,10 +141,14 @@ pub fn aov_layers(frame: &Frame, aovs: &[Aov]) -> Vec<Layer> {
     out
 }
 
+/// The value of a channel at a covered pixel: from its decoded G-buffer and the frame's
+/// G-buffer data (for per-material values).
+type ChannelValue = fn(&sumi_gbuffer::GBuffer, &GBufferData) -> f32;
+
 /// One channel of a G-buffer AOV: its name, its value at a covered pixel and on background.
 struct ChannelSpec {
     name: &'static str,
-    value: fn(&sumi_gbuffer::GBuffer) -> f32,
+    value: ChannelValue,
     background: f32,
 }
 
@@ -139,7 +159,7 @@ struct LayerSpec {
 }
 
 /// A channel that is 0 on background.
-fn masked(name: &'static str, value: fn(&sumi_gbuffer::GBuffer) -> f32) -> ChannelSpec {
+fn masked(name: &'static str, value: ChannelValue) -> ChannelSpec {
     ChannelSpec {
         name,
         value,
@@ -154,43 +174,51 @@ fn layer_spec(aov: Aov) -> Option<LayerSpec> {
         Aov::Albedo => (
             "albedo",
             vec![
-                masked("R", |d| d.base_color.x),
-                masked("G", |d| d.base_color.y),
-                masked("B", |d| d.base_color.z),
+                masked("R", |d, _| d.base_color.x),
+                masked("G", |d, _| d.base_color.y),
+                masked("B", |d, _| d.base_color.z),
             ],
         ),
         Aov::Normal => (
             "N",
             vec![
-                masked("X", |d| d.normal.x),
-                masked("Y", |d| d.normal.y),
-                masked("Z", |d| d.normal.z),
+                masked("X", |d, _| d.normal.x),
+                masked("Y", |d, _| d.normal.y),
+                masked("Z", |d, _| d.normal.z),
             ],
         ),
         Aov::Shading => (
             "shading",
             vec![
-                masked("model", |d| f32::from(d.shading_model)),
-                masked("flags", |d| f32::from(d.flags)),
+                masked("model", |d, _| f32::from(d.shading_model)),
+                masked("flags", |d, _| f32::from(d.flags)),
             ],
         ),
         Aov::Lines => (
             "lines",
             vec![
-                masked("outline", |d| f32::from(d.outline_id)),
-                masked("lines", |d| d.lines_mask),
-                masked("hair", |d| d.hair_mask),
+                masked("outline", |d, _| f32::from(d.outline_id)),
+                masked("lines", |d, _| d.lines_mask),
+                masked("hair", |d, _| d.hair_mask),
             ],
         ),
         Aov::Material => (
             "material",
             vec![ChannelSpec {
                 name: "index",
-                value: |d| f32::from(d.material_index),
+                value: |d, _| f32::from(d.material_index),
                 background: -1.0,
             }],
         ),
-        Aov::Ao => ("ao", vec![masked("Y", |d| d.ao)]),
+        Aov::Ao => ("ao", vec![masked("Y", |d, _| d.ao)]),
+        Aov::Emission => (
+            "emission",
+            vec![
+                masked("R", |d, g| g.emission(d).x),
+                masked("G", |d, g| g.emission(d).y),
+                masked("B", |d, g| g.emission(d).z),
+            ],
+        ),
     };
     Some(LayerSpec { name, channels })
 }
@@ -219,7 +247,7 @@ fn decode_planes(
         }
         let decoded = g.decode(i);
         for (plane, c) in planes.iter_mut().zip(&channels) {
-            plane.push((c.value)(&decoded));
+            plane.push((c.value)(&decoded, g));
         }
     }
     planes.into_iter()

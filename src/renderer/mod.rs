@@ -10,6 +10,7 @@ pub use budget::size_label;
 pub use frame::{add_frame_passes, FramePasses, FramePipelines, FrameRequest};
 
 use anyhow::{Context, Result};
+use glam::Vec3;
 use std::path::Path;
 use sumi_core::graph::ReadbackId;
 use sumi_core::graph::{
@@ -35,6 +36,9 @@ pub struct Renderer {
     executor: GraphExecutor,
     /// The rig as the host set it (before culling against the posed bounds).
     rig: LightRig,
+    /// Whether a read-back G-buffer includes the emission target
+    /// ([`Renderer::set_emission_readback`]).
+    read_emission: bool,
 }
 
 /// The uploaded scene and the pipelines of its passes (apart from the executor, so a graph
@@ -81,17 +85,34 @@ const AOV_FIELDS: [&str; 12] = [
     "hair_mask",
 ];
 
+/// The G-buffer fields of the emission AOV, read back only when it is asked for
+/// ([`Renderer::set_emission_readback`]).
+const EMISSION_FIELDS: [&str; 3] = ["emission_r", "emission_g", "emission_b"];
+
 /// Whether G-buffer target `index` holds a field an AOV decodes (the others are not read
-/// back).
-fn aov_target(index: usize) -> bool {
-    sumi_gbuffer::layout::FIELDS
+/// back); the emission fields count only with `emission`.
+fn aov_target(index: usize, emission: bool) -> bool {
+    sumi_gbuffer::layout::FIELDS.iter().any(|f| {
+        f.target == index
+            && (AOV_FIELDS.contains(&f.name) || emission && EMISSION_FIELDS.contains(&f.name))
+    })
+}
+
+/// Index of the emission target in `sumi_gbuffer::layout::TARGETS`.
+fn emission_target() -> Option<usize> {
+    sumi_gbuffer::layout::TARGETS
         .iter()
-        .any(|f| f.target == index && AOV_FIELDS.contains(&f.name))
+        .position(|t| t.name == "emission")
 }
 
 impl GpuState {
-    /// The graph of [`Renderer::render`]: the frame and its readbacks.
-    fn render_graph(&self, request: &FrameRequest) -> (RenderGraph<'_>, RenderReadbacks) {
+    /// The graph of [`Renderer::render`]: the frame and its readbacks (the emission target
+    /// with the G-buffer only with `emission`).
+    fn render_graph(
+        &self,
+        request: &FrameRequest,
+        emission: bool,
+    ) -> (RenderGraph<'_>, RenderReadbacks) {
         let mut graph = RenderGraph::new();
         let passes = self.passes(&mut graph, request);
         let beauty = graph.readback(&passes.beauty);
@@ -107,7 +128,7 @@ impl GpuState {
                 .targets
                 .iter()
                 .enumerate()
-                .map(|(i, t)| aov_target(i).then(|| graph.readback(t)))
+                .map(|(i, t)| aov_target(i, emission).then(|| graph.readback(t)))
                 .collect();
             let depth =
                 graph.readback_region(&passes.gbuffer.depth, full(vk::ImageAspectFlags::DEPTH));
@@ -198,16 +219,34 @@ pub struct HostImage {
 /// A G-buffer read back to the host.
 pub struct GBufferData {
     /// Raw texels of each colour target (`sumi_gbuffer::layout::TARGETS` order); empty for
-    /// the targets no AOV reads (toon terms, emission), which are not read back, so those
-    /// fields decode as 0.
+    /// the targets no AOV reads (toon terms; emission unless
+    /// [`Renderer::set_emission_readback`] is on), which are not read back, so those fields
+    /// decode as 0.
     pub targets: Vec<Vec<u8>>,
     /// Scene depth (0..1, 1 = background).
     pub depth: Vec<f32>,
     /// Stencil bits.
     pub stencil: Vec<u8>,
+    /// Linear emissive factor of each material, by material index: the material table's
+    /// `emissive_cutoff.rgb` as the frame used it (expression binds included).
+    pub emissive_factors: Vec<Vec3>,
 }
 
 impl GBufferData {
+    /// Whether the emission target was read back (what [`GBufferData::emission`] needs).
+    pub fn has_emission(&self) -> bool {
+        emission_target()
+            .and_then(|t| self.targets.get(t))
+            .is_some_and(|t| !t.is_empty())
+    }
+
+    /// The linear radiance pixel `g` emits, as lighting adds it: its material's emissive
+    /// factor times its emission texel (0 where the emission target was not read back).
+    pub fn emission(&self, g: &sumi_gbuffer::GBuffer) -> Vec3 {
+        let factor = self.emissive_factors.get(usize::from(g.material_index));
+        factor.map_or(Vec3::ZERO, |f| *f * g.emission)
+    }
+
     /// The decoded G-buffer of pixel index `i`.
     pub fn decode(&self, i: usize) -> sumi_gbuffer::GBuffer {
         let mut texels: sumi_gbuffer::Texels = Default::default();
@@ -233,6 +272,14 @@ fn rgba16f_to_f32(bytes: &[u8]) -> Vec<[f32; 4]> {
     floats
         .chunks_exact(4)
         .map(|c| [c[0], c[1], c[2], c[3]])
+        .collect()
+}
+
+/// The linear emissive factor of each material as `gpu`'s material table holds it now.
+fn emissive_factors(gpu: &GpuScene) -> Vec<Vec3> {
+    gpu.material_params
+        .iter()
+        .map(|m| glam::Vec4::from(m.emissive_cutoff).truncate())
         .collect()
 }
 
@@ -274,6 +321,7 @@ impl Renderer {
             },
             executor: GraphExecutor::new(device)?,
             rig: LightRig::default(),
+            read_emission: false,
         })
     }
 
@@ -322,18 +370,26 @@ impl Renderer {
         self.state.gpu.bounds
     }
 
+    /// Sets whether frames that read back the G-buffer (`FrameRequest::gbuffer`) also read
+    /// back its emission target, which the emission AOV (`sumi::capture::Aov::Emission`)
+    /// needs. Off by default: it costs 4 bytes a pixel of readback buffer and as much again
+    /// of host copy, and no other AOV reads it.
+    pub fn set_emission_readback(&mut self, on: bool) {
+        self.read_emission = on;
+    }
+
     /// The estimated device memory of a frame of `request` as [`Renderer::render`] runs
     /// it: its transient images (G-buffer, depths, shadow map, HDR and post images) and
     /// readback buffers at the rendered size. Allocates nothing.
     pub fn estimate_frame_memory(&self, request: &FrameRequest) -> Result<MemoryEstimate> {
-        let (graph, _) = self.state.render_graph(request);
+        let (graph, _) = self.state.render_graph(request, self.read_emission);
         Ok(graph.memory_estimate()?)
     }
 
     /// Renders one frame of `request` and reads the beauty (and the G-buffer if asked) back.
     /// A frame that cannot fit the device is refused before anything is allocated.
     pub fn render(&mut self, request: &FrameRequest) -> Result<Frame> {
-        let (graph, ids) = self.state.render_graph(request);
+        let (graph, ids) = self.state.render_graph(request, self.read_emission);
         budget::check(&self.device, &self.executor, &graph, request)?;
         let out = self.executor.run(graph)?;
         let (beauty_id, display_id) = (ids.beauty, ids.display);
@@ -345,6 +401,7 @@ impl Renderer {
                 .collect(),
             depth: floats(out.readback(depth)),
             stencil: out.readback(stencil).to_vec(),
+            emissive_factors: emissive_factors(&self.state.gpu),
         });
         Ok(Frame {
             width: request.width,
@@ -494,9 +551,16 @@ mod tests {
         for name in AOV_FIELDS {
             assert!(fields.iter().any(|f| f.name == name), "{name}");
         }
-        let read: Vec<usize> = (0..sumi_gbuffer::layout::TARGETS.len())
-            .filter(|&i| aov_target(i))
-            .collect();
-        assert_eq!(read, [0, 1, 2, 4]);
+        for name in EMISSION_FIELDS {
+            assert!(fields.iter().any(|f| f.name == name), "{name}");
+        }
+        let read = |emission| -> Vec<usize> {
+            (0..sumi_gbuffer::layout::TARGETS.len())
+                .filter(|&i| aov_target(i, emission))
+                .collect()
+        };
+        assert_eq!(read(false), [0, 1, 2, 4]);
+        assert_eq!(read(true), [0, 1, 2, 4, 5]);
+        assert_eq!(emission_target(), Some(5));
     }
 }

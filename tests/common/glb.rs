@@ -4,6 +4,18 @@
 /// A GLB of axis-aligned quads facing +Z, one node (`<name>Node`), mesh and material
 /// (`<name>_mat`) each, plus an empty `HeadNode` at (0, 0.5, 0).
 pub fn quads_glb(quads: &[(&str, [f32; 3], f32, f32)]) -> Vec<u8> {
+    let materials: Vec<String> = quads
+        .iter()
+        .map(|(n, ..)| format!(r#"{{"name":"{n}_mat"}}"#))
+        .collect();
+    quads_glb_with_materials(quads, &materials)
+}
+
+/// [`quads_glb`] with the glTF JSON of each quad's material given (one per quad, in order).
+pub fn quads_glb_with_materials(
+    quads: &[(&str, [f32; 3], f32, f32)],
+    materials: &[String],
+) -> Vec<u8> {
     let mut bin: Vec<u8> = Vec::new();
     let mut accessors = Vec::new();
     let mut views = Vec::new();
@@ -53,10 +65,6 @@ pub fn quads_glb(quads: &[(&str, [f32; 3], f32, f32)]) -> Vec<u8> {
         .enumerate()
         .map(|(i, (n, ..))| format!(r#"{{"name":"{n}Node","mesh":{i}}}"#))
         .chain([r#"{"name":"HeadNode","translation":[0,0.5,0]}"#.to_string()])
-        .collect();
-    let materials: Vec<String> = quads
-        .iter()
-        .map(|(n, ..)| format!(r#"{{"name":"{n}_mat"}}"#))
         .collect();
     let json = format!(
         r#"{{"asset":{{"version":"2.0"}},"scene":0,"scenes":[{{"nodes":{:?}}}],"nodes":[{}],"meshes":[{}],"materials":[{}],"accessors":[{}],"bufferViews":[{}],"buffers":[{{"byteLength":{}}}]}}"#,
