@@ -228,7 +228,7 @@ fn the_exr_alpha_of_a_half_transparent_surface_over_the_background_is_its_alpha(
     std::fs::create_dir_all(&dir).unwrap();
     let quads = [("Glass", [0.0f32, 0.0, 0.0], 1.0f32, 1.0f32)];
     let material = r#"{"name":"Glass","alphaMode":"BLEND","doubleSided":true,"pbrMetallicRoughness":{"baseColorFactor":[0.8,0.9,1.0,0.5],"metallicFactor":0.0}}"#;
-    let glb = common::glb::quads_glb_with(&quads, &[material.to_string()]);
+    let glb = common::glb::quads_glb_with_materials(&quads, &[material.to_string()]);
     let model = dir.join("glass.glb");
     std::fs::write(&model, glb).unwrap();
     let out = dir.join("glass.exr");

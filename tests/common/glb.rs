@@ -8,11 +8,14 @@ pub fn quads_glb(quads: &[(&str, [f32; 3], f32, f32)]) -> Vec<u8> {
         .iter()
         .map(|(n, ..)| format!(r#"{{"name":"{n}_mat"}}"#))
         .collect();
-    quads_glb_with(quads, &materials)
+    quads_glb_with_materials(quads, &materials)
 }
 
-/// [`quads_glb`] with the material JSON objects given (one per quad, in order).
-pub fn quads_glb_with(quads: &[(&str, [f32; 3], f32, f32)], materials: &[String]) -> Vec<u8> {
+/// [`quads_glb`] with the glTF JSON of each quad's material given (one per quad, in order).
+pub fn quads_glb_with_materials(
+    quads: &[(&str, [f32; 3], f32, f32)],
+    materials: &[String],
+) -> Vec<u8> {
     let mut bin: Vec<u8> = Vec::new();
     let mut accessors = Vec::new();
     let mut views = Vec::new();
