@@ -104,9 +104,9 @@ fn render(device: &sumi_core::Device, scene: Scene, emission: bool) -> Frame {
     );
     renderer.set_view(&view).unwrap();
     renderer.set_lights(&LightRig::key_fill_rim()).unwrap();
-    renderer.set_emission_readback(emission);
     let request = FrameRequest {
         gbuffer: true,
+        emission,
         post: PostSettings::none(),
         ..FrameRequest::new(W, H)
     };

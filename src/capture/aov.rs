@@ -24,7 +24,7 @@ pub enum Aov {
     Ao,
     /// Linear emitted radiance (the material's emissive factor times its emissive texture,
     /// as lighting adds it; 0 on background), layer `emission` (R, G, B). Needs the
-    /// emission target read back (`Renderer::set_emission_readback`); without it the layer
+    /// emission target read back (`FrameRequest::emission`); without it the layer
     /// is left out, with a warning.
     Emission,
 }
@@ -117,7 +117,7 @@ pub fn aov_layers(frame: &Frame, aovs: &[Aov]) -> Vec<Layer> {
     if aovs.contains(&Aov::Emission) && !g.has_emission() {
         tracing::warn!(
             "no emission layer: the emission target was not read back \
-             (Renderer::set_emission_readback)"
+             (FrameRequest::emission)"
         );
     }
     let specs: Vec<LayerSpec> = aovs

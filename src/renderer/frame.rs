@@ -25,6 +25,10 @@ pub struct FrameRequest {
     pub hair_shadow_light_fixed: bool,
     /// Also read back the G-buffer and depth (for AOVs and the inspector).
     pub gbuffer: bool,
+    /// With `gbuffer`, also read back the emission target, which only the emission AOV
+    /// (`sumi::capture::Aov::Emission`) reads: 4 bytes a pixel of readback buffer and as
+    /// much again of host copy.
+    pub emission: bool,
     /// How many times larger than the output `width` and `height` are (supersampling);
     /// only for messages, such as a refused frame's size.
     pub supersample: u32,
@@ -40,6 +44,7 @@ impl FrameRequest {
             post: PostSettings::default(),
             hair_shadow_light_fixed: false,
             gbuffer: false,
+            emission: false,
             supersample: 1,
         }
     }

@@ -36,9 +36,6 @@ pub struct Renderer {
     executor: GraphExecutor,
     /// The rig as the host set it (before culling against the posed bounds).
     rig: LightRig,
-    /// Whether a read-back G-buffer includes the emission target
-    /// ([`Renderer::set_emission_readback`]).
-    read_emission: bool,
 }
 
 /// The uploaded scene and the pipelines of its passes (apart from the executor, so a graph
@@ -88,7 +85,7 @@ const AOV_FIELDS: [&str; 12] = [
 ];
 
 /// The G-buffer fields of the emission AOV, read back only when it is asked for
-/// ([`Renderer::set_emission_readback`]).
+/// ([`FrameRequest::emission`]).
 const EMISSION_FIELDS: [&str; 3] = ["emission_r", "emission_g", "emission_b"];
 
 /// Whether G-buffer target `index` holds a field an AOV decodes (the others are not read
@@ -109,12 +106,9 @@ fn emission_target() -> Option<usize> {
 
 impl GpuState {
     /// The graph of [`Renderer::render`]: the frame and its readbacks (the emission target
-    /// with the G-buffer only with `emission`).
-    fn render_graph(
-        &self,
-        request: &FrameRequest,
-        emission: bool,
-    ) -> (RenderGraph<'_>, RenderReadbacks) {
+    /// with the G-buffer only with `request.emission`).
+    fn render_graph(&self, request: &FrameRequest) -> (RenderGraph<'_>, RenderReadbacks) {
+        let emission = request.emission;
         let mut graph = RenderGraph::new();
         let passes = self.passes(&mut graph, request);
         let beauty = graph.readback(&passes.beauty);
@@ -222,7 +216,7 @@ pub struct HostImage {
 pub struct GBufferData {
     /// Raw texels of each colour target (`sumi_gbuffer::layout::TARGETS` order); empty for
     /// the targets no AOV reads (toon terms; emission unless
-    /// [`Renderer::set_emission_readback`] is on), which are not read back, so those fields
+    /// [`FrameRequest::emission`] is on), which are not read back, so those fields
     /// decode as 0.
     pub targets: Vec<Vec<u8>>,
     /// Scene depth (0..1, 1 = background).
@@ -328,7 +322,6 @@ impl Renderer {
             },
             executor: GraphExecutor::new(device)?,
             rig: LightRig::default(),
-            read_emission: false,
         })
     }
 
@@ -377,26 +370,18 @@ impl Renderer {
         self.state.gpu.bounds
     }
 
-    /// Sets whether frames that read back the G-buffer (`FrameRequest::gbuffer`) also read
-    /// back its emission target, which the emission AOV (`sumi::capture::Aov::Emission`)
-    /// needs. Off by default: it costs 4 bytes a pixel of readback buffer and as much again
-    /// of host copy, and no other AOV reads it.
-    pub fn set_emission_readback(&mut self, on: bool) {
-        self.read_emission = on;
-    }
-
     /// The estimated device memory of a frame of `request` as [`Renderer::render`] runs
     /// it: its transient images (G-buffer, depths, shadow map, HDR and post images) and
     /// readback buffers at the rendered size. Allocates nothing.
     pub fn estimate_frame_memory(&self, request: &FrameRequest) -> Result<MemoryEstimate> {
-        let (graph, _) = self.state.render_graph(request, self.read_emission);
+        let (graph, _) = self.state.render_graph(request);
         Ok(graph.memory_estimate()?)
     }
 
     /// Renders one frame of `request` and reads the beauty (and the G-buffer if asked) back.
     /// A frame that cannot fit the device is refused before anything is allocated.
     pub fn render(&mut self, request: &FrameRequest) -> Result<Frame> {
-        let (graph, ids) = self.state.render_graph(request, self.read_emission);
+        let (graph, ids) = self.state.render_graph(request);
         budget::check(&self.device, &self.executor, &graph, request)?;
         let out = self.executor.run(graph)?;
         let (beauty_id, display_id) = (ids.beauty, ids.display);

@@ -50,6 +50,7 @@ pub fn run(args: &BenchArgs, model: &Path) -> Result<Report> {
         post,
         hair_shadow_light_fixed: false,
         gbuffer: false,
+        emission: false,
         supersample: 1,
         lighting: match args.lighting {
             LightingArg::Fullscreen => LightingVariant::Fullscreen,

@@ -241,11 +241,11 @@ fn render_frames(args: &RenderArgs, frames: &[u32], paths: &[PathBuf]) -> Result
     };
     aovs.sort();
     aovs.dedup();
-    renderer.set_emission_readback(aovs.contains(&Aov::Emission));
     let mut post = args.features.post(args.exposure, args.tonemap);
     post.output.background = args.background;
     let request = FrameRequest {
         gbuffer: !aovs.is_empty(),
+        emission: aovs.contains(&Aov::Emission),
         post,
         supersample: n,
         ..FrameRequest::new(w * n, h * n)

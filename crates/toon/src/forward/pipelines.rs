@@ -32,7 +32,7 @@ impl ForwardKey {
             base: draw.key,
             outline,
             blend: transparent.is_some(),
-            z_write: transparent.map_or(true, |t| t.z_write),
+            z_write: transparent.is_none_or(|t| t.z_write),
         }
     }
 }
