@@ -215,3 +215,33 @@ fn a_transparent_materials_outline_is_blended_with_its_alpha() {
     let run = run_at_edge(&beauty, &v, want, true) as f32;
     assert!((run - 5.4).abs() <= 1.5, "{run} px of blended outline");
 }
+
+#[test]
+fn outline_lighting_mix_multiplies_the_outline_colour_by_the_lit_surface() {
+    let mut material = outlined(OutlineWidthMode::ScreenCoordinates, 0.01, None);
+    if let Some(m) = material.mtoon.as_mut() {
+        m.outline_lighting_mix = 1.0;
+    }
+    let v = view(2.5, 960, 540);
+    let beauty = render(ball(material, vec![]), &v);
+    // On the middle row, right side: the outline's outermost pixels and the sphere's last
+    // surface pixel share (nearly) the normal, so the outline is orange x that colour.
+    let (w, y) = (v.width as usize, v.height as usize / 2);
+    let row = &beauty[y * w..(y + 1) * w];
+    let outer = row.iter().rposition(|c| c.w > 0.0).expect("covered pixels");
+    let lit_outline = row[outer];
+    let inner = row[outer - 8];
+    assert!(
+        !is_colour(inner, ORANGE.extend(1.0)),
+        "8 px in is the surface"
+    );
+    let want = sumi_toon::twin::forward::outline_color(ORANGE, inner.truncate(), 1.0);
+    assert!(
+        (lit_outline.truncate() - want).abs().max_element() < 0.06,
+        "outline {lit_outline}, surface {inner}, want {want}"
+    );
+    assert!(
+        (lit_outline.truncate() - ORANGE).abs().max_element() > 0.05,
+        "not plain orange"
+    );
+}
