@@ -245,3 +245,56 @@ fn outline_lighting_mix_multiplies_the_outline_colour_by_the_lit_surface() {
         "not plain orange"
     );
 }
+
+/// Pixels with alpha > 0 in the first layer of an EXR.
+fn covered(path: &std::path::Path) -> usize {
+    let image = exr::prelude::read_all_flat_layers_from_file(path).expect("an EXR");
+    let layer = &image.layer_data[0];
+    let alpha = layer
+        .channel_data
+        .list
+        .iter()
+        .find(|c| c.name.to_string() == "A")
+        .expect("an A channel");
+    (0..layer.size.area())
+        .filter(|&i| alpha.sample_data.value_by_flat_index(i).to_f32() > 0.0)
+        .count()
+}
+
+#[test]
+fn the_mtoon_cube_gets_its_hull_from_sumi_render_and_no_outlines_removes_it() {
+    let Some(assets) = common::gbuffer::shared_assets() else {
+        eprintln!("../shared/assets not found: skipped");
+        return;
+    };
+    let model = assets.join("mtoon-cube/cube.gltf");
+    let dir = std::env::temp_dir().join(format!("sumi-hull-cli-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let render = |name: &str, extra: &[&str]| {
+        let out = dir.join(name);
+        let mut args = vec![
+            "render",
+            model.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--size",
+            "192x108",
+            "--fov",
+            "30",
+            "--fit",
+            "box",
+            "--data-window",
+            "full",
+        ];
+        args.extend_from_slice(extra);
+        let run = common::cli::sumi(&args);
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        covered(&out)
+    };
+    let with_hull = render("hull.exr", &[]);
+    let without = render("none.exr", &["--no-outlines"]);
+    // The hull (0.02 m on a 2 m cube) widens the silhouette by about a pixel at this size.
+    assert!(with_hull > without + 100, "{with_hull} vs {without} covered pixels");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -6,7 +6,8 @@ use sumi_gbuffer::deform::add_deform_pass;
 use sumi_gbuffer::upload::GpuScene;
 use sumi_post::{add_post_passes, PostPipelines, PostSettings};
 use sumi_toon::{
-    add_forward_passes, ForwardPipelines, ForwardTargets, LightingVariant, ToonLighting,
+    add_forward_passes, ForwardInputs, ForwardPipelines, ForwardTargets, LightingVariant,
+    ToonLighting,
 };
 
 /// What one frame renders.
@@ -25,6 +26,9 @@ pub struct FrameRequest {
     pub hair_shadow_light_fixed: bool,
     /// Also read back the G-buffer and depth (for AOVs and the inspector).
     pub gbuffer: bool,
+    /// Draw the materials' hull outlines (MToon's outline pass); the post outlines are
+    /// switched in `post`.
+    pub hull_outlines: bool,
     /// With `gbuffer`, also read back the emission target, which only the emission AOV
     /// (`sumi::capture::Aov::Emission`) reads: 4 bytes a pixel of readback buffer and as
     /// much again of host copy.
@@ -45,6 +49,7 @@ impl FrameRequest {
             hair_shadow_light_fixed: false,
             gbuffer: false,
             emission: false,
+            hull_outlines: true,
             supersample: 1,
         }
     }
@@ -107,8 +112,11 @@ pub fn add_frame_passes<'a>(
         scene,
         pipelines.forward,
         lighting,
-        &geometry,
-        shadow_map.as_ref(),
+        ForwardInputs {
+            geometry: &geometry,
+            shadow_map: shadow_map.as_ref(),
+            hull_outlines: request.hull_outlines,
+        },
         ForwardTargets {
             lit: &mut lit,
             depth: &mut gbuffer.depth,

@@ -20,6 +20,6 @@ pub mod shaders {
 }
 
 pub use error::{Result, ToonError};
-pub use forward::{add_forward_passes, ForwardPipelines, ForwardTargets};
+pub use forward::{add_forward_passes, ForwardInputs, ForwardPipelines, ForwardTargets};
 pub use lighting_pass::{LightingVariant, ToonLighting, HDR_FORMAT};
 pub use lights::{LightRig, RigLight, ShadowSettings};

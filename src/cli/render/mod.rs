@@ -108,7 +108,7 @@ pub enum TonemapArg {
 /// Per-feature switches.
 #[derive(clap::Args, Debug, Clone)]
 pub struct FeatureArgs {
-    /// No lines at all.
+    /// No lines at all (post outlines and MToon hull outlines).
     #[arg(long)]
     no_outlines: bool,
     /// No inner (normal-crease) lines.
@@ -129,6 +129,11 @@ pub struct FeatureArgs {
 }
 
 impl FeatureArgs {
+    /// Whether hull outlines are drawn (not with `--no-outlines`).
+    pub fn hull_outlines(&self) -> bool {
+        !self.no_outlines
+    }
+
     /// The post settings these switches give.
     pub fn post(&self, exposure: f32, tonemap: TonemapArg) -> PostSettings {
         let mut post = PostSettings::default();
@@ -246,6 +251,7 @@ fn render_frames(args: &RenderArgs, frames: &[u32], paths: &[PathBuf]) -> Result
     let request = FrameRequest {
         gbuffer: !aovs.is_empty(),
         emission: aovs.contains(&Aov::Emission),
+        hull_outlines: args.features.hull_outlines(),
         post,
         supersample: n,
         ..FrameRequest::new(w * n, h * n)

@@ -8,5 +8,5 @@
 mod passes;
 mod pipelines;
 
-pub use passes::{add_forward_passes, ForwardTargets};
+pub use passes::{add_forward_passes, ForwardInputs, ForwardTargets};
 pub use pipelines::{ForwardKey, ForwardPipelines};

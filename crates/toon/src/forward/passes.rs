@@ -19,6 +19,18 @@ pub struct ForwardTargets<'h> {
     pub depth: &'h mut ImageHandle,
 }
 
+/// What the forward passes read besides the scene: the frame's geometry, the main light's
+/// shadow map, and whether hull outlines are drawn at all.
+pub struct ForwardInputs<'h> {
+    /// The frame's deformed vertices (`SceneGeometry::REST` when the scene does not deform).
+    pub geometry: &'h SceneGeometry,
+    /// The main light's shadow map, when the rig casts one.
+    pub shadow_map: Option<&'h ImageHandle>,
+    /// Draw the materials' hull outlines (off: no outline pass, and transparent materials'
+    /// outlines are skipped).
+    pub hull_outlines: bool,
+}
+
 /// Binds what every forward pipeline reads besides the draws' tables and textures: the
 /// ramp atlas, the shadow map (a 1x1 "lit" map without one), the lighting parameters and
 /// the lights.
@@ -60,21 +72,25 @@ fn binding(scene: &GpuScene, posed: bool) -> DrawBinding<'static> {
     }
 }
 
-/// Adds the hull-outline pass (opaque materials' outlines, when any) and the transparent
-/// pass (when the scene has BLEND materials) after the lighting pass, drawing over
-/// `targets`. `geometry` is the frame's deformed vertices, `shadow_map` the main light's.
+/// Adds the hull-outline pass (opaque materials' outlines, when any and when
+/// `inputs.hull_outlines`) and the transparent pass (when the scene has BLEND materials)
+/// after the lighting pass, drawing over `targets`.
 pub fn add_forward_passes<'a>(
     graph: &mut RenderGraph<'a>,
     scene: &'a GpuScene,
     pipelines: &'a ForwardPipelines,
     lighting: &'a ToonLighting,
-    geometry: &SceneGeometry,
-    shadow_map: Option<&ImageHandle>,
+    inputs: ForwardInputs<'_>,
     targets: ForwardTargets<'_>,
 ) {
+    let ForwardInputs {
+        geometry,
+        shadow_map,
+        hull_outlines,
+    } = inputs;
     let posed = geometry.posed.is_some();
     let outlined = |d: &&Draw| d.hull && d.opaque();
-    if scene.draws.iter().any(|d| outlined(&d)) {
+    if hull_outlines && scene.draws.iter().any(|d| outlined(&d)) {
         let mut pass = graph.add_pass("hull outlines", PassKind::Raster);
         pass.color(targets.lit, LoadOp::Load);
         pass.depth(targets.depth, LoadOp::Load);
@@ -115,7 +131,7 @@ pub fn add_forward_passes<'a>(
         {
             // Each surface, then its outline (UniVRM's pass order within a material).
             for outline in [false, true] {
-                if outline && !draw.hull {
+                if outline && !(draw.hull && hull_outlines) {
                     continue;
                 }
                 record_draws(
