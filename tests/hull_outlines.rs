@@ -289,12 +289,19 @@ fn the_mtoon_cube_gets_its_hull_from_sumi_render_and_no_outlines_removes_it() {
         ];
         args.extend_from_slice(extra);
         let run = common::cli::sumi(&args);
-        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
         covered(&out)
     };
     let with_hull = render("hull.exr", &[]);
     let without = render("none.exr", &["--no-outlines"]);
     // The hull (0.02 m on a 2 m cube) widens the silhouette by about a pixel at this size.
-    assert!(with_hull > without + 100, "{with_hull} vs {without} covered pixels");
+    assert!(
+        with_hull > without + 100,
+        "{with_hull} vs {without} covered pixels"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -10,8 +10,7 @@ layout(location = 4) out vec4 v_color;
 
 void main() {
     InstanceData inst = instances[draw.instance];
-    vec4 world = inst.world * vec4(a_position, 1.0);
-    gl_Position = frame.view_proj * world;
+    gl_Position = scene_clip_position(inst.world);
     v_normal = mat3(inst.normal) * a_normal;
     v_tangent = vec4(mat3(inst.world) * a_tangent.xyz, a_tangent.w);
     v_uv0 = a_uv0;

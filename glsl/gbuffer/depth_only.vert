@@ -7,7 +7,7 @@ layout(location = 1) out vec2 v_uv1;
 layout(location = 2) out float v_alpha;
 
 void main() {
-    gl_Position = frame.view_proj * (instances[draw.instance].world * vec4(a_position, 1.0));
+    gl_Position = scene_clip_position(instances[draw.instance].world);
     v_uv0 = a_uv0;
     v_uv1 = a_uv1;
     v_alpha = a_color.a;

@@ -24,4 +24,12 @@ layout(push_constant) uniform Draw {
     uint material;
 } draw;
 
+// The same clip position in every pass that draws the scene, bit for bit (the base pass
+// tests against the depth prepass's values): one expression, `precise` so no compiler fuses
+// it differently in one shader than in another. (Mesa warns on `invariant gl_Position`.)
+vec4 scene_clip_position(mat4 world) {
+    precise vec4 clip = frame.view_proj * (world * vec4(a_position, 1.0));
+    return clip;
+}
+
 #endif

@@ -344,7 +344,16 @@ impl ToonLighting {
                         return Ok(());
                     };
                     ctx.set_scissor(x, y, w, h);
-                    for (pipeline, &(_, reference)) in self.classes.iter().zip(&CLASS_STENCIL) {
+                    for (pipeline, &(mask, reference)) in self.classes.iter().zip(&CLASS_STENCIL) {
+                        // A class no opaque draw writes would only reject every pixel of the
+                        // rectangle: not drawn.
+                        let present = scene
+                            .draws
+                            .iter()
+                            .any(|d| d.opaque() && d.stencil & mask == reference);
+                        if !present {
+                            continue;
+                        }
                         ctx.bind_pipeline(pipeline)?;
                         ctx.set_stencil_reference(reference);
                         ctx.draw(3);

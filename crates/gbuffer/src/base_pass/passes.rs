@@ -167,6 +167,25 @@ pub fn add_base_passes_with<'a>(
         .collect();
     let mut depth = image(graph, "scene depth", DEPTH_FORMAT);
 
+    // Depth first, so the base pass shades each pixel once whatever the draw order.
+    let mut prepass = graph.add_pass("depth prepass", PassKind::Raster);
+    prepass.depth(&mut depth, LoadOp::Clear(ClearValue::DepthStencil(1.0, 0)));
+    read_geometry(&mut prepass, geometry);
+    prepass.execute(move |ctx| {
+        record_draws(
+            ctx,
+            scene,
+            scene.draws.iter().filter(|d| d.opaque()),
+            |d| pipelines.prepass(d.key),
+            DrawBinding {
+                posed,
+                slot_bindings: &[depth_only_frag::T_BASE_COLOR],
+                stencil: false,
+                frame_uniforms: scene.frame.raw,
+            },
+        )
+    });
+
     let mut pass = graph.add_pass("base pass", PassKind::Raster);
     for t in &mut targets {
         let load = if clear_targets {
@@ -176,7 +195,7 @@ pub fn add_base_passes_with<'a>(
         };
         pass.color(t, load);
     }
-    pass.depth(&mut depth, LoadOp::Clear(ClearValue::DepthStencil(1.0, 0)));
+    pass.depth(&mut depth, LoadOp::Load);
     read_geometry(&mut pass, geometry);
     pass.execute(move |ctx| {
         record_draws(

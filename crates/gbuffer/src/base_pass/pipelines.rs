@@ -146,9 +146,11 @@ fn gbuffer_pipeline(device: &Device, key: PipelineKey) -> Result<Pipeline> {
     desc.color_formats = &formats;
     desc.blend = &blend;
     desc.depth_format = Some(DEPTH_FORMAT);
+    // The depth prepass has written the depth: the base pass shades only the visible
+    // fragment of each pixel (equal depth), and writes stencil only.
     desc.depth = Some(DepthState {
         test: true,
-        write: true,
+        write: false,
         compare: vk::CompareOp::LESS_OR_EQUAL,
     });
     desc.stencil = Some(stencil);
@@ -159,7 +161,7 @@ fn gbuffer_pipeline(device: &Device, key: PipelineKey) -> Result<Pipeline> {
     Ok(Pipeline::graphics(device, &desc)?)
 }
 
-fn depth_pipeline(device: &Device, key: PipelineKey) -> Result<Pipeline> {
+fn depth_pipeline(device: &Device, key: PipelineKey, format: vk::Format) -> Result<Pipeline> {
     let (bindings, all_attributes) = vertex_input();
     let attributes: Vec<_> = all_attributes
         .into_iter()
@@ -180,7 +182,7 @@ fn depth_pipeline(device: &Device, key: PipelineKey) -> Result<Pipeline> {
     desc.bindings = &decls;
     desc.vertex_bindings = &bindings;
     desc.vertex_attributes = &attributes;
-    desc.depth_format = Some(CUSTOM_DEPTH_FORMAT);
+    desc.depth_format = Some(format);
     desc.depth = Some(DepthState {
         test: true,
         write: true,
@@ -197,6 +199,7 @@ fn depth_pipeline(device: &Device, key: PipelineKey) -> Result<Pipeline> {
 pub struct BasePipelines {
     gbuffer: BTreeMap<PipelineKey, Pipeline>,
     depth: BTreeMap<PipelineKey, Pipeline>,
+    prepass: BTreeMap<PipelineKey, Pipeline>,
     deform: Option<crate::deform::DeformPipeline>,
 }
 
@@ -206,12 +209,16 @@ impl BasePipelines {
     pub fn new(device: &Device, scene: &GpuScene) -> Result<BasePipelines> {
         let mut gbuffer = BTreeMap::new();
         let mut depth = BTreeMap::new();
+        let mut prepass = BTreeMap::new();
         for d in &scene.draws {
+            if let (true, Entry::Vacant(slot)) = (d.opaque(), prepass.entry(d.key)) {
+                slot.insert(depth_pipeline(device, d.key, DEPTH_FORMAT)?);
+            }
             if let Entry::Vacant(slot) = gbuffer.entry(d.key) {
                 slot.insert(gbuffer_pipeline(device, d.key)?);
             }
             if let Entry::Vacant(slot) = depth.entry(d.key) {
-                slot.insert(depth_pipeline(device, d.key)?);
+                slot.insert(depth_pipeline(device, d.key, CUSTOM_DEPTH_FORMAT)?);
             }
         }
         let deform = match scene.deform {
@@ -221,6 +228,7 @@ impl BasePipelines {
         Ok(BasePipelines {
             gbuffer,
             depth,
+            prepass,
             deform,
         })
     }
@@ -240,8 +248,16 @@ impl BasePipelines {
         self.depth.get(&key)
     }
 
+    /// The scene-depth prepass pipeline of `key` (opaque draws).
+    pub fn prepass(&self, key: PipelineKey) -> Option<&Pipeline> {
+        self.prepass.get(&key)
+    }
+
     /// Number of pipelines created.
     pub fn count(&self) -> usize {
-        self.gbuffer.len() + self.depth.len() + usize::from(self.deform.is_some())
+        self.gbuffer.len()
+            + self.depth.len()
+            + self.prepass.len()
+            + usize::from(self.deform.is_some())
     }
 }
