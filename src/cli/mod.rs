@@ -1,5 +1,6 @@
 //! Argument parsing and dispatch of the `sumi` subcommands.
 
+mod batch;
 mod bench;
 mod demo;
 mod devices;
@@ -36,6 +37,8 @@ enum Command {
     Demo(demo::DemoArgs),
     /// Measure per-pass GPU time and graph compile/record cost.
     Bench(bench::BenchArgs),
+    /// Render a batch job: models x views x poses with camera sidecars and a manifest.
+    Batch(batch::BatchArgs),
     /// List the Vulkan devices and which one sumi would pick.
     Devices,
 }
@@ -110,6 +113,7 @@ pub fn main() -> ExitCode {
         Command::Info(args) => info::run(&args),
         Command::Demo(args) => demo::run(&args),
         Command::Bench(args) => bench::run(&args),
+        Command::Batch(args) => batch::run(&args),
         Command::Devices => devices::run(),
     };
     match result {

@@ -59,7 +59,8 @@ fn beauty_pixels(layer: &Layer) -> Vec<[f32; 4]> {
     (0..r.len()).map(|i| [r[i], g[i], b[i], a[i]]).collect()
 }
 
-fn write(job: &WriteJob, encoding: Encoding) -> Result<()> {
+/// Writes `job` now, on this thread (EXR with its layers, or PNG; each file atomically).
+pub fn write_job(job: &WriteJob, encoding: Encoding) -> Result<()> {
     let n = job.supersample.max(1);
     let (width, height) = (job.frame.width / n, job.frame.height / n);
     let is_png = job
@@ -123,7 +124,7 @@ impl Writer {
             .spawn(move || -> Result<()> {
                 super::priority::yield_to_renderer();
                 for job in receiver {
-                    write(&job, encoding)?;
+                    write_job(&job, encoding)?;
                 }
                 Ok(())
             })
