@@ -8,14 +8,10 @@ mod common;
 use common::cli::sumi;
 use common::post_scenes::cube;
 use common::scenes::{quad, scene_of};
-use common::validated_device;
 use glam::{Mat4, Vec3, Vec4};
-use sumi::renderer::{FrameRequest, Renderer};
 use sumi_gbuffer::camera::View;
 use sumi_gbuffer::scene::{AlphaMode, MToonMaterial, Material, Primitive, Scene};
-use sumi_post::PostSettings;
 use sumi_toon::twin::forward::{over, premultiplied};
-use sumi_toon::LightRig;
 
 const SIZE: u32 = 160;
 
@@ -29,21 +25,8 @@ fn view_from(z: f32) -> View {
     )
 }
 
-/// The scene's beauty from `view` (no post passes), lit by one directional light.
 fn render(scene: Scene, view: &View) -> Vec<Vec4> {
-    let device = validated_device();
-    let mut renderer = Renderer::new(&device, scene).expect("renderer");
-    renderer.set_view(view).expect("view");
-    renderer
-        .set_lights(&LightRig::single(Vec3::new(-0.3, -0.5, -0.8)))
-        .expect("lights");
-    let mut request = FrameRequest::new(view.width, view.height);
-    request.post = PostSettings::none();
-    let frame = renderer.render(&request).expect("frame");
-    let beauty = frame.beauty().into_iter().map(Vec4::from_array).collect();
-    drop(renderer);
-    common::drop_and_assert_clean(device);
-    beauty
+    common::forward::render_beauty(scene, view)
 }
 
 /// The pixel of `view` that sees world point `p`.
@@ -247,15 +230,8 @@ fn the_exr_alpha_of_a_half_transparent_surface_over_the_background_is_its_alpha(
         "{}",
         String::from_utf8_lossy(&run.stderr)
     );
-    let image = exr::prelude::read_all_flat_layers_from_file(&out).unwrap();
-    let layer = &image.layer_data[0];
-    let alpha = layer
-        .channel_data
-        .list
-        .iter()
-        .find(|c| c.name.to_string() == "A")
-        .expect("an A channel");
-    let at = |x: usize, y: usize| alpha.sample_data.value_by_flat_index(y * 64 + x).to_f32();
+    let alpha = common::forward::exr_channel(&out, "A");
+    let at = |x: usize, y: usize| alpha[y * 64 + x];
     assert!(
         (at(32, 32) - 0.5).abs() < 1e-3,
         "centre alpha {}",

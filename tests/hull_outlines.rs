@@ -7,17 +7,13 @@
 mod common;
 
 use common::scenes::{scene_of, sphere};
-use common::validated_device;
 use glam::{Vec2, Vec3, Vec4};
-use sumi::renderer::{FrameRequest, Renderer};
 use sumi_gbuffer::camera::View;
 use sumi_gbuffer::scene::{
     AlphaMode, ImageData, MToonMaterial, Material, OutlineStyle, OutlineWidthMode, Scene,
     TextureRef,
 };
-use sumi_post::PostSettings;
 use sumi_toon::twin::forward::{hull_clip_position, over, premultiplied, HullCamera, HullMode};
-use sumi_toon::LightRig;
 
 const ORANGE: Vec3 = Vec3::new(1.0, 0.5, 0.0);
 const RADIUS: f32 = 0.6;
@@ -57,21 +53,8 @@ fn view(distance: f32, width: u32, height: u32) -> View {
     )
 }
 
-/// The beauty of `scene` from `view`, no post passes.
 fn render(scene: Scene, view: &View) -> Vec<Vec4> {
-    let device = validated_device();
-    let mut renderer = Renderer::new(&device, scene).expect("renderer");
-    renderer.set_view(view).expect("view");
-    renderer
-        .set_lights(&LightRig::single(Vec3::new(-0.3, -0.5, -0.8)))
-        .expect("lights");
-    let mut request = FrameRequest::new(view.width, view.height);
-    request.post = PostSettings::none();
-    let frame = renderer.render(&request).expect("frame");
-    let beauty = frame.beauty().into_iter().map(Vec4::from_array).collect();
-    drop(renderer);
-    common::drop_and_assert_clean(device);
-    beauty
+    common::forward::render_beauty(scene, view)
 }
 
 fn is_colour(c: Vec4, want: Vec4) -> bool {
@@ -248,16 +231,9 @@ fn outline_lighting_mix_multiplies_the_outline_colour_by_the_lit_surface() {
 
 /// Pixels with alpha > 0 in the first layer of an EXR.
 fn covered(path: &std::path::Path) -> usize {
-    let image = exr::prelude::read_all_flat_layers_from_file(path).expect("an EXR");
-    let layer = &image.layer_data[0];
-    let alpha = layer
-        .channel_data
-        .list
+    common::forward::exr_channel(path, "A")
         .iter()
-        .find(|c| c.name.to_string() == "A")
-        .expect("an A channel");
-    (0..layer.size.area())
-        .filter(|&i| alpha.sample_data.value_by_flat_index(i).to_f32() > 0.0)
+        .filter(|&&a| a > 0.0)
         .count()
 }
 

@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 pub mod cli;
+pub mod forward;
 pub mod gbuffer;
 pub mod glb;
 pub mod golden;
