@@ -85,6 +85,7 @@ fn main() -> anyhow::Result<()> {
         world_to_camera: [0.0; 16],
         world_to_ndc: [0.0; 16],
         settings: String::new(),
+        attributes: Vec::new(),
     };
     let path = std::env::temp_dir().join(format!("exr-write-cost-{}.exr", std::process::id()));
     for compression in [

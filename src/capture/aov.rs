@@ -27,11 +27,20 @@ pub enum Aov {
     /// emission target read back (`FrameRequest::emission`); without it the layer
     /// is left out, with a warning.
     Emission,
+    /// Object id (the `Scene::instances` index + 1, 0 on background) from the ID pass,
+    /// layer `object` (`id`, 32-bit float).
+    Object,
+    /// Humanoid bone id (`HumanBone as u32 + 1`, the bone with the largest skin weight; 0
+    /// when none), layer `bone` (`id`, 32-bit float; the names are in the header comments).
+    Bone,
+    /// Cryptomatte layers `CryptoMaterial` and `CryptoObject` (four ranks each, coverage
+    /// from the supersamples) with their manifests in the header.
+    Cryptomatte,
 }
 
 impl Aov {
     /// Every AOV.
-    pub const ALL: [Aov; 8] = [
+    pub const ALL: [Aov; 11] = [
         Aov::Depth,
         Aov::Albedo,
         Aov::Normal,
@@ -40,7 +49,20 @@ impl Aov {
         Aov::Material,
         Aov::Ao,
         Aov::Emission,
+        Aov::Object,
+        Aov::Bone,
+        Aov::Cryptomatte,
     ];
+
+    /// Whether the AOV needs the ID pass (`FrameRequest::ids`).
+    pub fn needs_ids(self) -> bool {
+        matches!(self, Aov::Object | Aov::Bone | Aov::Cryptomatte)
+    }
+
+    /// Whether the AOV needs the G-buffer read back (`FrameRequest::gbuffer`).
+    pub fn needs_gbuffer(self) -> bool {
+        !self.needs_ids()
+    }
 }
 
 /// An image layer: a name ("" for the main layer) and named single-float channels.
@@ -108,8 +130,11 @@ pub fn aov_layers(frame: &Frame, aovs: &[Aov]) -> Vec<Layer> {
         name: "",
         channels: Vec::new(),
     };
+    let ids = id_layers(frame, aovs);
     let Some(g) = frame.gbuffer.as_ref() else {
-        return vec![main];
+        let mut out = vec![main];
+        out.extend(ids);
+        return out;
     };
     if aovs.contains(&Aov::Depth) {
         main.channels.push(("Z", linear_depth(frame, g)));
@@ -127,6 +152,7 @@ pub fn aov_layers(frame: &Frame, aovs: &[Aov]) -> Vec<Layer> {
         .collect();
     let mut planes = decode_planes(g, frame.pixel_count(), &specs);
     let mut out = vec![main];
+    out.extend(ids);
     for spec in &specs {
         let channels = spec
             .channels
@@ -139,6 +165,33 @@ pub fn aov_layers(frame: &Frame, aovs: &[Aov]) -> Vec<Layer> {
         });
     }
     out
+}
+
+/// The meaning of the `bone` layer's ids for the header comments:
+/// `bones=1:hips,2:spine,...` (VRM 1.0 names; 0 is no bone).
+pub fn bone_legend() -> String {
+    let names: Vec<String> = sumi_gbuffer::scene::HumanBone::all()
+        .map(|b| format!("{}:{}", b as u32 + 1, b.name()))
+        .collect();
+    format!("bones={}", names.join(","))
+}
+
+/// The `object` and `bone` layers of `aovs` from the frame's ID image (none without one).
+fn id_layers(frame: &Frame, aovs: &[Aov]) -> Vec<Layer> {
+    let Some(ids) = frame.ids.as_ref() else {
+        if aovs.iter().any(|a| matches!(a, Aov::Object | Aov::Bone)) {
+            tracing::warn!("no object/bone layer: the frame has no ID image (FrameRequest::ids)");
+        }
+        return Vec::new();
+    };
+    [(Aov::Object, "object", 0), (Aov::Bone, "bone", 1)]
+        .into_iter()
+        .filter(|(aov, ..)| aovs.contains(aov))
+        .map(|(_, name, word)| Layer {
+            name,
+            channels: vec![("id", ids.iter().map(|p| p[word] as f32).collect())],
+        })
+        .collect()
 }
 
 /// The value of a channel at a covered pixel: from its decoded G-buffer and the frame's
@@ -167,10 +220,11 @@ fn masked(name: &'static str, value: ChannelValue) -> ChannelSpec {
     }
 }
 
-/// The G-buffer layer of `aov` (`None` for depth, which comes from the depth buffer).
+/// The G-buffer layer of `aov` (`None` for depth, which comes from the depth buffer, and
+/// for the ID pass's layers).
 fn layer_spec(aov: Aov) -> Option<LayerSpec> {
     let (name, channels) = match aov {
-        Aov::Depth => return None,
+        Aov::Depth | Aov::Object | Aov::Bone | Aov::Cryptomatte => return None,
         Aov::Albedo => (
             "albedo",
             vec![
@@ -257,7 +311,12 @@ fn decode_planes(
 fn is_discrete(layer: &str, channel: &str) -> bool {
     matches!(
         (layer, channel),
-        ("", "Z") | ("shading", _) | ("material", _) | ("lines", "outline")
+        ("", "Z")
+            | ("shading", _)
+            | ("material", _)
+            | ("lines", "outline")
+            | ("object", _)
+            | ("bone", _)
     )
 }
 

@@ -3,6 +3,7 @@
 
 use super::aov::Layer;
 use super::data_window::{DataWindow, Rect};
+use super::exr_header_order::sort_header_attributes;
 use super::write_atomically;
 use anyhow::{Context, Result};
 use exr::prelude::*;
@@ -44,6 +45,16 @@ pub struct ExrHeader {
     pub world_to_ndc: [f32; 16],
     /// Render settings, one `key=value` per line (the `comments` attribute).
     pub settings: String,
+    /// Further text attributes (name, value), such as Cryptomatte's manifests; the header's
+    /// attributes are written sorted by name, so files are the same byte for byte between
+    /// runs.
+    pub attributes: Vec<(String, String)>,
+}
+
+/// Whether a layer's channels are stored as 32-bit floats whatever the format says: ids
+/// (exact above 2048) and Cryptomatte's float-encoded hashes.
+fn always_float(layer: &str) -> bool {
+    layer.starts_with("Crypto") || matches!(layer, "object" | "bone")
 }
 
 /// How an EXR file stores its samples.
@@ -63,9 +74,9 @@ pub struct ExrFormat {
 ///
 /// Header: the standard `worldToCamera` and `worldToNDC` attributes (Imath row-vector
 /// convention; NDC is sumi's Vulkan clip space: y down, depth 0..1), `software` and the
-/// render settings as the standard `comments` text. Only standard attributes are used: the
-/// crate keeps custom ones in a hash map, whose order would make the bytes differ between
-/// runs. The display window is the whole frame; the data window is the whole frame or the
+/// render settings as the standard `comments` text, and `header.attributes`; attributes are
+/// sorted by name after writing (the crate keeps custom ones in a hash map, whose order
+/// would make the bytes differ between runs). The display window is the whole frame; the data window is the whole frame or the
 /// rectangle [`DataWindow::Covered`] finds.
 pub fn write_exr_layers(
     path: &Path,
@@ -111,7 +122,10 @@ pub fn write_exr_with_halves(
                     format!("{}.{name}", layer.name)
                 };
                 let values = rect.crop(values, full_width);
-                let samples = if format.float || *name == "Z" && layer.name.is_empty() {
+                let samples = if format.float
+                    || *name == "Z" && layer.name.is_empty()
+                    || always_float(layer.name)
+                {
                     FlatSamples::F32(values)
                 } else {
                     let mut halves = vec![f16::ZERO; values.len()];
@@ -128,6 +142,16 @@ pub fn write_exr_with_halves(
         world_to_normalized_device: Some(header.world_to_ndc),
         comments: Some(Text::from(header.settings.as_str())),
         software_name: Some(Text::from(concat!("sumi ", env!("CARGO_PKG_VERSION")))),
+        other: header
+            .attributes
+            .iter()
+            .map(|(k, v)| {
+                (
+                    Text::from(k.as_str()),
+                    AttributeValue::Text(Text::from(v.as_str())),
+                )
+            })
+            .collect(),
         ..LayerAttributes::default()
     };
     let layer = exr::image::Layer::new(
@@ -140,12 +164,19 @@ pub fn write_exr_with_halves(
         ImageAttributes::new(IntegerBounds::from_dimensions((full_width, full_height))),
         layer,
     );
+    let mut bytes = std::io::Cursor::new(Vec::new());
+    image
+        .write()
+        .non_parallel()
+        .to_buffered(&mut bytes)
+        .map_err(super::exr_error)
+        .with_context(|| format!("{}: cannot write OpenEXR", path.display()))?;
+    let mut bytes = bytes.into_inner();
+    sort_header_attributes(&mut bytes)
+        .with_context(|| format!("{}: ordering the EXR header", path.display()))?;
     write_atomically(path, |out| {
-        image
-            .write()
-            .non_parallel()
-            .to_buffered(out)
-            .map_err(super::exr_error)
+        use std::io::Write;
+        out.write_all(&bytes)
             .with_context(|| format!("{}: cannot write OpenEXR", path.display()))
     })
 }

@@ -7,10 +7,14 @@
 
 mod aov;
 mod atomic;
+pub mod cryptomatte;
 mod data_window;
+mod exr_header_order;
 mod exr_layers;
 
-pub use aov::{aov_layers, beauty_halves, downsample, layers, linear_depth, Aov, Layer};
+pub use aov::{
+    aov_layers, beauty_halves, bone_legend, downsample, layers, linear_depth, Aov, Layer,
+};
 pub use atomic::{check_writable_folder, write_atomically};
 pub use data_window::{DataWindow, Rect};
 pub use exr_layers::{

@@ -3,6 +3,7 @@
 use sumi_core::graph::{ImageHandle, RenderGraph};
 use sumi_gbuffer::base_pass::{add_base_passes_with, BasePipelines, GBufferTargets};
 use sumi_gbuffer::deform::add_deform_pass;
+use sumi_gbuffer::id_pass::{add_id_pass, IdPipelines};
 use sumi_gbuffer::upload::GpuScene;
 use sumi_post::{add_post_passes, PostPipelines, PostSettings};
 use sumi_toon::{
@@ -29,6 +30,8 @@ pub struct FrameRequest {
     /// Draw the materials' hull outlines (MToon's outline pass); the post outlines are
     /// switched in `post`.
     pub hull_outlines: bool,
+    /// Run the ID pass and read back its object and bone ids (ID mattes, Cryptomatte).
+    pub ids: bool,
     /// With `gbuffer`, also read back the emission target, which only the emission AOV
     /// (`sumi::capture::Aov::Emission`) reads: 4 bytes a pixel of readback buffer and as
     /// much again of host copy.
@@ -49,6 +52,7 @@ impl FrameRequest {
             hair_shadow_light_fixed: false,
             gbuffer: false,
             emission: false,
+            ids: false,
             hull_outlines: true,
             supersample: 1,
         }
@@ -65,6 +69,9 @@ pub struct FramePasses {
     pub beauty: ImageHandle,
     /// The display image (RGBA8, sRGB-encoded) when the output transform is on.
     pub display: Option<ImageHandle>,
+    /// The ID image (`R32G32B32A32_UINT`: object + 1, humanoid bone + 1, material + 1) when
+    /// the request asks for ids.
+    pub ids: Option<ImageHandle>,
 }
 
 /// The pipelines of a frame.
@@ -77,6 +84,8 @@ pub struct FramePipelines<'a> {
     pub forward: &'a ForwardPipelines,
     /// Post passes.
     pub post: &'a PostPipelines,
+    /// The ID pass, when ids are asked for.
+    pub ids: Option<&'a IdPipelines>,
 }
 
 /// Adds shadow map, base passes, lighting, the forward passes (hull outlines, transparent
@@ -100,6 +109,17 @@ pub fn add_frame_passes<'a>(
         request.height,
         request.gbuffer,
     );
+    let ids = match (request.ids, pipelines.ids) {
+        (true, Some(p)) => Some(add_id_pass(
+            graph,
+            scene,
+            p,
+            &geometry,
+            &gbuffer.depth,
+            (request.width, request.height),
+        )),
+        _ => None,
+    };
     let mut lit = lighting.add_lighting_pass(
         graph,
         scene,
@@ -135,5 +155,6 @@ pub fn add_frame_passes<'a>(
         shadow_map,
         beauty: images.hdr,
         display: images.display,
+        ids,
     }
 }

@@ -22,6 +22,7 @@ use sumi_core::ImageDesc;
 use sumi_core::MemoryEstimate;
 use sumi_gbuffer::base_pass::BasePipelines;
 use sumi_gbuffer::camera::View;
+use sumi_gbuffer::id_pass::IdPipelines;
 use sumi_gbuffer::inspect::{add_pixel_readback, PixelInfo};
 use sumi_gbuffer::scene::{self, Limits, Pose, Scene};
 use sumi_gbuffer::upload::GpuScene;
@@ -46,6 +47,8 @@ struct GpuState {
     lighting: ToonLighting,
     forward: ForwardPipelines,
     post: PostPipelines,
+    /// Created by the first frame that asks for ids.
+    ids: Option<IdPipelines>,
 }
 
 impl GpuState {
@@ -56,6 +59,7 @@ impl GpuState {
             lighting: &self.lighting,
             forward: &self.forward,
             post: &self.post,
+            ids: self.ids.as_ref(),
         };
         add_frame_passes(graph, &self.gpu, pipelines, request)
     }
@@ -66,6 +70,7 @@ struct RenderReadbacks {
     beauty: ReadbackId,
     display: Option<ReadbackId>,
     gbuffer: Option<(Vec<Option<ReadbackId>>, ReadbackId, ReadbackId)>,
+    ids: Option<ReadbackId>,
 }
 
 /// The G-buffer fields the AOVs decode (`sumi::capture::Aov`).
@@ -132,10 +137,12 @@ impl GpuState {
                 graph.readback_region(&passes.gbuffer.depth, full(vk::ImageAspectFlags::STENCIL));
             (targets, depth, stencil)
         });
+        let id_image = passes.ids.as_ref().map(|i| graph.readback(i));
         let ids = RenderReadbacks {
             beauty,
             display,
             gbuffer,
+            ids: id_image,
         };
         (graph, ids)
     }
@@ -156,6 +163,10 @@ pub struct Frame {
     pub display: Option<Vec<u8>>,
     /// The G-buffer, when the request asked for it.
     pub gbuffer: Option<GBufferData>,
+    /// Per pixel the object (`Scene::instances` index + 1), humanoid bone
+    /// (`HumanBone as u32 + 1`) and material (+ 1) of the visible opaque surface, 0 for
+    /// none, when the request asked for ids.
+    pub ids: Option<Vec<[u32; 3]>>,
     /// The camera of the frame.
     pub view: View,
     /// GPU time of each pass, in execution order.
@@ -319,6 +330,7 @@ impl Renderer {
                 lighting,
                 forward,
                 post,
+                ids: None,
             },
             executor: GraphExecutor::new(device)?,
             rig: LightRig::default(),
@@ -381,6 +393,11 @@ impl Renderer {
     /// Renders one frame of `request` and reads the beauty (and the G-buffer if asked) back.
     /// A frame that cannot fit the device is refused before anything is allocated.
     pub fn render(&mut self, request: &FrameRequest) -> Result<Frame> {
+        if request.ids && self.state.ids.is_none() {
+            let pipelines =
+                IdPipelines::new(&self.device, &self.state.gpu).context("creating the ID pass")?;
+            self.state.ids = Some(pipelines);
+        }
         let (graph, ids) = self.state.render_graph(request);
         budget::check(&self.device, &self.executor, &graph, request)?;
         let out = self.executor.run(graph)?;
@@ -400,6 +417,17 @@ impl Renderer {
             height: request.height,
             beauty_rgba16f,
             display: display_id.map(|id| out.readback(id).to_vec()),
+            ids: ids.ids.map(|id| {
+                out.readback(id)
+                    .chunks_exact(16)
+                    .map(|p| {
+                        let word = |i: usize| {
+                            u32::from_le_bytes([p[i * 4], p[i * 4 + 1], p[i * 4 + 2], p[i * 4 + 3]])
+                        };
+                        [word(0), word(1), word(2)]
+                    })
+                    .collect()
+            }),
             gbuffer,
             view: self.state.gpu.view,
             timings: out

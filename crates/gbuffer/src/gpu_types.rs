@@ -32,7 +32,8 @@ gpu_struct! {
         world: mat4,
         /// Normal matrix: inverse transpose of the world 3x3 (in a mat4).
         normal: mat4,
-        /// Material index, stencil bits, object index, unused.
+        /// Material index, stencil bits, object index (`Scene::instances`), base of the
+        /// instance's vertices in the ID pass's bone table.
         ids: uvec4,
     }
 }

@@ -14,6 +14,7 @@ pub mod deform;
 pub mod encoding;
 pub mod error;
 pub mod gpu_types;
+pub mod id_pass;
 pub mod inspect;
 pub mod layout;
 pub mod normal;

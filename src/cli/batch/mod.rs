@@ -15,6 +15,7 @@ use job::{Job, Normalize};
 use manifest::{Entry, OutputFile};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use sumi::capture::cryptomatte::CryptoNames;
 use sumi::capture::{Aov, ExrFormat, ExrHeader};
 use sumi::renderer::{FrameRequest, Renderer};
 use sumi_core::{Device, DeviceOptions};
@@ -199,8 +200,9 @@ fn run_model(
     aovs.sort();
     aovs.dedup();
     let request = FrameRequest {
-        gbuffer: !aovs.is_empty(),
+        gbuffer: aovs.iter().any(|a| a.needs_gbuffer()),
         emission: aovs.contains(&Aov::Emission),
+        ids: aovs.iter().any(|a| a.needs_ids()),
         supersample: ss,
         ..FrameRequest::new(w * ss, h * ss)
     };
@@ -208,6 +210,9 @@ fn run_model(
         exr: ExrFormat::default(),
         output: request.post.output,
     };
+    let crypto = aovs
+        .contains(&Aov::Cryptomatte)
+        .then(|| std::sync::Arc::new(CryptoNames::of(renderer.scene())));
     let model_dir = format!(
         "m{:04}_{}",
         run.index,
@@ -271,7 +276,13 @@ fn run_model(
                     "renderer=sumi {}\ninput={model}\nview={v}\npose={pose_name}",
                     env!("CARGO_PKG_VERSION")
                 ),
+                attributes: Vec::new(),
             };
+            let mut header = header;
+            if aovs.contains(&Aov::Bone) {
+                header.settings.push('\n');
+                header.settings.push_str(&sumi::capture::bone_legend());
+            }
             let sidecar = sidecar::Sidecar::new(
                 &view,
                 &sidecar::SidecarInputs {
@@ -293,6 +304,7 @@ fn run_model(
                     supersample: ss,
                     header,
                     preview: job.file.png,
+                    crypto: crypto.clone(),
                 },
                 encoding,
             )?;

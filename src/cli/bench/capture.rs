@@ -20,6 +20,7 @@ fn header() -> ExrHeader {
         world_to_camera: [0.0; 16],
         world_to_ndc: [0.0; 16],
         settings: "bench".into(),
+        attributes: Vec::new(),
     }
 }
 
@@ -31,6 +32,7 @@ fn job(path: std::path::PathBuf, frame: sumi::Frame) -> WriteJob {
         supersample: 1,
         header: header(),
         preview: false,
+        crypto: None,
     }
 }
 

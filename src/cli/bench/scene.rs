@@ -51,6 +51,7 @@ pub fn run(args: &BenchArgs, model: &Path) -> Result<Report> {
         hair_shadow_light_fixed: false,
         gbuffer: false,
         emission: false,
+        ids: false,
         hull_outlines: true,
         supersample: 1,
         lighting: match args.lighting {

@@ -15,6 +15,7 @@ use anyhow::{Context, Result};
 use frames::{frame_path, parse_range, FrameRange};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
+use sumi::capture::cryptomatte::CryptoNames;
 use sumi::capture::{Aov, DataWindow, ExrCompression, ExrFormat, ExrHeader};
 use sumi::{FrameRequest, Renderer};
 use sumi_core::{Device, DeviceOptions};
@@ -249,8 +250,9 @@ fn render_frames(args: &RenderArgs, frames: &[u32], paths: &[PathBuf]) -> Result
     let mut post = args.features.post(args.exposure, args.tonemap);
     post.output.background = args.background;
     let request = FrameRequest {
-        gbuffer: !aovs.is_empty(),
+        gbuffer: aovs.iter().any(|a| a.needs_gbuffer()),
         emission: aovs.contains(&Aov::Emission),
+        ids: aovs.iter().any(|a| a.needs_ids()),
         hull_outlines: args.features.hull_outlines(),
         post,
         supersample: n,
@@ -274,6 +276,9 @@ fn render_frames(args: &RenderArgs, frames: &[u32], paths: &[PathBuf]) -> Result
         );
         bar
     });
+    let crypto = aovs
+        .contains(&Aov::Cryptomatte)
+        .then(|| std::sync::Arc::new(CryptoNames::of(renderer.scene())));
     let mut writer = Writer::start(encoding)?;
     let mut queued = 0;
     let result = (|| -> Result<()> {
@@ -315,7 +320,13 @@ fn render_frames(args: &RenderArgs, frames: &[u32], paths: &[PathBuf]) -> Result
                 args.camera.pitch,
                 args.camera.fov
             ),
+            attributes: Vec::new(),
         };
+            let mut header = header;
+            if aovs.contains(&Aov::Bone) {
+                header.settings.push('\n');
+                header.settings.push_str(&sumi::capture::bone_legend());
+            }
             writer.push(WriteJob {
                 path: path.clone(),
                 frame: rendered,
@@ -323,6 +334,7 @@ fn render_frames(args: &RenderArgs, frames: &[u32], paths: &[PathBuf]) -> Result
                 supersample: n,
                 header,
                 preview: args.preview,
+                crypto: crypto.clone(),
             })?;
             queued += 1;
             if let Some(bar) = &progress {

@@ -4,7 +4,9 @@
 use anyhow::{anyhow, Context, Result};
 use std::path::PathBuf;
 use std::sync::mpsc::{sync_channel, SyncSender};
+use std::sync::Arc;
 use std::thread::JoinHandle;
+use sumi::capture::cryptomatte::{cryptomatte_layers, CryptoNames};
 use sumi::capture::{
     aov_layers, downsample, layers, write_exr_layers, write_exr_with_halves, write_png, Aov,
     ExrFormat, ExrHeader, Layer,
@@ -27,6 +29,8 @@ pub struct WriteJob {
     pub header: ExrHeader,
     /// Also write a PNG preview next to an EXR (same name, .png).
     pub preview: bool,
+    /// The names the Cryptomatte layers hash (when `aovs` has `Aov::Cryptomatte`).
+    pub crypto: Option<Arc<CryptoNames>>,
 }
 
 /// How files are encoded.
@@ -87,27 +91,34 @@ pub fn write_job(job: &WriteJob, encoding: Encoding) -> Result<()> {
     if is_png {
         return png(&job.path);
     }
+    let mut header = job.header.clone();
+    let crypto = match (&job.crypto, &job.frame.ids) {
+        (Some(names), Some(ids)) if job.aovs.contains(&Aov::Cryptomatte) => {
+            let (layers, attributes) =
+                cryptomatte_layers(ids, names, width as usize, height as usize, n as usize);
+            header.attributes.extend(attributes);
+            layers
+        }
+        _ => Vec::new(),
+    };
     if n == 1 && !encoding.exr.float {
         // The beauty goes to the file as the half floats the GPU wrote.
+        let mut all = aov_layers(&job.frame, &job.aovs);
+        all.extend(crypto);
         write_exr_with_halves(
             &job.path,
             width,
             height,
             Some(&job.frame.beauty_rgba16f),
-            &aov_layers(&job.frame, &job.aovs),
+            &all,
             encoding.exr,
-            &job.header,
+            &header,
         )?;
     } else {
         let full = layers(&job.frame, &job.aovs);
-        write_exr_layers(
-            &job.path,
-            width,
-            height,
-            &downsample(&full, job.frame.width, job.frame.height, n),
-            encoding.exr,
-            &job.header,
-        )?;
+        let mut all = downsample(&full, job.frame.width, job.frame.height, n);
+        all.extend(crypto);
+        write_exr_layers(&job.path, width, height, &all, encoding.exr, &header)?;
     }
     if job.preview {
         png(&job.path.with_extension("png"))?;

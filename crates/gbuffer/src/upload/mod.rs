@@ -2,11 +2,13 @@
 //! the instance and material tables, textures with mips, the ramp atlas, and the frame
 //! uniforms (the only thing written per frame, in place).
 
+mod bone_ids;
 mod ramp_atlas;
 mod tables;
 mod textures;
 mod transparent_order;
 
+pub use bone_ids::bone_table;
 pub use ramp_atlas::{RampAtlas, DEFAULT_RAMP, RAMP_WIDTH};
 pub use tables::{
     head_vectors, material_params, material_slots, model_and_flags, mtoon_outline_width,
@@ -85,6 +87,11 @@ pub struct GpuScene {
     pub instances: Buffer,
     /// Per instance-table row: the `Scene::instances` index it draws.
     pub instance_rows: Vec<usize>,
+    /// The ID pass's humanoid bone id per drawn vertex (`upload::bone_table`), u32.
+    pub bone_ids: Buffer,
+    /// Per `Scene::instances` entry, where its draws' vertex indices start in `bone_ids`
+    /// (written to `InstanceData::ids.w`).
+    pub instance_bone_base: Vec<u32>,
     /// Skinning and morph buffers, when the scene deforms.
     pub deform: Option<crate::deform::GpuDeform>,
     /// The material table ([`MaterialParams`] per material), host-visible: expression
@@ -140,18 +147,25 @@ fn is_eyebrow(scene: &Scene, i: usize) -> bool {
         .is_some_and(|t| t.model == ToonModel::Eyebrow)
 }
 
-/// The draws, the instance-table rows, the `Scene::instances` index of each row, and the
-/// deform pass's layout.
-type DrawList = (
-    Vec<Draw>,
-    Vec<InstanceData>,
-    Vec<usize>,
-    crate::deform::DeformLayout,
-);
+/// The draws, the instance-table rows, the `Scene::instances` index of each row, the deform
+/// pass's layout and the ID pass's bone table with each instance's base in it.
+struct DrawList {
+    draws: Vec<Draw>,
+    instances: Vec<InstanceData>,
+    rows: Vec<usize>,
+    deform: crate::deform::DeformLayout,
+    bones: Vec<u32>,
+    bone_base: Vec<u32>,
+}
 
 /// The instance-table row of instance `i` with node world transforms `worlds`: skinned
 /// deformed instances are already in world space (identity).
-fn instance_row(scene: &Scene, i: usize, worlds: Option<&[glam::Mat4]>) -> Option<InstanceData> {
+fn instance_row(
+    scene: &Scene,
+    i: usize,
+    worlds: Option<&[glam::Mat4]>,
+    bone_base: &[u32],
+) -> Option<InstanceData> {
     let inst = scene.instances.get(i)?;
     let p = scene.primitives.get(inst.primitive)?;
     let m = scene.materials.get(p.material)?;
@@ -161,12 +175,9 @@ fn instance_row(scene: &Scene, i: usize, worlds: Option<&[glam::Mat4]>) -> Optio
         Some(w) => w.get(inst.node).copied().unwrap_or(inst.world),
         None => inst.world,
     };
-    Some(tables::instance_data(
-        &world,
-        p.material as u32,
-        stencil_bits(m),
-        i as u32,
-    ))
+    let mut row = tables::instance_data(&world, p.material as u32, stencil_bits(m), i as u32);
+    row.ids[3] = bone_base.get(i).copied().unwrap_or(0);
+    Some(row)
 }
 
 fn draw_list(scene: &Scene) -> Result<DrawList> {
@@ -185,6 +196,12 @@ fn draw_list(scene: &Scene) -> Result<DrawList> {
     }
     let first_vertex: Vec<u32> = offsets.iter().map(|&(_, v)| v as u32).collect();
     let deform = crate::deform::DeformLayout::build(scene, &first_vertex);
+    let deformed: Vec<(usize, u32)> = deform
+        .instances
+        .iter()
+        .map(|d| (d.instance, d.job.dst))
+        .collect();
+    let (bones, bone_base) = bone_table(scene, &first_vertex, first_vertex_total(scene), &deformed);
     let mut draws = Vec::new();
     let mut instances = Vec::new();
     let mut rows = Vec::new();
@@ -203,7 +220,7 @@ fn draw_list(scene: &Scene) -> Result<DrawList> {
         }
         let stencil = stencil_bits(m);
         let row = instances.len() as u32;
-        let Some(data) = instance_row(scene, object, None) else {
+        let Some(data) = instance_row(scene, object, None, &bone_base) else {
             continue;
         };
         instances.push(data);
@@ -237,7 +254,19 @@ fn draw_list(scene: &Scene) -> Result<DrawList> {
         });
     }
     draws.sort_by_key(|d| d.key);
-    Ok((draws, instances, rows, deform))
+    Ok(DrawList {
+        draws,
+        instances,
+        rows,
+        deform,
+        bones,
+        bone_base,
+    })
+}
+
+/// Number of vertices of all primitives (the rest vertex buffer's length).
+fn first_vertex_total(scene: &Scene) -> usize {
+    scene.primitives.iter().map(|p| p.vertices.len()).sum()
 }
 
 /// A host-visible storage buffer holding `bytes` (rewritten in place between frames).
@@ -277,7 +306,14 @@ impl GpuScene {
             .iter()
             .flat_map(|p| p.indices.iter().copied())
             .collect();
-        let (draws, instances, instance_rows, layout) = draw_list(scene)?;
+        let DrawList {
+            draws,
+            instances,
+            rows: instance_rows,
+            deform: layout,
+            bones,
+            bone_base,
+        } = draw_list(scene)?;
         let deform = crate::deform::GpuDeform::new(device, scene, layout)?;
         let ramp_atlas = RampAtlas::build(scene);
         let material_params: Vec<MaterialParams> = scene
@@ -335,6 +371,17 @@ impl GpuScene {
                 InstanceData::slice_as_bytes(&instances),
             )?,
             instance_rows,
+            bone_ids: storage(
+                device,
+                "bone ids",
+                vk::BufferUsageFlags::STORAGE_BUFFER,
+                &bones
+                    .iter()
+                    .chain(std::iter::once(&0))
+                    .flat_map(|b| b.to_le_bytes())
+                    .collect::<Vec<u8>>(),
+            )?,
+            instance_bone_base: bone_base,
             deform,
             materials: host_table(
                 device,
@@ -394,7 +441,7 @@ impl GpuScene {
         let rows: Vec<InstanceData> = self
             .instance_rows
             .iter()
-            .filter_map(|&i| instance_row(scene, i, Some(&worlds)))
+            .filter_map(|&i| instance_row(scene, i, Some(&worlds), &self.instance_bone_base))
             .collect();
         self.instances
             .write(0, InstanceData::slice_as_bytes(&rows))?;
