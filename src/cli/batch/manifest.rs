@@ -30,7 +30,7 @@ pub struct Entry {
     pub view: usize,
     /// The pose's name.
     pub pose: String,
-    /// `"ok"` or `"error"`.
+    /// `"ok"`, `"error"`, or `"skipped"` (a humanoid pose on a model without a humanoid).
     pub status: String,
     /// The error, one line, when `status` is `"error"`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -61,9 +61,12 @@ pub fn read(path: &Path) -> BTreeMap<usize, Entry> {
         .collect()
 }
 
-/// Whether `entry` is done: written without error and every output present with its
-/// checksum.
+/// Whether `entry` is done: skipped (a pose the model cannot take), or written without error
+/// and every output present with its checksum.
 pub fn is_done(folder: &Path, entry: &Entry) -> bool {
+    if entry.status == "skipped" {
+        return true;
+    }
     entry.status == "ok"
         && !entry.outputs.is_empty()
         && entry
