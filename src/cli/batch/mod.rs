@@ -5,6 +5,7 @@
 mod job;
 mod manifest;
 mod sidecar;
+mod slurm;
 mod views;
 
 use super::render::writer::{write_job, Encoding, WriteJob};
@@ -36,6 +37,17 @@ pub struct BatchArgs {
     /// Merge the N shard manifests into `manifest.jsonl` and exit.
     #[arg(long, value_name = "N")]
     pub merge_shards: Option<usize>,
+    /// Submit the job to Slurm: an array of `--tasks` shard tasks and a merge job after
+    /// them, scripts in `OUTPUT/slurm/` (`docs/batch.md`).
+    #[arg(long, conflicts_with_all = ["shard", "merge_shards", "fail_fast"])]
+    pub slurm: bool,
+    /// Shard tasks of `--slurm`.
+    #[arg(long, value_name = "N", requires = "slurm", value_parser = slurm::parse_tasks,
+          default_value_t = slurm::DEFAULT_TASKS)]
+    pub tasks: usize,
+    /// With `--slurm`: write the scripts and print the sbatch commands, submit nothing.
+    #[arg(long, requires = "slurm")]
+    pub dry_run: bool,
 }
 
 /// Parses `K/N` with 1 <= K <= N <= 100000.
@@ -346,6 +358,9 @@ fn merge(job: &Job, n: usize) -> Result<()> {
 /// Runs `sumi batch`.
 pub fn run(args: &BatchArgs) -> Result<()> {
     let job = Job::load(&args.job)?;
+    if args.slurm {
+        return slurm::submit(&job, &args.job, args.tasks, args.dry_run);
+    }
     if let Some(n) = args.merge_shards {
         return merge(&job, n);
     }
