@@ -195,3 +195,63 @@ fn sumi_batch_sha(path: &Path) -> String {
         .unwrap_or_default()
         .to_string()
 }
+
+#[test]
+fn light_setups_and_vrma_clips_are_job_axes() {
+    let Some(assets) = common::gbuffer::shared_assets() else {
+        return;
+    };
+    let dir = std::env::temp_dir().join(format!("sumi-batch-axes-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let job = format!(
+        "version = 1\noutput = \"out\"\nsize = [96, 96]\nlights = [\"rig\", \"peer\"]\n\n\
+         [[models]]\npath = {:?}\n\n[[views]]\nfixed = {{ yaw = 20.0, pitch = 5.0 }}\n\n\
+         [[poses]]\npose = \"rest\"\n\n[[poses]]\npose = \"rest\"\nclip = {:?}\ntime = 0.5\n",
+        assets.join("vrm0/Godette_vrm_v4.vrm").to_str().unwrap(),
+        assets.join("three-vrm/test.vrma").to_str().unwrap(),
+    );
+    let job_path = dir.join("job.toml");
+    std::fs::write(&job_path, job).unwrap();
+    let run = sumi(&["batch", job_path.to_str().unwrap()]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let out = dir.join("out");
+    let entries: Vec<serde_json::Value> = std::fs::read_to_string(out.join("manifest.jsonl"))
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(entries.len(), 4, "2 light setups x 2 poses x 1 view");
+    let beauty = |i: usize| {
+        let path = entries[i]["outputs"][0]["path"]
+            .as_str()
+            .unwrap()
+            .to_string();
+        (
+            path.clone(),
+            common::forward::exr_channel(&out.join(&path), "R"),
+        )
+    };
+    let (rig_rest, a) = beauty(0);
+    let (rig_clip, b) = beauty(1);
+    let (peer_rest, c) = beauty(2);
+    assert!(
+        rig_rest.contains("l00_rig/") && peer_rest.contains("l01_peer/"),
+        "{rig_rest} {peer_rest}"
+    );
+    assert_eq!(entries[0]["lights"], "rig");
+    assert_eq!(entries[2]["lights"], "peer");
+    let differ = |x: &[f32], y: &[f32]| {
+        x.iter()
+            .zip(y)
+            .filter(|(p, q)| (*p - *q).abs() > 0.02)
+            .count()
+    };
+    assert!(differ(&a, &b) > 50, "{rig_clip}: the clip moves the avatar");
+    assert!(differ(&a, &c) > 50, "the light setups light it differently");
+    let _ = std::fs::remove_dir_all(&dir);
+}

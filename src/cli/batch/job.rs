@@ -34,9 +34,10 @@ pub struct JobFile {
     /// centred at the origin (recorded in the sidecar); `"none"`.
     #[serde(default)]
     pub normalize: Normalize,
-    /// The light preset of `sumi render --lights` (auto, rig, single, peer).
-    #[serde(default = "auto")]
-    pub lights: String,
+    /// The light setups: one preset of `sumi render --lights` (auto, rig, single, peer) or
+    /// a list of them (each view is rendered under each).
+    #[serde(default)]
+    pub lights: LightSetups,
     /// Models: paths or globs, relative to the job file.
     pub models: Vec<ModelEntry>,
     /// Views, in order.
@@ -50,8 +51,30 @@ fn one() -> u32 {
     1
 }
 
-fn auto() -> String {
-    "auto".into()
+/// `lights = "peer"` or `lights = ["rig", "peer"]`.
+#[derive(Deserialize, Debug, Clone)]
+#[serde(untagged)]
+pub enum LightSetups {
+    /// One preset.
+    One(String),
+    /// Several, in order.
+    Many(Vec<String>),
+}
+
+impl Default for LightSetups {
+    fn default() -> Self {
+        LightSetups::One("auto".into())
+    }
+}
+
+impl LightSetups {
+    /// The presets, in order.
+    pub fn list(&self) -> Vec<String> {
+        match self {
+            LightSetups::One(s) => vec![s.clone()],
+            LightSetups::Many(v) => v.clone(),
+        }
+    }
 }
 
 /// How models are normalised.
@@ -157,6 +180,11 @@ pub struct PoseEntry {
     /// Expression weights (VRM expression names), 0..=1.
     #[serde(default)]
     pub expressions: std::collections::BTreeMap<String, f32>,
+    /// A VRMA clip played on the avatar (relative to the job file), under the pose.
+    pub clip: Option<PathBuf>,
+    /// The clip's time in seconds (0..=86400).
+    #[serde(default)]
+    pub time: f32,
 }
 
 /// The job, checked, with its models resolved.
@@ -170,6 +198,8 @@ pub struct Job {
     pub models: Vec<PathBuf>,
     /// Pose files resolved against the job's folder (`None` for built-in poses).
     pub pose_files: Vec<Option<PathBuf>>,
+    /// The job file's folder (relative paths in the job are resolved against it).
+    pub folder: PathBuf,
 }
 
 fn check_range(key: &str, v: f32, lo: f32, hi: f32) -> Result<()> {
@@ -295,8 +325,14 @@ impl Job {
                 );
             }
         }
-        if !["auto", "rig", "single", "peer"].contains(&file.lights.as_str()) {
-            bail!("lights = {:?}: one of auto, rig, single, peer", file.lights);
+        let setups = file.lights.list();
+        if setups.is_empty() || setups.len() > 64 {
+            bail!("lights: 1 to 64 light setups");
+        }
+        for (i, l) in setups.iter().enumerate() {
+            if !["auto", "rig", "single", "peer"].contains(&l.as_str()) {
+                bail!("lights[{i}] = {l:?}: one of auto, rig, single, peer");
+            }
         }
         if file.models.is_empty() {
             bail!("models: at least one [[models]] entry");
@@ -321,6 +357,15 @@ impl Job {
             for (name, w) in &p.expressions {
                 check_range(&format!("poses[{i}].expressions.{name}"), *w, 0.0, 1.0)?;
             }
+            check_range(&format!("poses[{i}].time"), p.time, 0.0, 86400.0)?;
+            if let Some(clip) = &p.clip {
+                if !folder.join(clip).is_file() {
+                    bail!(
+                        "poses[{i}].clip: {} is not a file",
+                        folder.join(clip).display()
+                    );
+                }
+            }
             pose_files.push(match p.pose.as_str() {
                 "rest" | "tpose" | "apose" => None,
                 other => {
@@ -340,7 +385,10 @@ impl Job {
             .with_context(|| format!("output: cannot create {}", output.display()))?;
         sumi::capture::check_writable_folder(&output)
             .with_context(|| format!("output: {}", output.display()))?;
-        let items = models.len() * super::views::count(&file.views) * file.poses.len().max(1);
+        let items = models.len()
+            * setups.len()
+            * super::views::count(&file.views)
+            * file.poses.len().max(1);
         if items > MAX_ITEMS {
             bail!("the job expands to {items} outputs, more than {MAX_ITEMS}");
         }
@@ -349,6 +397,7 @@ impl Job {
             output,
             models,
             pose_files,
+            folder,
         })
     }
 }

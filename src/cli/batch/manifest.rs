@@ -28,6 +28,9 @@ pub struct Entry {
     pub model: String,
     /// The view's index in the job's expanded camera list.
     pub view: usize,
+    /// The light setup's preset.
+    #[serde(default)]
+    pub lights: String,
     /// The pose's name.
     pub pose: String,
     /// `"ok"`, `"error"`, or `"skipped"` (a humanoid pose on a model without a humanoid).

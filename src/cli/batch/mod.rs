@@ -124,7 +124,7 @@ pub fn run(args: &BatchArgs) -> Result<()> {
     let mut entries = manifest::read(&manifest_file);
     entries.retain(|_, e| manifest::is_done(&job.output, e));
     let skipped = entries.len();
-    let per_model = job.file.poses.len().max(1) * cameras.len();
+    let per_model = job.file.lights.list().len() * job.file.poses.len().max(1) * cameras.len();
     let runs: Vec<ModelRun<'_>> = job
         .models
         .iter()

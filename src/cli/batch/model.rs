@@ -36,7 +36,7 @@ fn needs_avatar(job: &Job, p: usize) -> bool {
     job.file
         .poses
         .get(p)
-        .is_some_and(|e| e.pose != "rest" || !e.expressions.is_empty())
+        .is_some_and(|e| e.pose != "rest" || !e.expressions.is_empty() || e.clip.is_some())
 }
 
 /// The pose entry's name and its motion (None for the rest pose without expressions).
@@ -64,7 +64,17 @@ pub fn motion_of(job: &Job, p: usize, scene: &Scene) -> Result<(String, Option<M
             .map_or("pose".into(), |s| s.to_string_lossy().into_owned()),
         None => entry.pose.clone(),
     };
-    if pose.is_none() && entry.expressions.is_empty() {
+    let clip = match &entry.clip {
+        Some(path) => Some(
+            sumi_gbuffer::scene::load_vrma(
+                &job.folder.join(path),
+                &sumi_gbuffer::scene::Limits::default(),
+            )
+            .with_context(|| format!("poses[{p}].clip"))?,
+        ),
+        None => None,
+    };
+    if pose.is_none() && entry.expressions.is_empty() && clip.is_none() {
         return Ok((name, None));
     }
     Ok((
@@ -73,7 +83,7 @@ pub fn motion_of(job: &Job, p: usize, scene: &Scene) -> Result<(String, Option<M
             animation: None,
             playback: Playback::Loop,
             pose,
-            clip: None,
+            clip,
             expressions: entry
                 .expressions
                 .iter()
@@ -87,22 +97,25 @@ pub fn motion_of(job: &Job, p: usize, scene: &Scene) -> Result<(String, Option<M
 /// An entry for item `index` that was not rendered.
 fn unrendered(run: &ModelRun<'_>, index: usize, status: &str, why: String) -> Entry {
     let views = run.cameras.len();
-    let first = run.index * run.job.file.poses.len().max(1) * views;
+    let poses = run.job.file.poses.len().max(1);
+    let first = run.index * run.job.file.lights.list().len() * poses * views;
+    let combo = (index - first) / views;
     Entry {
         index,
         model: run.path.display().to_string(),
         view: (index - first) % views,
-        pose: format!("{}", (index - first) / views),
+        lights: run.job.file.lights.list()[combo / poses].clone(),
+        pose: format!("{}", combo % poses),
         status: status.into(),
         error: Some(why),
         outputs: Vec::new(),
     }
 }
 
-/// The renderer's light rig for the job's `lights` preset, fixed to the model's front.
-fn light_args(job: &Job) -> LightArgs {
+/// The renderer's light rig arguments for light preset `preset`, fixed to the model's front.
+fn light_args(preset: &str) -> LightArgs {
     LightArgs {
-        lights: match job.file.lights.as_str() {
+        lights: match preset {
             "rig" => LightsArg::Rig,
             "single" => LightsArg::Single,
             "peer" => LightsArg::Peer,
@@ -138,8 +151,6 @@ pub fn run_model(
             return Ok(());
         }
     };
-    let rig = light_args(job).rig(renderer.scene(), 0.0)?;
-    renderer.set_lights(&rig)?;
     let bounds = renderer.bounds();
     let n = views::normalization(&bounds, job.file.normalize == Normalize::UnitBox);
     let front = front_yaw(renderer.scene());
@@ -169,17 +180,22 @@ pub fn run_model(
         slug(&run.path.file_stem().unwrap_or_default().to_string_lossy())
     );
     let views = run.cameras.len();
-    let first = run.index * job.file.poses.len().max(1) * views;
-    for p in 0..job.file.poses.len().max(1) {
+    let poses = job.file.poses.len().max(1);
+    let setups = job.file.lights.list();
+    let first = run.index * setups.len() * poses * views;
+    for combo in 0..setups.len() * poses {
+        let (l, p) = (combo / poses, combo % poses);
         let todo: Vec<usize> = run
             .items
             .iter()
             .copied()
-            .filter(|&i| (i - first) / views == p)
+            .filter(|&i| (i - first) / views == combo)
             .collect();
         if todo.is_empty() {
             continue;
         }
+        let rig = light_args(&setups[l]).rig(renderer.scene(), 0.0)?;
+        renderer.set_lights(&rig)?;
         if needs_avatar(job, p) && renderer.scene().avatar.is_none() {
             for &i in &todo {
                 let why = format!("poses[{p}] needs a VRM humanoid; {model} has none");
@@ -196,9 +212,10 @@ pub fn run_model(
                 continue;
             }
         };
+        let time = job.file.poses.get(p).map_or(0.0, |e| e.time);
         let pose = match spec {
             Some(spec) => {
-                MotionPlayer::new(renderer.scene(), spec)?.pose_at(renderer.scene(), 0.0, None)?
+                MotionPlayer::new(renderer.scene(), spec)?.pose_at(renderer.scene(), time, None)?
             }
             None => Pose::rest(renderer.scene()),
         };
@@ -209,12 +226,17 @@ pub fn run_model(
             .get(p)
             .map(|e| e.expressions.clone())
             .unwrap_or_default();
-        let pose_dir = format!("p{p:02}_{}", slug(&pose_name));
+        // With several light setups each gets its folder level: l00_rig/p00_rest/...
+        let pose_dir = match setups.len() {
+            1 => format!("p{p:02}_{}", slug(&pose_name)),
+            _ => format!("l{l:02}_{}/p{p:02}_{}", slug(&setups[l]), slug(&pose_name)),
+        };
         let folder = job.output.join(&model_dir).join(&pose_dir);
         std::fs::create_dir_all(&folder)
             .with_context(|| format!("creating {}", folder.display()))?;
         for i in todo {
             let v = (i - first) % views;
+            let lights = setups[l].clone();
             let camera = &run.cameras[v];
             let view = views::view(camera, &bounds, front, n, w * ss, h * ss);
             renderer.set_view(&view)?;
@@ -271,6 +293,7 @@ pub fn run_model(
                     index: i,
                     model: model.clone(),
                     view: v,
+                    lights,
                     pose: pose_name.clone(),
                     status: "ok".into(),
                     error: None,
