@@ -61,12 +61,15 @@ fn run(args: &[&str]) -> std::process::Output {
     sumi(&all)
 }
 
+/// The run succeeded, with no validation message (the loader and writer threads share the
+/// device with the render thread).
 fn ok(out: &std::process::Output) {
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    let clean = ["VUID", "SYNC-HAZARD", "THREADING"]
+        .iter()
+        .all(|m| !stderr.contains(m));
+    assert!(clean, "{stderr}");
 }
 
 /// Every visible file under `dir` (relative path -> bytes), manifests apart.

@@ -144,10 +144,11 @@ fn three_models_eight_views_two_poses_with_sidecars_that_reproject() {
     let job_path = dir.join("job.toml");
     std::fs::write(&job_path, job).unwrap();
     let run = sumi(&["batch", job_path.to_str().unwrap()]);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(run.status.success(), "{stderr}");
     assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
+        !stderr.contains("VUID") && !stderr.contains("THREADING"),
+        "{stderr}"
     );
     let out = dir.join("out");
     let entries: Vec<serde_json::Value> = std::fs::read_to_string(out.join("manifest.jsonl"))

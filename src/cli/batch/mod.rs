@@ -19,8 +19,9 @@ use output::ItemWriter;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use sumi::capture::Aov;
+use sumi::renderer::Renderer;
 use sumi_core::{Device, DeviceOptions};
-use sumi_gbuffer::scene::{Limits, Scene};
+use sumi_gbuffer::scene::Limits;
 
 /// Arguments of `sumi batch`.
 #[derive(clap::Args, Debug)]
@@ -105,9 +106,15 @@ fn merge(job: &Job, n: usize) -> Result<()> {
     Ok(())
 }
 
-/// Loads model `path` on a worker thread, so it is parsed while the previous model renders.
-fn load_later(path: PathBuf) -> std::thread::JoinHandle<Result<Scene>> {
-    std::thread::spawn(move || Ok(sumi_gbuffer::scene::load(&path, None, &Limits::default())?))
+/// Loads model `path` and uploads it (scene, textures, pipelines) on a worker thread, so it
+/// is ready when the previous model has rendered (the device serialises its queue, command
+/// pool and allocator, and Vulkan pipeline caches are internally synchronised).
+fn load_later(device: &Device, path: PathBuf) -> std::thread::JoinHandle<Result<Renderer>> {
+    let device = device.clone();
+    std::thread::spawn(move || {
+        let scene = sumi_gbuffer::scene::load(&path, None, &Limits::default())?;
+        Renderer::new(&device, scene)
+    })
 }
 
 /// Runs `sumi batch`.
@@ -168,18 +175,22 @@ pub fn run(args: &BatchArgs) -> Result<()> {
         }
         Ok(())
     };
-    let mut next = runs.first().map(|r| load_later(r.path.to_path_buf()));
+    let mut next = runs
+        .first()
+        .map(|r| load_later(&device, r.path.to_path_buf()));
     let mut result = Ok(());
     for (k, run) in runs.iter().enumerate() {
-        let scene = match next.take().map(|h| h.join()) {
-            Some(Ok(scene)) => scene,
+        let renderer = match next.take().map(|h| h.join()) {
+            Some(Ok(renderer)) => renderer,
             _ => Err(anyhow::anyhow!(
                 "{}: the loader thread failed",
                 run.path.display()
             )),
         };
-        next = runs.get(k + 1).map(|r| load_later(r.path.to_path_buf()));
-        result = model::run_model(&device, run, scene, &mut writer, &mut done);
+        next = runs
+            .get(k + 1)
+            .map(|r| load_later(&device, r.path.to_path_buf()));
+        result = model::run_model(run, renderer, &mut writer, &mut done);
         if result.is_err() {
             break;
         }

@@ -13,7 +13,6 @@ use std::sync::Arc;
 use sumi::capture::cryptomatte::CryptoNames;
 use sumi::capture::{Aov, ExrFormat, ExrHeader};
 use sumi::renderer::{FrameRequest, Renderer};
-use sumi_core::Device;
 use sumi_gbuffer::scene::motion::{HumanoidPose, MotionPlayer, MotionSpec};
 use sumi_gbuffer::scene::{Playback, Pose, Scene};
 
@@ -130,19 +129,18 @@ fn light_args(preset: &str) -> LightArgs {
     }
 }
 
-/// Renders `run`'s items of the loaded `scene` (or records its load error for each),
+/// Renders `run`'s items with the model's `renderer` (or records its load error for each),
 /// handing frames to `writer`; `done` receives every entry (errors and skips at once,
 /// written items once their files are in place).
 pub fn run_model(
-    device: &Device,
     run: &ModelRun<'_>,
-    scene: Result<Scene>,
+    renderer: Result<Renderer>,
     writer: &mut ItemWriter,
     done: &mut dyn FnMut(Entry) -> Result<()>,
 ) -> Result<()> {
     let job = run.job;
     let model = run.path.display().to_string();
-    let mut renderer = match scene.and_then(|s| Renderer::new(device, s)) {
+    let mut renderer = match renderer {
         Ok(r) => r,
         Err(e) => {
             for &i in &run.items {
