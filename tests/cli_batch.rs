@@ -238,46 +238,55 @@ fn shards_union_to_the_single_run_and_a_rerun_redoes_only_missing_or_corrupt_out
 
 #[test]
 fn a_batch_killed_at_random_moments_resumes_to_the_uninterrupted_result() {
+    // Three seeds, three SIGKILLs each, then a resume.
     let dir = fresh_dir("kill");
     let reference = job(&dir, "reference", "");
     let start = std::time::Instant::now();
     ok(&run(&[reference.to_str().unwrap()]));
     // Kill moments spread over the length of a whole run.
     let whole_ms = start.elapsed().as_millis().max(200) as u64;
-    let killed = job(&dir, "killed", "");
-    let mut seed = 0x5eed_u64;
-    for _ in 0..4 {
-        seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        let delay = (seed >> 33) % whole_ms;
-        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_sumi"))
-            .env("SUMI_VALIDATION", "1")
-            .env("SUMI_PIPELINE_CACHE", "0")
-            .args(["batch", killed.to_str().unwrap()])
-            .stderr(std::process::Stdio::null())
-            .spawn()
-            .unwrap();
-        std::thread::sleep(std::time::Duration::from_millis(delay));
-        let _ = child.kill();
-        let _ = child.wait();
-        // Every visible output is whole: EXRs read, sidecars parse.
-        for (name, bytes) in files(&dir.join("killed")) {
-            if name.ends_with(".json") {
-                serde_json::from_slice::<serde_json::Value>(&bytes)
-                    .unwrap_or_else(|e| panic!("{name}: {e}"));
-            } else if name.ends_with(".exr") {
-                exr::prelude::read_all_flat_layers_from_file(dir.join("killed").join(&name))
-                    .unwrap_or_else(|e| panic!("{name}: {e}"));
+    for (round, first_seed) in [0x5eed_u64, 0xbeef, 0x1234_5678].into_iter().enumerate() {
+        let name = format!("killed{round}");
+        let killed = job(&dir, &name, "");
+        let mut seed = first_seed;
+        for _ in 0..3 {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let delay = (seed >> 33) % whole_ms;
+            let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_sumi"))
+                .env("SUMI_VALIDATION", "1")
+                .env("SUMI_PIPELINE_CACHE", "0")
+                .args(["batch", killed.to_str().unwrap()])
+                .stderr(std::process::Stdio::null())
+                .spawn()
+                .unwrap();
+            std::thread::sleep(std::time::Duration::from_millis(delay));
+            let _ = child.kill();
+            let _ = child.wait();
+            // Every visible output is whole: EXRs read, sidecars parse.
+            for (file, bytes) in files(&dir.join(&name)) {
+                if file.ends_with(".json") {
+                    serde_json::from_slice::<serde_json::Value>(&bytes)
+                        .unwrap_or_else(|e| panic!("{file}: {e}"));
+                } else if file.ends_with(".exr") {
+                    exr::prelude::read_all_flat_layers_from_file(dir.join(&name).join(&file))
+                        .unwrap_or_else(|e| panic!("{file}: {e}"));
+                }
             }
         }
+        ok(&run(&[killed.to_str().unwrap()]));
+        assert_eq!(
+            files(&dir.join("reference")),
+            files(&dir.join(&name)),
+            "seed {first_seed:#x}"
+        );
+        assert_eq!(
+            std::fs::read(dir.join("reference/manifest.jsonl")).unwrap(),
+            std::fs::read(dir.join(&name).join("manifest.jsonl")).unwrap(),
+            "seed {first_seed:#x}"
+        );
     }
-    ok(&run(&[killed.to_str().unwrap()]));
-    assert_eq!(files(&dir.join("reference")), files(&dir.join("killed")));
-    assert_eq!(
-        std::fs::read(dir.join("reference/manifest.jsonl")).unwrap(),
-        std::fs::read(dir.join("killed/manifest.jsonl")).unwrap()
-    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
