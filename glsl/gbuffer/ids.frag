@@ -1,7 +1,7 @@
 #version 460
-// ID pass fragment stage: writes the triangle's object, bone and material ids.
-layout(location = 0) flat in uvec4 v_ids;
-layout(location = 0) out uvec4 o_ids;
+// ID pass fragment stage: writes the triangle's ids (object; material << 8 | bone).
+layout(location = 0) flat in uvec2 v_ids;
+layout(location = 0) out uvec2 o_ids;
 
 void main() {
     o_ids = v_ids;

@@ -1,6 +1,7 @@
 //! Cryptomatte (Psyop's open ID-matte standard, specification 1.2): per pixel the ids of
 //! the names covering it, ranked by coverage, as float-encoded MurmurHash3 values paired
-//! with their coverage in `<Layer>00.RGBA`, `<Layer>01.RGBA` (two ranks per RGBA), plus the
+//! with their coverage in `<Layer>00.RGBA` and, when supersampled (a pixel then holds several
+//! names), `<Layer>01.RGBA` (two ranks per RGBA), plus the
 //! `cryptomatte/<key>/{name,hash,conversion,manifest}` header attributes that Nuke, Blender,
 //! Houdini and Fusion read to pick mattes by name.
 
@@ -59,14 +60,14 @@ pub fn cryptomatte_layers(
         .map(|o| object_names.binary_search(o).ok())
         .collect();
     for (kind, word) in [(CryptoKind::Material, 2), (CryptoKind::Object, 0)] {
-        let samples: Vec<Option<usize>> = ids
+        let samples: Vec<u32> = ids
             .iter()
             .map(|p| {
-                let i = p[word].checked_sub(1)? as usize;
-                match kind {
-                    CryptoKind::Material => Some(i),
-                    CryptoKind::Object => object_of.get(i).copied().flatten(),
-                }
+                let name = p[word].checked_sub(1).and_then(|i| match kind {
+                    CryptoKind::Material => Some(i as usize),
+                    CryptoKind::Object => object_of.get(i as usize).copied().flatten(),
+                });
+                name.map_or(NO_NAME, |n| n as u32)
             })
             .collect();
         let list = match kind {
@@ -131,7 +132,10 @@ pub fn layer_key(layer: &str) -> String {
     format!("{:08x}", murmur3_32(layer.as_bytes(), 0))[..7].to_string()
 }
 
-/// Number of (id, coverage) ranks written per layer.
+/// A sample covered by no name.
+pub const NO_NAME: u32 = u32::MAX;
+
+/// Most (id, coverage) ranks written per layer (two when not supersampled).
 pub const RANKS: usize = 4;
 
 /// What a Cryptomatte layer tells apart.
@@ -167,34 +171,38 @@ impl CryptoKind {
 /// `i`.
 pub fn cryptomatte(
     kind: CryptoKind,
-    samples: &[Option<usize>],
+    samples: &[u32],
     names: &[String],
     width: usize,
     height: usize,
     n: usize,
 ) -> (Vec<Layer>, Vec<(String, String)>) {
     let ids: Vec<u32> = names.iter().map(|s| name_id(s)).collect();
-    let mut planes = vec![vec![0.0f32; width * height]; RANKS * 2];
+    // One sample a pixel can hold one name: the second level would be all zeros.
+    let levels = if n > 1 { RANKS / 2 } else { 1 };
+    let mut planes = vec![vec![0.0f32; width * height]; levels * 4];
     let weight = 1.0 / (n * n) as f32;
+    let mut counts: Vec<(usize, u32)> = Vec::with_capacity(n * n);
     for y in 0..height {
         for x in 0..width {
-            let mut coverage: BTreeMap<usize, f32> = BTreeMap::new();
+            counts.clear();
             for sy in 0..n {
                 for sx in 0..n {
                     let s = samples
                         .get((y * n + sy) * width * n + x * n + sx)
-                        .copied()
-                        .flatten();
+                        .map(|&i| i as usize);
                     if let Some(name) = s.filter(|&i| i < ids.len()) {
-                        *coverage.entry(name).or_default() += weight;
+                        match counts.iter_mut().find(|(k, _)| *k == name) {
+                            Some((_, c)) => *c += 1,
+                            None => counts.push((name, 1)),
+                        }
                     }
                 }
             }
-            let mut ranked: Vec<(usize, f32)> = coverage.into_iter().collect();
-            ranked.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
-            for (rank, (name, cov)) in ranked.into_iter().take(RANKS).enumerate() {
+            counts.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
+            for (rank, &(name, count)) in counts.iter().take(levels * 2).enumerate() {
                 planes[rank * 2][y * width + x] = id_float(ids[name]);
-                planes[rank * 2 + 1][y * width + x] = cov;
+                planes[rank * 2 + 1][y * width + x] = count as f32 * weight;
             }
         }
     }
@@ -202,6 +210,7 @@ pub fn cryptomatte(
     let layers = kind
         .levels()
         .into_iter()
+        .take(levels)
         .map(|name| Layer {
             name,
             channels: ["R", "G", "B", "A"]
@@ -259,7 +268,7 @@ mod tests {
     fn coverage_ranks_split_a_pixel_between_names() {
         // One output pixel of 2x2 samples: three of "a", one of "b".
         let names = vec!["a".to_string(), "b".to_string()];
-        let samples = [Some(0), Some(0), Some(1), Some(0)];
+        let samples = [0, 0, 1, 0];
         let (layers, attributes) = cryptomatte(CryptoKind::Object, &samples, &names, 1, 1, 2);
         let get = |l: usize, c: usize| layers[l].channels[c].1[0];
         assert_eq!(get(0, 0).to_bits(), name_id("a"));

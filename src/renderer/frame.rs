@@ -69,8 +69,8 @@ pub struct FramePasses {
     pub beauty: ImageHandle,
     /// The display image (RGBA8, sRGB-encoded) when the output transform is on.
     pub display: Option<ImageHandle>,
-    /// The ID image (`R32G32B32A32_UINT`: object + 1, humanoid bone + 1, material + 1) when
-    /// the request asks for ids.
+    /// The ID image (`R32G32_UINT`: object + 1; (material + 1) << 8 | humanoid bone + 1)
+    /// when the request asks for ids.
     pub ids: Option<ImageHandle>,
 }
 

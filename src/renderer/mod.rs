@@ -419,12 +419,11 @@ impl Renderer {
             display: display_id.map(|id| out.readback(id).to_vec()),
             ids: ids.ids.map(|id| {
                 out.readback(id)
-                    .chunks_exact(16)
+                    .chunks_exact(8)
                     .map(|p| {
-                        let word = |i: usize| {
-                            u32::from_le_bytes([p[i * 4], p[i * 4 + 1], p[i * 4 + 2], p[i * 4 + 3]])
-                        };
-                        [word(0), word(1), word(2)]
+                        let object = u32::from_le_bytes([p[0], p[1], p[2], p[3]]);
+                        let rest = u32::from_le_bytes([p[4], p[5], p[6], p[7]]);
+                        [object, rest & 255, rest >> 8]
                     })
                     .collect()
             }),

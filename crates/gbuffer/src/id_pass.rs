@@ -1,6 +1,7 @@
 //! The ID pass: per pixel the object (`Scene::instances` index + 1), the humanoid bone
 //! (`HumanBone as u32 + 1`, the bone with the vertex's largest skin weight) and the material
-//! (+ 1) of the visible opaque surface, 0 on background, into an `R32G32B32A32_UINT` image. It redraws the opaque
+//! (+ 1) of the visible opaque surface, 0 on background, into an `R32G32_UINT` image (R the
+//! object, G the material << 8 | the bone). It redraws the opaque
 //! draws with an `EQUAL` depth test against the scene depth, so it needs no alpha test and
 //! shades nothing; it runs only in frames that ask for ID mattes.
 
@@ -17,8 +18,8 @@ use sumi_core::pipeline::DepthState;
 use sumi_core::vk;
 use sumi_core::{BindingDecl, DescriptorKind, Device, GraphicsPipelineDesc, Pipeline};
 
-/// Format of the ID image: object id, bone id, material id, 0.
-pub const ID_FORMAT: vk::Format = vk::Format::R32G32B32A32_UINT;
+/// Format of the ID image: object id; material id << 8 | bone id.
+pub const ID_FORMAT: vk::Format = vk::Format::R32G32_UINT;
 
 /// The ID pass's pipelines, one per cull variant of the scene's opaque draws.
 pub struct IdPipelines {
