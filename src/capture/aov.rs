@@ -63,6 +63,30 @@ impl Aov {
     pub fn needs_gbuffer(self) -> bool {
         !self.needs_ids()
     }
+
+    /// The G-buffer fields the AOV decodes (`sumi_gbuffer::layout::FIELDS` names).
+    pub fn gbuffer_fields(self) -> &'static [&'static str] {
+        match self {
+            Aov::Albedo => &["base_color_r", "base_color_g", "base_color_b"],
+            Aov::Normal => &["normal_oct_x", "normal_oct_y"],
+            Aov::Shading => &["shading_model", "flags"],
+            Aov::Lines => &["outline_id", "lines_mask", "hair_mask"],
+            Aov::Material => &["material_index"],
+            Aov::Ao => &["ao"],
+            // The material's emissive factor multiplies the texel.
+            Aov::Emission => &["emission_r", "emission_g", "emission_b", "material_index"],
+            Aov::Depth | Aov::Object | Aov::Bone | Aov::Cryptomatte => &[],
+        }
+    }
+}
+
+/// The G-buffer targets (bit i = `sumi_gbuffer::layout::TARGETS[i]`) that `aovs` decode:
+/// what `FrameRequest::gbuffer_targets` should read back for them.
+pub fn gbuffer_targets(aovs: &[Aov]) -> u32 {
+    sumi_gbuffer::layout::FIELDS
+        .iter()
+        .filter(|f| aovs.iter().any(|a| a.gbuffer_fields().contains(&f.name)))
+        .fold(0, |mask, f| mask | 1 << f.target)
 }
 
 /// An image layer: a name ("" for the main layer) and named single-float channels.
@@ -356,4 +380,39 @@ pub fn downsample(layers: &[Layer], width: u32, height: u32, n: u32) -> Vec<Laye
                 .collect(),
         })
         .collect()
+}
+
+#[cfg(test)]
+mod target_tests {
+    use super::*;
+
+    fn target_of(field: &str) -> u32 {
+        sumi_gbuffer::layout::FIELDS
+            .iter()
+            .find(|f| f.name == field)
+            .map(|f| f.target as u32)
+            .expect("a field of the layout")
+    }
+
+    #[test]
+    fn each_aov_reads_back_only_the_targets_of_its_fields() {
+        assert_eq!(gbuffer_targets(&[Aov::Depth, Aov::Object]), 0);
+        assert_eq!(
+            gbuffer_targets(&[Aov::Normal]),
+            1 << target_of("normal_oct_x")
+        );
+        let emission = gbuffer_targets(&[Aov::Emission]);
+        assert_ne!(emission & 1 << target_of("emission_r"), 0);
+        assert_ne!(
+            emission & 1 << target_of("material_index"),
+            0,
+            "the factor's material"
+        );
+        let all = gbuffer_targets(&Aov::ALL);
+        for aov in Aov::ALL {
+            for field in aov.gbuffer_fields() {
+                assert_ne!(all & 1 << target_of(field), 0, "{aov:?} {field}");
+            }
+        }
+    }
 }

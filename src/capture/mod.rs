@@ -13,7 +13,8 @@ mod exr_header_order;
 mod exr_layers;
 
 pub use aov::{
-    aov_layers, beauty_halves, bone_legend, downsample, layers, linear_depth, Aov, Layer,
+    aov_layers, beauty_halves, bone_legend, downsample, gbuffer_targets, layers, linear_depth, Aov,
+    Layer,
 };
 pub use atomic::{check_writable_folder, write_atomically};
 pub use data_window::{DataWindow, Rect};

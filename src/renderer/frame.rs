@@ -32,6 +32,11 @@ pub struct FrameRequest {
     pub hull_outlines: bool,
     /// Run the ID pass and read back its object and bone ids (ID mattes, Cryptomatte).
     pub ids: bool,
+    /// With `gbuffer`, the targets to read back (bit i = `sumi_gbuffer::layout::TARGETS[i]`;
+    /// only they are cleared, and the stencil is not read back); `None`: every target an AOV
+    /// decodes (the emission target with `emission`) and the stencil.
+    /// `sumi::capture::gbuffer_targets` gives the mask of a list of AOVs.
+    pub gbuffer_targets: Option<u32>,
     /// With `gbuffer`, also read back the emission target, which only the emission AOV
     /// (`sumi::capture::Aov::Emission`) reads: 4 bytes a pixel of readback buffer and as
     /// much again of host copy.
@@ -53,6 +58,7 @@ impl FrameRequest {
             gbuffer: false,
             emission: false,
             ids: false,
+            gbuffer_targets: None,
             hull_outlines: true,
             supersample: 1,
         }
@@ -100,6 +106,11 @@ pub fn add_frame_passes<'a>(
     let geometry = add_deform_pass(graph, scene, pipelines.base.deform());
     let shadow_map = lighting.add_shadow_pass(graph, scene, pipelines.base, &geometry);
     // The colour targets are read outside drawn pixels only when the G-buffer is read back.
+    let cleared = match (request.gbuffer, request.gbuffer_targets) {
+        (false, _) => 0,
+        (true, Some(mask)) => mask,
+        (true, None) => u32::MAX,
+    };
     let mut gbuffer = add_base_passes_with(
         graph,
         scene,
@@ -107,7 +118,7 @@ pub fn add_frame_passes<'a>(
         &geometry,
         request.width,
         request.height,
-        request.gbuffer,
+        cleared,
     );
     let ids = match (request.ids, pipelines.ids) {
         (true, Some(p)) => Some(add_id_pass(

@@ -69,7 +69,7 @@ impl GpuState {
 struct RenderReadbacks {
     beauty: ReadbackId,
     display: Option<ReadbackId>,
-    gbuffer: Option<(Vec<Option<ReadbackId>>, ReadbackId, ReadbackId)>,
+    gbuffer: Option<(Vec<Option<ReadbackId>>, ReadbackId, Option<ReadbackId>)>,
     ids: Option<ReadbackId>,
 }
 
@@ -124,17 +124,22 @@ impl GpuState {
                 offset: [0, 0],
                 extent: [request.width, request.height],
             };
+            let wanted = |i: usize| match request.gbuffer_targets {
+                Some(mask) => mask & (1 << i) != 0,
+                None => aov_target(i, emission),
+            };
             let targets: Vec<_> = passes
                 .gbuffer
                 .targets
                 .iter()
                 .enumerate()
-                .map(|(i, t)| aov_target(i, emission).then(|| graph.readback(t)))
+                .map(|(i, t)| wanted(i).then(|| graph.readback(t)))
                 .collect();
             let depth =
                 graph.readback_region(&passes.gbuffer.depth, full(vk::ImageAspectFlags::DEPTH));
-            let stencil =
-                graph.readback_region(&passes.gbuffer.depth, full(vk::ImageAspectFlags::STENCIL));
+            let stencil = request.gbuffer_targets.is_none().then(|| {
+                graph.readback_region(&passes.gbuffer.depth, full(vk::ImageAspectFlags::STENCIL))
+            });
             (targets, depth, stencil)
         });
         let id_image = passes.ids.as_ref().map(|i| graph.readback(i));
@@ -226,13 +231,12 @@ pub struct HostImage {
 /// A G-buffer read back to the host.
 pub struct GBufferData {
     /// Raw texels of each colour target (`sumi_gbuffer::layout::TARGETS` order); empty for
-    /// the targets no AOV reads (toon terms; emission unless
-    /// [`FrameRequest::emission`] is on), which are not read back, so those fields
-    /// decode as 0.
+    /// the targets not read back (no AOV reads them, emission unless [`FrameRequest::emission`]
+    /// is on, or not in [`FrameRequest::gbuffer_targets`]), whose fields decode as 0.
     pub targets: Vec<Vec<u8>>,
     /// Scene depth (0..1, 1 = background).
     pub depth: Vec<f32>,
-    /// Stencil bits.
+    /// Stencil bits (empty when the request named its targets: `FrameRequest::gbuffer_targets`).
     pub stencil: Vec<u8>,
     /// Linear emissive factor of each material, by material index: the material table's
     /// `emissive_cutoff.rgb` as the frame used it (expression binds included).
@@ -426,7 +430,7 @@ impl Renderer {
                 .map(|id| id.map_or_else(Vec::new, |id| out.readback(id).to_vec()))
                 .collect(),
             depth: floats(out.readback(depth)),
-            stencil: out.readback(stencil).to_vec(),
+            stencil: stencil.map_or_else(Vec::new, |id| out.readback(id).to_vec()),
             emissive_factors: emissive_factors(&self.state.gpu),
         });
         Ok(Frame {

@@ -166,6 +166,7 @@ pub fn run_model(
         gbuffer: aovs.iter().any(|a| a.needs_gbuffer()),
         emission: aovs.contains(&Aov::Emission),
         ids: aovs.iter().any(|a| a.needs_ids()),
+        gbuffer_targets: Some(sumi::capture::gbuffer_targets(&aovs)),
         supersample: ss,
         ..FrameRequest::new(w * ss, h * ss)
     };

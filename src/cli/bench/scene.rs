@@ -52,6 +52,7 @@ pub fn run(args: &BenchArgs, model: &Path) -> Result<Report> {
         gbuffer: false,
         emission: false,
         ids: false,
+        gbuffer_targets: None,
         hull_outlines: true,
         supersample: 1,
         lighting: match args.lighting {

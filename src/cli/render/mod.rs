@@ -253,6 +253,7 @@ fn render_frames(args: &RenderArgs, frames: &[u32], paths: &[PathBuf]) -> Result
         gbuffer: aovs.iter().any(|a| a.needs_gbuffer()),
         emission: aovs.contains(&Aov::Emission),
         ids: aovs.iter().any(|a| a.needs_ids()),
+        gbuffer_targets: Some(sumi::capture::gbuffer_targets(&aovs)),
         hull_outlines: args.features.hull_outlines(),
         post,
         supersample: n,

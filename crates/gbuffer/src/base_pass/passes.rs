@@ -125,7 +125,7 @@ pub fn add_base_passes<'a>(
     height: u32,
 ) -> GBufferTargets {
     let geometry = add_deform_pass(graph, scene, pipelines.deform());
-    add_base_passes_with(graph, scene, pipelines, &geometry, width, height, true)
+    add_base_passes_with(graph, scene, pipelines, &geometry, width, height, u32::MAX)
 }
 
 /// Declares that the pass reads the frame's posed vertices, if any.
@@ -136,10 +136,11 @@ pub fn read_geometry(pass: &mut sumi_core::graph::PassBuilder<'_, '_>, geometry:
 }
 
 /// [`add_base_passes`] with the frame's geometry (from [`add_deform_pass`], added once per
-/// frame before every drawing pass) and the choice of clearing the colour targets. Without the clear the
-/// colour targets are undefined where nothing is drawn (depth 1): the lighting and post passes
-/// never read them there (the depth test, or the depth checked first), and a 1080p frame saves
-/// six full-screen clears. Depth and stencil are always cleared.
+/// frame before every drawing pass) and the colour targets to clear (bit i = target i, as
+/// read-backs need). An uncleared target is undefined where nothing is drawn (depth 1): the
+/// lighting and post passes never read it there (the depth test, or the depth checked
+/// first), and a 1080p frame saves six full-screen clears. Depth and stencil are always
+/// cleared.
 pub fn add_base_passes_with<'a>(
     graph: &mut RenderGraph<'a>,
     scene: &'a GpuScene,
@@ -147,7 +148,7 @@ pub fn add_base_passes_with<'a>(
     geometry: &SceneGeometry,
     width: u32,
     height: u32,
-    clear_targets: bool,
+    cleared: u32,
 ) -> GBufferTargets {
     let posed = geometry.posed.is_some();
     let image = |graph: &mut RenderGraph<'a>, name: &str, format| {
@@ -187,8 +188,8 @@ pub fn add_base_passes_with<'a>(
     });
 
     let mut pass = graph.add_pass("base pass", PassKind::Raster);
-    for t in &mut targets {
-        let load = if clear_targets {
+    for (i, t) in targets.iter_mut().enumerate() {
+        let load = if cleared & (1 << i) != 0 {
             LoadOp::Clear(ClearValue::Color([0.0; 4]))
         } else {
             LoadOp::DontCare
