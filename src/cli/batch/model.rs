@@ -170,6 +170,9 @@ pub fn run_model(
         supersample: ss,
         ..FrameRequest::new(w * ss, h * ss)
     };
+    // The GPU's display image is only needed for PNG files.
+    let mut request = request;
+    request.post.output.enabled = job.file.png;
     let crypto = aovs
         .contains(&Aov::Cryptomatte)
         .then(|| Arc::new(CryptoNames::of(renderer.scene())));

@@ -249,6 +249,12 @@ fn render_frames(args: &RenderArgs, frames: &[u32], paths: &[PathBuf]) -> Result
     aovs.dedup();
     let mut post = args.features.post(args.exposure, args.tonemap);
     post.output.background = args.background;
+    // The GPU's display image is only for PNG files (the output, or the EXR's preview).
+    let png = args
+        .output
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    post.output.enabled = png || args.preview;
     let request = FrameRequest {
         gbuffer: aovs.iter().any(|a| a.needs_gbuffer()),
         emission: aovs.contains(&Aov::Emission),
