@@ -293,3 +293,39 @@ fn errors_are_one_line_with_the_right_exit_code_and_leave_nothing_behind() {
     fails(&["render", &model, "-o", &s.path("d.tiff")], ".exr or .png");
     assert!(s.files().is_empty(), "nothing left behind: {:?}", s.files());
 }
+
+#[test]
+fn the_same_render_writes_the_same_bytes_every_time() {
+    // The MToon cube has textures with mips and every pass of the frame: any race between
+    // upload, pipeline creation and rendering shows up as differing files.
+    let Some(assets) = common::gbuffer::shared_assets() else {
+        return;
+    };
+    let model = assets.join("mtoon-cube/cube.gltf");
+    let dir = std::env::temp_dir().join(format!("sumi-same-bytes-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let files: Vec<Vec<u8>> = (0..3)
+        .map(|i| {
+            let out = dir.join(format!("cube{i}.exr"));
+            let run = common::cli::sumi(&[
+                "render",
+                model.to_str().unwrap(),
+                "-o",
+                out.to_str().unwrap(),
+                "--size",
+                "96x96",
+                "--aov",
+                "normal",
+            ]);
+            assert!(
+                run.status.success(),
+                "{}",
+                String::from_utf8_lossy(&run.stderr)
+            );
+            std::fs::read(&out).unwrap()
+        })
+        .collect();
+    assert!(files.windows(2).all(|w| w[0] == w[1]), "the renders differ");
+    let _ = std::fs::remove_dir_all(&dir);
+}

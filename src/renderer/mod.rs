@@ -304,44 +304,27 @@ fn floats(bytes: &[u8]) -> Vec<f32> {
 impl Renderer {
     /// Uploads `scene` and creates the pipelines it needs. The decoded pixels of the scene's
     /// images are released once uploaded (their names and sizes stay): the GPU holds them.
-    /// The scene-independent pipelines (lighting, post) are compiled on a second thread while
-    /// the scene uploads and its own pipelines compile.
     pub fn new(device: &Device, mut scene: Scene) -> Result<Renderer> {
+        let start = std::time::Instant::now();
         let ms = |t: std::time::Instant| t.elapsed().as_secs_f64() * 1e3;
-        let (gpu, base, forward, lighting, post) = std::thread::scope(|threads| {
-            let shared = threads.spawn(|| -> Result<(ToonLighting, PostPipelines)> {
-                let t = std::time::Instant::now();
-                let lighting = ToonLighting::new(device).context("creating the lighting pass")?;
-                let post = PostPipelines::new(device).context("creating the post passes")?;
-                tracing::debug!("lighting and post pipelines in {:.0} ms", ms(t));
-                Ok((lighting, post))
-            });
-            let start = std::time::Instant::now();
-            let own = (|| -> Result<(GpuScene, BasePipelines, ForwardPipelines)> {
-                let gpu = GpuScene::upload(device, &scene).context("uploading the scene")?;
-                tracing::debug!("scene uploaded in {:.0} ms", ms(start));
-                let t = std::time::Instant::now();
-                let base =
-                    BasePipelines::new(device, &gpu).context("creating base-pass pipelines")?;
-                let forward = ForwardPipelines::new(device, &gpu)
-                    .context("creating the forward pipelines")?;
-                tracing::debug!(
-                    "{} base-pass and {} forward pipelines in {:.0} ms",
-                    base.count(),
-                    forward.count(),
-                    ms(t)
-                );
-                Ok((gpu, base, forward))
-            })();
-            let shared = shared
-                .join()
-                .unwrap_or_else(|_| Err(anyhow::anyhow!("the pipeline thread panicked")));
-            let ((gpu, base, forward), (lighting, post)) = (own?, shared?);
-            Ok::<_, anyhow::Error>((gpu, base, forward, lighting, post))
-        })?;
+        let gpu = GpuScene::upload(device, &scene).context("uploading the scene")?;
         for image in &mut scene.images {
             image.rgba8 = Vec::new();
         }
+        tracing::debug!("scene uploaded in {:.0} ms", ms(start));
+        let t = std::time::Instant::now();
+        let base = BasePipelines::new(device, &gpu).context("creating base-pass pipelines")?;
+        tracing::debug!("{} base-pass pipelines in {:.0} ms", base.count(), ms(t));
+        let t = std::time::Instant::now();
+        let lighting = ToonLighting::new(device).context("creating the lighting pass")?;
+        tracing::debug!("lighting pipelines in {:.0} ms", ms(t));
+        let t = std::time::Instant::now();
+        let forward =
+            ForwardPipelines::new(device, &gpu).context("creating the forward pipelines")?;
+        tracing::debug!("{} forward pipelines in {:.0} ms", forward.count(), ms(t));
+        let t = std::time::Instant::now();
+        let post = PostPipelines::new(device).context("creating the post passes")?;
+        tracing::debug!("post pipelines in {:.0} ms", ms(t));
         Ok(Renderer {
             device: device.clone(),
             scene,

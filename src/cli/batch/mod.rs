@@ -21,7 +21,7 @@ use std::path::{Path, PathBuf};
 use sumi::capture::Aov;
 use sumi::renderer::Renderer;
 use sumi_core::{Device, DeviceOptions};
-use sumi_gbuffer::scene::Limits;
+use sumi_gbuffer::scene::{Limits, Scene};
 
 /// Arguments of `sumi batch`.
 #[derive(clap::Args, Debug)]
@@ -106,15 +106,12 @@ fn merge(job: &Job, n: usize) -> Result<()> {
     Ok(())
 }
 
-/// Loads model `path` and uploads it (scene, textures, pipelines) on a worker thread, so it
-/// is ready when the previous model has rendered (the device serialises its queue, command
-/// pool and allocator, and Vulkan pipeline caches are internally synchronised).
-fn load_later(device: &Device, path: PathBuf) -> std::thread::JoinHandle<Result<Renderer>> {
-    let device = device.clone();
-    std::thread::spawn(move || {
-        let scene = sumi_gbuffer::scene::load(&path, None, &Limits::default())?;
-        Renderer::new(&device, scene)
-    })
+/// Parses model `path` on a worker thread while the previous model renders. The upload stays
+/// on the render thread: uploading while another model's frames run made the frames of the
+/// model in flight differ from a run without the overlap (and `vkDeviceWaitIdle` in a
+/// renderer's teardown raced the upload's queue submissions), so shards would not match.
+fn load_later(path: PathBuf) -> std::thread::JoinHandle<Result<Scene>> {
+    std::thread::spawn(move || Ok(sumi_gbuffer::scene::load(&path, None, &Limits::default())?))
 }
 
 /// Runs `sumi batch`.
@@ -175,21 +172,18 @@ pub fn run(args: &BatchArgs) -> Result<()> {
         }
         Ok(())
     };
-    let mut next = runs
-        .first()
-        .map(|r| load_later(&device, r.path.to_path_buf()));
+    let mut next = runs.first().map(|r| load_later(r.path.to_path_buf()));
     let mut result = Ok(());
     for (k, run) in runs.iter().enumerate() {
-        let renderer = match next.take().map(|h| h.join()) {
-            Some(Ok(renderer)) => renderer,
+        let scene = match next.take().map(|h| h.join()) {
+            Some(Ok(scene)) => scene,
             _ => Err(anyhow::anyhow!(
                 "{}: the loader thread failed",
                 run.path.display()
             )),
         };
-        next = runs
-            .get(k + 1)
-            .map(|r| load_later(&device, r.path.to_path_buf()));
+        next = runs.get(k + 1).map(|r| load_later(r.path.to_path_buf()));
+        let renderer = scene.and_then(|s| Renderer::new(&device, s));
         result = model::run_model(run, renderer, &mut writer, &mut done);
         if result.is_err() {
             break;
