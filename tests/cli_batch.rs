@@ -72,12 +72,16 @@ fn ok(out: &std::process::Output) {
     assert!(clean, "{stderr}");
 }
 
-/// Every visible file under `dir` (relative path -> bytes), manifests apart.
+/// Every visible file under `dir` (relative path -> bytes), manifests apart; none when the
+/// folder does not exist yet (a batch killed before it made it).
 fn files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
     let mut out = BTreeMap::new();
     let mut stack = vec![dir.to_path_buf()];
     while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap().flatten() {
+        let Ok(entries) = std::fs::read_dir(&d) else {
+            continue;
+        };
+        for e in entries.flatten() {
             let p = e.path();
             let name = p.file_name().unwrap().to_string_lossy().to_string();
             if p.is_dir() {
