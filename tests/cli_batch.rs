@@ -13,8 +13,7 @@ use std::path::{Path, PathBuf};
 const SIZE: usize = 48;
 
 fn fresh_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("sumi-batch-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let dir = common::cli::fresh_dir(&format!("batch-{name}"));
     std::fs::create_dir_all(dir.join("models")).unwrap();
     dir
 }
@@ -96,34 +95,13 @@ fn files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
 }
 
 fn manifest(path: &Path) -> Vec<serde_json::Value> {
-    std::fs::read_to_string(path)
-        .unwrap()
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect()
+    common::cli::read_jsonl(path)
 }
 
 /// Channel `name` of an EXR's first layer, indexed by pixel of the full frame.
 fn channel(path: &Path, name: &str) -> Vec<f32> {
-    let image = exr::prelude::read_all_flat_layers_from_file(path).unwrap();
-    let layer = &image.layer_data[0];
-    let origin = layer.attributes.layer_position;
-    let (w, h) = (layer.size.width(), layer.size.height());
-    let c = layer
-        .channel_data
-        .list
-        .iter()
-        .find(|c| c.name.to_string() == name)
-        .unwrap_or_else(|| panic!("no {name} in {path:?}"));
-    let mut full = vec![if name == "Z" { f32::INFINITY } else { 0.0 }; SIZE * SIZE];
-    for y in 0..h {
-        for x in 0..w {
-            let (fx, fy) = (x as i32 + origin.x(), y as i32 + origin.y());
-            full[fy as usize * SIZE + fx as usize] =
-                c.sample_data.value_by_flat_index(y * w + x).to_f32();
-        }
-    }
-    full
+    let outside = if name == "Z" { f32::INFINITY } else { 0.0 };
+    common::forward::exr_frame_channel(path, name, outside)
 }
 
 fn matrix(v: &serde_json::Value) -> [[f64; 4]; 4] {

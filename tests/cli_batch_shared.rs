@@ -126,9 +126,7 @@ fn three_models_eight_views_two_poses_with_sidecars_that_reproject() {
     let Some(assets) = common::gbuffer::shared_assets() else {
         return;
     };
-    let dir = std::env::temp_dir().join(format!("sumi-batch-shared-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::cli::fresh_dir("batch-shared");
     let models = [
         assets.join("vrm0/Godette_vrm_v4.vrm"),
         assets.join("vrm1/VRMC_materials_mtoon_UV_Animation_Test.vrm"),
@@ -151,11 +149,7 @@ fn three_models_eight_views_two_poses_with_sidecars_that_reproject() {
         "{stderr}"
     );
     let out = dir.join("out");
-    let entries: Vec<serde_json::Value> = std::fs::read_to_string(out.join("manifest.jsonl"))
-        .unwrap()
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect();
+    let entries: Vec<serde_json::Value> = common::cli::read_jsonl(&out.join("manifest.jsonl"));
     assert_eq!(entries.len(), 48, "3 models x 2 poses x 8 views");
     let scenes: Vec<Scene> = models
         .iter()
@@ -202,9 +196,7 @@ fn light_setups_and_vrma_clips_are_job_axes() {
     let Some(assets) = common::gbuffer::shared_assets() else {
         return;
     };
-    let dir = std::env::temp_dir().join(format!("sumi-batch-axes-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::cli::fresh_dir("batch-axes");
     let job = format!(
         "version = 1\noutput = \"out\"\nsize = [96, 96]\nlights = [\"rig\", \"peer\"]\n\n\
          [[models]]\npath = {:?}\n\n[[views]]\nfixed = {{ yaw = 20.0, pitch = 5.0 }}\n\n\
@@ -214,18 +206,9 @@ fn light_setups_and_vrma_clips_are_job_axes() {
     );
     let job_path = dir.join("job.toml");
     std::fs::write(&job_path, job).unwrap();
-    let run = sumi(&["batch", job_path.to_str().unwrap()]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    common::cli::sumi_ok(&["batch", job_path.to_str().unwrap()]);
     let out = dir.join("out");
-    let entries: Vec<serde_json::Value> = std::fs::read_to_string(out.join("manifest.jsonl"))
-        .unwrap()
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect();
+    let entries: Vec<serde_json::Value> = common::cli::read_jsonl(&out.join("manifest.jsonl"));
     assert_eq!(entries.len(), 4, "2 light setups x 2 poses x 1 view");
     let beauty = |i: usize| {
         let path = entries[i]["outputs"][0]["path"]

@@ -302,13 +302,11 @@ fn the_same_render_writes_the_same_bytes_every_time() {
         return;
     };
     let model = assets.join("mtoon-cube/cube.gltf");
-    let dir = std::env::temp_dir().join(format!("sumi-same-bytes-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::cli::fresh_dir("same-bytes");
     let files: Vec<Vec<u8>> = (0..3)
         .map(|i| {
             let out = dir.join(format!("cube{i}.exr"));
-            let run = common::cli::sumi(&[
+            common::cli::sumi_ok(&[
                 "render",
                 model.to_str().unwrap(),
                 "-o",
@@ -318,11 +316,6 @@ fn the_same_render_writes_the_same_bytes_every_time() {
                 "--aov",
                 "normal",
             ]);
-            assert!(
-                run.status.success(),
-                "{}",
-                String::from_utf8_lossy(&run.stderr)
-            );
             std::fs::read(&out).unwrap()
         })
         .collect();

@@ -5,7 +5,6 @@
 
 mod common;
 
-use common::cli::sumi;
 use common::post_scenes::cube;
 use common::scenes::{quad, scene_of};
 use glam::{Mat4, Vec3, Vec4};
@@ -206,16 +205,14 @@ fn transparent_with_z_write_hides_the_transparent_surfaces_behind_it() {
 
 #[test]
 fn the_exr_alpha_of_a_half_transparent_surface_over_the_background_is_its_alpha() {
-    let dir = std::env::temp_dir().join(format!("sumi-fwd-alpha-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::cli::fresh_dir("fwd-alpha");
     let quads = [("Glass", [0.0f32, 0.0, 0.0], 1.0f32, 1.0f32)];
     let material = r#"{"name":"Glass","alphaMode":"BLEND","doubleSided":true,"pbrMetallicRoughness":{"baseColorFactor":[0.8,0.9,1.0,0.5],"metallicFactor":0.0}}"#;
     let glb = common::glb::quads_glb_with_materials(&quads, &[material.to_string()]);
     let model = dir.join("glass.glb");
     std::fs::write(&model, glb).unwrap();
     let out = dir.join("glass.exr");
-    let run = sumi(&[
+    common::cli::sumi_ok(&[
         "render",
         model.to_str().unwrap(),
         "-o",
@@ -225,11 +222,6 @@ fn the_exr_alpha_of_a_half_transparent_surface_over_the_background_is_its_alpha(
         "--data-window",
         "full",
     ]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
     let alpha = common::forward::exr_channel(&out, "A");
     let at = |x: usize, y: usize| alpha[y * 64 + x];
     assert!(

@@ -244,9 +244,7 @@ fn the_mtoon_cube_gets_its_hull_from_sumi_render_and_no_outlines_removes_it() {
         return;
     };
     let model = assets.join("mtoon-cube/cube.gltf");
-    let dir = std::env::temp_dir().join(format!("sumi-hull-cli-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::cli::fresh_dir("hull-cli");
     let render = |name: &str, extra: &[&str]| {
         let out = dir.join(name);
         let mut args = vec![
@@ -264,12 +262,7 @@ fn the_mtoon_cube_gets_its_hull_from_sumi_render_and_no_outlines_removes_it() {
             "full",
         ];
         args.extend_from_slice(extra);
-        let run = common::cli::sumi(&args);
-        assert!(
-            run.status.success(),
-            "{}",
-            String::from_utf8_lossy(&run.stderr)
-        );
+        common::cli::sumi_ok(&args);
         covered(&out)
     };
     let with_hull = render("hull.exr", &[]);

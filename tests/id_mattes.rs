@@ -5,7 +5,6 @@
 
 mod common;
 
-use common::cli::sumi;
 use common::scenes::{quad, scene_of};
 use glam::{Vec3, Vec4};
 use sumi::capture::cryptomatte::{layer_key, name_id};
@@ -117,9 +116,7 @@ fn text_attribute(image: &exr::prelude::FlatImage, name: &str) -> Option<String>
 
 #[test]
 fn cryptomatte_layers_follow_the_definition_and_are_reproducible() {
-    let dir = std::env::temp_dir().join(format!("sumi-crypto-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::cli::fresh_dir("crypto");
     let quads = [
         ("Face", [0.0f32, 0.0, 0.0], 1.0f32, 1.0f32),
         ("Prop", [0.9, -0.4, 0.1], 0.2, 0.2),
@@ -128,7 +125,7 @@ fn cryptomatte_layers_follow_the_definition_and_are_reproducible() {
     std::fs::write(&model, common::glb::quads_glb(&quads)).unwrap();
     let render = |name: &str| {
         let out = dir.join(name);
-        let run = sumi(&[
+        common::cli::sumi_ok(&[
             "render",
             model.to_str().unwrap(),
             "-o",
@@ -144,11 +141,6 @@ fn cryptomatte_layers_follow_the_definition_and_are_reproducible() {
             "--aov",
             "cryptomatte,object",
         ]);
-        assert!(
-            run.status.success(),
-            "{}",
-            String::from_utf8_lossy(&run.stderr)
-        );
         out
     };
     let a = render("a.exr");

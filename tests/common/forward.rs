@@ -28,17 +28,33 @@ pub fn render_beauty(scene: Scene, view: &View) -> Vec<Vec4> {
     beauty
 }
 
-/// Channel `name` of the first layer of the EXR at `path`, over its data window, row-major.
-pub fn exr_channel(path: &Path, name: &str) -> Vec<f32> {
+/// Channel `name` of the first layer of the EXR at `path` over the whole frame (the display
+/// window), row-major: samples are placed by the data window's origin, and pixels outside
+/// it are `outside`.
+pub fn exr_frame_channel(path: &Path, name: &str, outside: f32) -> Vec<f32> {
     let image = exr::prelude::read_all_flat_layers_from_file(path).expect("an EXR");
+    let frame = image.attributes.display_window.size;
     let layer = &image.layer_data[0];
+    let origin = layer.attributes.layer_position;
+    let (w, h) = (layer.size.width(), layer.size.height());
     let channel = layer
         .channel_data
         .list
         .iter()
         .find(|c| c.name.to_string() == name)
         .unwrap_or_else(|| panic!("no channel {name} in {}", path.display()));
-    (0..layer.size.area())
-        .map(|i| channel.sample_data.value_by_flat_index(i).to_f32())
-        .collect()
+    let mut full = vec![outside; frame.width() * frame.height()];
+    for y in 0..h {
+        for x in 0..w {
+            let (fx, fy) = (x as i32 + origin.x(), y as i32 + origin.y());
+            full[fy as usize * frame.width() + fx as usize] =
+                channel.sample_data.value_by_flat_index(y * w + x).to_f32();
+        }
+    }
+    full
+}
+
+/// [`exr_frame_channel`] with 0 outside the data window.
+pub fn exr_channel(path: &Path, name: &str) -> Vec<f32> {
+    exr_frame_channel(path, name, 0.0)
 }

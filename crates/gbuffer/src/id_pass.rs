@@ -5,7 +5,7 @@
 //! draws with an `EQUAL` depth test against the scene depth, so it needs no alpha test and
 //! shades nothing; it runs only in frames that ask for ID mattes.
 
-use crate::base_pass::{raster_state, read_geometry, vertex_input, DEPTH_FORMAT};
+use crate::base_pass::{push_constants, raster_state, read_geometry, vertex_input, DEPTH_FORMAT};
 use crate::deform::SceneGeometry;
 use crate::error::Result;
 use crate::shaders::{self, ids_vert};
@@ -88,11 +88,7 @@ pub fn add_id_pass<'a>(
     pass.color(&mut ids, LoadOp::Clear(ClearValue::Color([0.0; 4])));
     pass.depth_read_only(depth);
     read_geometry(&mut pass, geometry);
-    let posed_buffer = scene
-        .deform
-        .as_ref()
-        .filter(|_| geometry.posed.is_some())
-        .map(|d| d.posed.raw);
+    let posed = geometry.posed.is_some();
     pass.execute(move |ctx| {
         let tables = [
             StaticDescriptor::buffer(
@@ -112,6 +108,7 @@ pub fn add_id_pass<'a>(
             ),
         ];
         ctx.bind_index_buffer_u32(scene.indices.raw);
+        let mut bound: Option<*const Pipeline> = None;
         for d in scene.draws.iter().filter(|d| d.opaque()) {
             let Some(pipeline) = pipelines
                 .pipelines
@@ -119,16 +116,13 @@ pub fn add_id_pass<'a>(
             else {
                 continue;
             };
-            let (buffer, offset) = match (posed_buffer, d.posed_vertex_offset) {
-                (Some(b), Some(o)) => (b, o),
-                _ => (scene.vertices.raw, d.vertex_offset),
-            };
+            let (buffer, offset) = scene.vertex_source(d, posed);
             ctx.bind_vertex_buffer(buffer, 0);
-            ctx.bind_pipeline_with(pipeline, &tables)?;
-            let mut push = [0u8; 8];
-            push[..4].copy_from_slice(&d.instance.to_le_bytes());
-            push[4..].copy_from_slice(&d.material.to_le_bytes());
-            ctx.push_constants(pipeline, &push)?;
+            if bound != Some(pipeline as *const Pipeline) {
+                ctx.bind_pipeline_with(pipeline, &tables)?;
+                bound = Some(pipeline as *const Pipeline);
+            }
+            ctx.push_constants(pipeline, &push_constants(d))?;
             ctx.draw_indexed(d.index_count, d.first_index, offset);
         }
         Ok(())

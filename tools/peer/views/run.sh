@@ -33,7 +33,8 @@ for r in $(seq "$RUNS"); do
   start=$(date +%s.%N)
   SUMI_VALIDATION=0 target/release/sumi batch "$tmp/job.toml" 2>/dev/null
   end=$(date +%s.%N)
-  echo "sumi run $r: $(echo "$VIEWS / ($end - $start)" | bc -l | cut -c1-6) views/s (whole process, $(echo "$end - $start" | bc -l | cut -c1-5) s)"
+  awk -v r="$r" -v n="$VIEWS" -v s="$start" -v e="$end" \
+    'BEGIN { printf "sumi run %s: %.2f views/s (whole process, %.2f s)\n", r, n / (e - s), e - s }'
   echo "three-vrm run $r, no AA: $(node tools/peer/views/run.mjs 768 "$VIEWS" 3 0)"
   echo "three-vrm run $r, MSAA 4x: $(node tools/peer/views/run.mjs 768 "$VIEWS" 3 1)"
 done

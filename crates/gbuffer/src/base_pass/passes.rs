@@ -33,7 +33,9 @@ pub struct GBufferTargets {
     pub height: u32,
 }
 
-fn push_constants(draw: &Draw) -> [u8; 8] {
+/// The push constants of `draw` in every shader that draws the scene: instance row and
+/// material row (`scene_vertex.glsl`'s `Draw` block).
+pub fn push_constants(draw: &Draw) -> [u8; 8] {
     let mut bytes = [0u8; 8];
     bytes[..4].copy_from_slice(&draw.instance.to_le_bytes());
     bytes[4..].copy_from_slice(&draw.material.to_le_bytes());
@@ -81,15 +83,11 @@ pub fn record_draws<'p>(
     let mut tables = scene.table_descriptors(frame, instances, materials);
     tables[0] = StaticDescriptor::buffer(frame, DescriptorKind::UniformBuffer, frame_uniforms);
     let mut bound: Option<*const Pipeline> = None;
-    let posed_buffer = scene.deform.as_ref().filter(|_| posed).map(|d| d.posed.raw);
     let mut vertex_buffer = scene.vertices.raw;
     ctx.bind_vertex_buffer(vertex_buffer, 0);
     ctx.bind_index_buffer_u32(scene.indices.raw);
     for draw in draws {
-        let (buffer, vertex_offset) = match (posed_buffer, draw.posed_vertex_offset) {
-            (Some(b), Some(offset)) => (b, offset),
-            _ => (scene.vertices.raw, draw.vertex_offset),
-        };
+        let (buffer, vertex_offset) = scene.vertex_source(draw, posed);
         if buffer != vertex_buffer {
             ctx.bind_vertex_buffer(buffer, 0);
             vertex_buffer = buffer;

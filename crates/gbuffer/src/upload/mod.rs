@@ -492,6 +492,18 @@ impl GpuScene {
         Ok(())
     }
 
+    /// The vertex buffer and vertex offset `draw` reads: the posed vertices when it deforms
+    /// and the frame ran the deform pass (`posed`), the rest vertices otherwise.
+    pub fn vertex_source(&self, draw: &Draw, posed: bool) -> (vk::Buffer, i32) {
+        match (
+            self.deform.as_ref().filter(|_| posed),
+            draw.posed_vertex_offset,
+        ) {
+            (Some(d), Some(offset)) => (d.posed.raw, offset),
+            _ => (self.vertices.raw, draw.vertex_offset),
+        }
+    }
+
     /// The per-draw descriptors of material `material`: texture slot i at `bindings[i]`
     /// (use the shader's generated binding constants; a shorter list binds fewer slots).
     pub fn material_descriptors(&self, material: u32, bindings: &[u32]) -> Vec<StaticDescriptor> {
