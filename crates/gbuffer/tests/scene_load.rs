@@ -422,6 +422,29 @@ fn look_applies_to_a_loaded_scene_directly() {
     assert_eq!(body.toon.as_ref().unwrap().model, ToonModel::Eyebrow);
 }
 
+#[test]
+fn look_model_authored_keeps_the_model_files_own_material() {
+    let dir = TempDir::new("authored");
+    let model = toon_model(&dir);
+    let plain = load(&model);
+    let look = dir.write(
+        "l.toml",
+        "[[materials]]\nmatch = \"*\"\nmodel = \"eyebrow\"\n\n\
+         [[materials]]\nmatch = \"{Body,Face_Skin}\"\nmodel = \"authored\"\n\
+         rim_exponent = 7.0\n",
+    );
+    let s = scene::load(&model, Some(&look), &Limits::default()).unwrap();
+    for name in ["Body", "Face_Skin"] {
+        let i = s.material_by_name(name).unwrap();
+        assert_eq!(
+            s.materials[i].toon, plain.materials[i].toon,
+            "{name} keeps its own"
+        );
+    }
+    let hair = &s.materials[s.material_by_name("Hair").unwrap()];
+    assert_eq!(hair.toon.as_ref().unwrap().model, ToonModel::Eyebrow);
+}
+
 fn one_primitive(doc: serde_json::Value) -> Scene {
     let dir = TempDir::new("edge");
     let path = write_json(&dir, "m.gltf", &doc);

@@ -35,7 +35,7 @@ pub use avatar::{
 pub use error::SceneError;
 pub use geometry::{Aabb, Primitive, Vertex};
 pub use load::{load, load_vrma};
-pub use look::apply_look;
+pub use look::{apply_look, auto};
 pub use material::{AlphaMode, Material, TextureRef, TextureTransform};
 pub use morph::{Mesh, MorphTarget};
 pub use motion::{Pose, Trs};

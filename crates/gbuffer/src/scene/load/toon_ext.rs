@@ -12,7 +12,7 @@ use serde_json::{Map, Value};
 pub(crate) const EXTENSION: &str = "SUMI_materials_toon";
 
 /// A toon model as written in files (`"body"`, `"face"`, `"hair"`, `"eyebrow"`).
-#[derive(Deserialize, Clone, Copy, Debug)]
+#[derive(Deserialize, Clone, Copy, Debug, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
 pub(crate) enum ModelName {
     Body,

@@ -1,6 +1,7 @@
 //! Look files: TOML that assigns toon models and inputs to a model's materials by name glob,
 //! and head frames by node name, without editing the model. See `docs/toon-materials.md`.
 
+pub mod auto;
 mod outlines;
 mod schema;
 
@@ -10,7 +11,7 @@ use crate::scene::{
     TextureTransform, ToonMaterial, ToonModel, Wrap,
 };
 use glam::Vec3;
-use schema::{LookFile, LookMaterial, LookTexture};
+use schema::{LookFile, LookMaterial, LookModel, LookTexture};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -124,6 +125,11 @@ pub fn apply_look(scene: &mut Scene, look_path: &Path, limits: &Limits) -> Resul
         let Some(merged) = merged else {
             continue;
         };
+        if merged.model == Some(LookModel::Authored) {
+            // The material keeps what the model file gives it; the entry's other keys are
+            // for the toon models and do not apply.
+            continue;
+        }
         let existing = scene.materials[m].toon.clone();
         let toon = apply_entry(existing, &merged, scene, &mut loader).map_err(|e| match e {
             Failure::Look(p) => look_err(format!(
@@ -322,7 +328,10 @@ fn apply_entry(
     scene: &mut Scene,
     loader: &mut Loader,
 ) -> Result<ToonMaterial, Failure> {
-    let model = e.model.map(ToonModel::from);
+    let model = match e.model {
+        Some(LookModel::Toon(m)) => Some(ToonModel::from(m)),
+        Some(LookModel::Authored) | None => None,
+    };
     let mut t = match (existing, model) {
         (Some(t), None) => t,
         (Some(mut t), Some(m)) => {

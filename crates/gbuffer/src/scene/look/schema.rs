@@ -18,6 +18,35 @@ pub(super) struct LookFile {
     pub outlines: Vec<LookOutline>,
 }
 
+/// A `model` value: one of sumi's toon models, or `authored` (the material keeps what the
+/// model file gives it: its MToon or glTF look, or its glTF toon data).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum LookModel {
+    Toon(ModelName),
+    Authored,
+}
+
+impl<'de> Deserialize<'de> for LookModel {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(rename_all = "lowercase")]
+        enum Name {
+            Body,
+            Face,
+            Hair,
+            Eyebrow,
+            Authored,
+        }
+        Ok(match Name::deserialize(d)? {
+            Name::Body => LookModel::Toon(ModelName::Body),
+            Name::Face => LookModel::Toon(ModelName::Face),
+            Name::Hair => LookModel::Toon(ModelName::Hair),
+            Name::Eyebrow => LookModel::Toon(ModelName::Eyebrow),
+            Name::Authored => LookModel::Authored,
+        })
+    }
+}
+
 /// An outline style as written in look files.
 #[derive(Deserialize, Debug, Clone, Copy)]
 #[serde(rename_all = "lowercase")]
@@ -157,7 +186,7 @@ path_or_table!(
 pub(super) struct LookMaterial {
     #[serde(rename = "match")]
     pub pattern: String,
-    pub model: Option<ModelName>,
+    pub model: Option<LookModel>,
     pub ramp: Option<LookRamp>,
     pub shadow_mask: Option<LookTexture>,
     pub shadow_mask_alpha: Option<f32>,
