@@ -1,6 +1,7 @@
 //! `sumi`: the facade over sumi's crates and the frame capture used by the `sumi` CLI.
 #![warn(missing_docs)]
 
+pub mod auto_look;
 pub mod capture;
 pub mod renderer;
 

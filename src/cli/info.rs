@@ -4,7 +4,7 @@
 
 use anyhow::Result;
 use std::path::PathBuf;
-use sumi_gbuffer::scene::{self, Limits};
+use sumi_gbuffer::scene;
 use sumi_gbuffer::upload::{model_and_flags, stencil_bits};
 
 /// Arguments of `sumi info`.
@@ -12,14 +12,22 @@ use sumi_gbuffer::upload::{model_and_flags, stencil_bits};
 pub struct InfoArgs {
     /// The model.
     input: PathBuf,
-    /// A look file.
+    /// A look file, or `auto` (prints every inferred role with its reason, and what falls
+    /// back).
     #[arg(long)]
-    look: Option<PathBuf>,
+    look: Option<sumi::auto_look::LookChoice>,
 }
 
 /// Loads the model and prints its contents.
 pub fn run(args: &InfoArgs) -> Result<()> {
-    let scene = scene::load(&args.input, args.look.as_deref(), &Limits::default())?;
+    let loaded = super::look::load(&args.input, args.look.as_ref())?;
+    if let Some(auto) = &loaded.auto {
+        super::look::print_roles(auto);
+        for line in &loaded.fallbacks {
+            println!("fallback   {line}");
+        }
+    }
+    let scene = loaded.scene;
     let triangles: usize = scene
         .instances
         .iter()

@@ -4,7 +4,7 @@
 use super::view_args::{CameraArgs, LightArgs};
 use anyhow::{Context, Result};
 use std::path::PathBuf;
-use sumi::{FrameRequest, Renderer};
+use sumi::FrameRequest;
 use sumi_core::{Device, DeviceOptions};
 use sumi_gbuffer::encoding::{
     mtoon_rim_bound, FLAG_CASTS_HAIR_SHADOW, FLAG_EYEBROW, FLAG_OUTLINE, FLAG_RECEIVES_HAIR_SHADOW,
@@ -17,9 +17,9 @@ use sumi_gbuffer::GBuffer;
 pub struct InspectArgs {
     /// The model.
     input: PathBuf,
-    /// A look file.
+    /// A look file, or `auto`.
     #[arg(long)]
-    look: Option<PathBuf>,
+    look: Option<sumi::auto_look::LookChoice>,
     /// The pixel, `X,Y` from the top-left.
     #[arg(long, value_parser = parse_pixel)]
     pixel: (u32, u32),
@@ -89,7 +89,7 @@ pub fn run(args: &InspectArgs) -> Result<()> {
         anyhow::bail!("--pixel {x},{y} is outside the {w}x{h} image (x 0..{w}, y 0..{h})");
     }
     let device = Device::new(&DeviceOptions::default()).context("creating the Vulkan device")?;
-    let mut renderer = Renderer::load(&device, &args.input, args.look.as_deref())?;
+    let mut renderer = crate::cli::look::load_renderer(&device, &args.input, args.look.as_ref())?;
     let rig = args.light.rig(renderer.scene(), args.camera.yaw)?;
     renderer.set_lights(&rig)?;
     let view = args.camera.view(renderer.scene(), 0.0, w, h)?;

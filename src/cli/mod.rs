@@ -1,5 +1,6 @@
 //! Argument parsing and dispatch of the `sumi` subcommands.
 
+mod bake;
 mod batch;
 mod bench;
 mod demo;
@@ -7,6 +8,7 @@ mod devices;
 mod info;
 mod info_vrm;
 mod inspect;
+mod look;
 mod motion_args;
 pub(crate) mod render;
 mod view_args;
@@ -41,6 +43,10 @@ enum Command {
     Batch(batch::BatchArgs),
     /// List the Vulkan devices and which one sumi would pick.
     Devices,
+    /// Write a model's automatic toon look (`--auto`) as an editable look file.
+    Look(look::LookArgs),
+    /// Bake maps from a model's own meshes (`face`: the face shadow map).
+    Bake(bake::BakeArgs),
 }
 
 /// Parses a `WIDTHxHEIGHT` size.
@@ -115,6 +121,8 @@ pub fn main() -> ExitCode {
         Command::Bench(args) => bench::run(&args),
         Command::Batch(args) => batch::run(&args),
         Command::Devices => devices::run(),
+        Command::Look(args) => look::run(&args),
+        Command::Bake(args) => bake::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -164,10 +164,9 @@ impl CameraArgs {
                 .avatar
                 .as_ref()
                 .and_then(|a| a.humanoid.node(HumanBone::Head));
-            if let Some(head) = scene.heads.first() {
-                let p = world_of(head.node).transform_point3(Vec3::ZERO);
-                (p - Vec3::Y * height * 0.04, height * 0.16)
-            } else if let Some(node) = humanoid_head {
+            // The humanoid head first: a look (automatic or not) may add a head frame on
+            // the same bone, and the framing must not change with the look.
+            if let Some(node) = humanoid_head {
                 // The humanoid head bone sits at the base of the head: frame from the top of
                 // the model down past the bone by a third of the head or 12 % of the height.
                 let p = world_of(node).transform_point3(Vec3::ZERO);
@@ -177,6 +176,9 @@ impl CameraArgs {
                     Vec3::new(p.x, (top + bottom) * 0.5, p.z),
                     (top - bottom) * 0.55,
                 )
+            } else if let Some(head) = scene.heads.first() {
+                let p = world_of(head.node).transform_point3(Vec3::ZERO);
+                (p - Vec3::Y * height * 0.04, height * 0.16)
             } else {
                 bail!(
                     "--portrait needs a head node (a VRM humanoid head, SUMI_materials_toon or \

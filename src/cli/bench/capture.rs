@@ -80,7 +80,7 @@ pub fn run(
     // Startup: device, load, upload, pipelines, first frame, first file written.
     let start = Instant::now();
     let device = Device::new(&DeviceOptions::default()).context("creating the Vulkan device")?;
-    let mut renderer = Renderer::load(&device, model, args.look.as_deref())?;
+    let mut renderer = crate::cli::look::load_renderer(&device, model, args.look.as_ref())?;
     renderer.set_lights(&LightRig::key_fill_rim())?;
     renderer.set_view(&turntable_view(&renderer, 0, frames, w, h))?;
     let first = renderer.render(&request)?;

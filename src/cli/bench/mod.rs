@@ -29,9 +29,9 @@ pub struct BenchArgs {
     /// A glTF / GLB / VRM model: measure its whole pipeline (else the core demo graph).
     #[arg(long)]
     model: Option<PathBuf>,
-    /// A look file for the model.
+    /// A look file for the model, or `auto`.
     #[arg(long, requires = "model")]
-    look: Option<PathBuf>,
+    look: Option<sumi::auto_look::LookChoice>,
     /// Frame size [default: 1920x1080; 960x540 with --soak].
     #[arg(long, value_parser = super::parse_size)]
     size: Option<(u32, u32)>,

@@ -5,7 +5,7 @@ use super::{ms, BenchArgs, LightingArg, Report, Row};
 use anyhow::{Context, Result};
 use glam::Vec3;
 use std::path::Path;
-use sumi::{FrameRequest, Renderer};
+use sumi::FrameRequest;
 use sumi_core::{Device, DeviceOptions};
 use sumi_gbuffer::scene::motion::MotionPlayer;
 use sumi_gbuffer::scene::LightKind;
@@ -35,7 +35,7 @@ pub(super) fn rig(count: usize, shadows: bool, bounds: &sumi_gbuffer::scene::Aab
 pub fn run(args: &BenchArgs, model: &Path) -> Result<Report> {
     let (width, height) = args.frame_size();
     let device = Device::new(&DeviceOptions::default()).context("creating the Vulkan device")?;
-    let mut renderer = Renderer::load(&device, model, args.look.as_deref())?;
+    let mut renderer = crate::cli::look::load_renderer(&device, model, args.look.as_ref())?;
     let bounds = renderer.scene().bounds;
     let view = args.camera.view(renderer.scene(), 0.0, width, height)?;
     renderer.set_view(&view)?;

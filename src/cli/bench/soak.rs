@@ -8,7 +8,7 @@ use anyhow::{Context, Result};
 use serde::Serialize;
 use std::path::PathBuf;
 use std::time::Instant;
-use sumi::{FrameRequest, Renderer};
+use sumi::FrameRequest;
 use sumi_core::{Device, DeviceOptions};
 
 /// Frame size of a soak unless `--size` says otherwise.
@@ -131,7 +131,7 @@ pub fn run(args: &BenchArgs, frames: usize) -> Result<()> {
     let (w, h) = args.size.unwrap_or(SOAK_SIZE);
     let model = args.model.clone().unwrap_or_else(default_model);
     let device = Device::new(&DeviceOptions::default()).context("creating the Vulkan device")?;
-    let mut renderer = Renderer::load(&device, &model, args.look.as_deref())?;
+    let mut renderer = crate::cli::look::load_renderer(&device, &model, args.look.as_ref())?;
     let bounds = renderer.scene().bounds;
     renderer.set_lights(&super::scene::rig(1, true, &bounds))?;
     let request = FrameRequest::new(w, h);

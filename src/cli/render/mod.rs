@@ -15,9 +15,10 @@ use anyhow::{Context, Result};
 use frames::{frame_path, parse_range, FrameRange};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
+use sumi::auto_look::LookChoice;
 use sumi::capture::cryptomatte::CryptoNames;
 use sumi::capture::{Aov, DataWindow, ExrCompression, ExrFormat, ExrHeader};
-use sumi::{FrameRequest, Renderer};
+use sumi::FrameRequest;
 use sumi_core::{Device, DeviceOptions};
 use sumi_gbuffer::scene::motion::MotionPlayer;
 use sumi_gbuffer::scene::Pose;
@@ -29,9 +30,10 @@ use writer::{Encoding, WriteJob, Writer};
 pub struct RenderArgs {
     /// The model: glTF (.gltf with its files), GLB or VRM.
     input: PathBuf,
-    /// A look file (TOML) assigning toon materials by material-name globs.
+    /// The look: a look file (TOML) assigning toon materials by material-name globs, or
+    /// `auto` to infer one from the model (cached by the file's hash).
     #[arg(long)]
-    look: Option<PathBuf>,
+    look: Option<LookChoice>,
     /// Output file, .exr (scene-linear) or .png (display-transformed); several frames need a
     /// `#` run in the name for the zero-padded frame number, e.g. `out/turn_###.exr`.
     #[arg(short, long)]
@@ -222,7 +224,7 @@ fn folder_of(path: &Path) -> &Path {
 /// many were written (every one of them complete).
 fn render_frames(args: &RenderArgs, frames: &[u32], paths: &[PathBuf]) -> Result<usize> {
     let device = Device::new(&DeviceOptions::default()).context("creating the Vulkan device")?;
-    let mut renderer = Renderer::load(&device, &args.input, args.look.as_deref())?;
+    let mut renderer = crate::cli::look::load_renderer(&device, &args.input, args.look.as_ref())?;
     let (w, h) = args.size;
     let n = args.supersample;
     let rig = args.light.rig(renderer.scene(), args.camera.yaw)?;

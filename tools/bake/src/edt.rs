@@ -2,7 +2,9 @@
 //! of Sampled Functions", 2012): the lower envelope of parabolas in 1D, applied separably
 //! (columns, then rows), linear in the number of texels.
 //!
-//! Distances are measured between texel centres, in texels.
+//! Distances are measured between texel centres, in texels. The same envelope also gives the
+//! nearest lit texel itself (the feature transform), which the mesh bakers use to fill the
+//! texels no triangle covers.
 
 use crate::mask::Mask;
 
@@ -56,25 +58,61 @@ fn squared_distance_transform(mask: &Mask) -> Vec<f64> {
     let n = width.max(height);
     let mut scratch = Envelope::with_capacity(n);
     let mut line = vec![0.0; n];
-    let mut out = vec![0.0; n];
 
     // Columns.
     for x in 0..width {
         for y in 0..height {
             line[y] = grid[y * width + x];
         }
-        scratch.transform(&line[..height], &mut out[..height]);
-        for y in 0..height {
-            grid[y * width + x] = out[y];
-        }
+        scratch.transform(&line[..height], |y, _, d| grid[y * width + x] = d);
     }
     // Rows.
     for row in grid.chunks_exact_mut(width.max(1)) {
         line[..width].copy_from_slice(row);
-        scratch.transform(&line[..width], &mut out[..width]);
-        row.copy_from_slice(&out[..width]);
+        scratch.transform(&line[..width], |x, _, d| row[x] = d);
     }
     grid
+}
+
+/// For each texel, the row-major index of the lit texel of `mask` whose centre is nearest
+/// (itself on lit texels), by exact Euclidean distance; `None` when the mask has no lit
+/// texel. Linear in the number of texels. Ties go to the lit texel found first by the
+/// envelope (a fixed, deterministic choice).
+pub(crate) fn nearest_lit(mask: &Mask) -> Option<Vec<usize>> {
+    let width = mask.width() as usize;
+    let height = mask.height() as usize;
+    if !mask.lit().contains(&true) {
+        return None;
+    }
+    let n = width.max(height);
+    let mut scratch = Envelope::with_capacity(n);
+    let mut line = vec![0.0; n];
+    // Per texel: the squared distance to the nearest lit texel of its column, and that
+    // texel's row.
+    let mut column_d = vec![f64::INFINITY; width * height];
+    let mut column_row = vec![0usize; width * height];
+
+    for x in 0..width {
+        for (y, l) in line[..height].iter_mut().enumerate() {
+            *l = if mask.lit()[y * width + x] {
+                0.0
+            } else {
+                f64::INFINITY
+            };
+        }
+        scratch.transform(&line[..height], |y, p, d| {
+            column_d[y * width + x] = d;
+            column_row[y * width + x] = p;
+        });
+    }
+    let mut nearest = vec![0usize; width * height];
+    for y in 0..height {
+        let row = y * width..(y + 1) * width;
+        line[..width].copy_from_slice(&column_d[row.clone()]);
+        let (rows, out) = (&column_row[row.clone()], &mut nearest[row]);
+        scratch.transform(&line[..width], |x, p, _| out[x] = rows[p] * width + p);
+    }
+    Some(nearest)
 }
 
 /// Scratch space for the 1D lower-envelope transform.
@@ -94,10 +132,12 @@ impl Envelope {
         }
     }
 
-    /// `out[q] = min_p (q - p)^2 + f[p]` over the finite samples `f[p]`; `INFINITY`
-    /// everywhere when no sample is finite. Infinite samples are left out of the envelope
-    /// instead of being stood in for by a large number, which keeps the arithmetic exact.
-    fn transform(&mut self, f: &[f64], out: &mut [f64]) {
+    /// Calls `emit(q, p, d)` for every `q` in `0..f.len()`, in order, with
+    /// `d = min_p (q - p)^2 + f[p]` over the finite samples `f[p]` and `p` the minimiser;
+    /// `d = INFINITY` (and `p = 0`) everywhere when no sample is finite. Infinite samples are
+    /// left out of the envelope instead of being stood in for by a large number, which keeps
+    /// the arithmetic exact.
+    fn transform(&mut self, f: &[f64], mut emit: impl FnMut(usize, usize, f64)) {
         let (v, z) = (&mut self.v, &mut self.z);
         v.clear();
         z.clear();
@@ -123,19 +163,19 @@ impl Envelope {
             z.push(s);
         }
         if v.is_empty() {
-            out.fill(f64::INFINITY);
+            (0..f.len()).for_each(|q| emit(q, 0, f64::INFINITY));
             return;
         }
         z.push(f64::INFINITY);
         let mut k = 0;
-        for (q, o) in out.iter_mut().enumerate() {
+        for q in 0..f.len() {
             let qf = q as f64;
             while z[k + 1] < qf {
                 k += 1;
             }
             let p = v[k];
             let d = qf - p as f64;
-            *o = d * d + f[p];
+            emit(q, p, d * d + f[p]);
         }
     }
 }

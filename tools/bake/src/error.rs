@@ -72,6 +72,24 @@ pub enum BakeError {
         /// The length actually given.
         found: usize,
     },
+    /// An image could not be encoded in memory (no file involved).
+    #[error("{name}: encoding the PNG failed: {source}")]
+    Encode {
+        /// What was being encoded.
+        name: String,
+        /// The underlying error.
+        source: image::ImageError,
+    },
+    /// A mesh given to a mesh baker (or the head proxy that goes with it) is invalid: counts
+    /// that do not match, an index out of range, a number that is not finite, or a mesh
+    /// that covers no texel. The message names the field and the element.
+    #[error("{name}: {message}")]
+    Mesh {
+        /// The input: "face mesh", "hair mesh" or "head proxy".
+        name: String,
+        /// What is wrong.
+        message: String,
+    },
     /// A baker option is out of range.
     #[error("invalid option: {0}")]
     InvalidOptions(String),
@@ -96,6 +114,13 @@ pub enum BakeError {
 }
 
 impl BakeError {
+    pub(crate) fn mesh(name: &str, message: impl Into<String>) -> Self {
+        Self::Mesh {
+            name: name.to_owned(),
+            message: message.into(),
+        }
+    }
+
     pub(crate) fn io(path: impl Into<PathBuf>, source: io::Error) -> Self {
         Self::Io {
             path: path.into(),

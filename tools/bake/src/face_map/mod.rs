@@ -130,6 +130,15 @@ impl FaceMap {
             .expect("values hold width * height texels")
     }
 
+    /// The map encoded as a 16-bit grayscale PNG (see [`to_image16`](Self::to_image16)), in
+    /// memory: the bytes [`to_png16`](Self::to_png16) writes, for a caller that caches them.
+    pub fn to_png16_bytes(&self) -> Result<Vec<u8>, BakeError> {
+        crate::png::png_bytes(
+            image::DynamicImage::ImageLuma16(self.to_image16()),
+            "face map",
+        )
+    }
+
     /// Writes the map as a 16-bit grayscale PNG (see [`to_image16`](Self::to_image16)),
     /// atomically: a temporary file in the same folder, renamed over `path`.
     pub fn to_png16(&self, path: impl AsRef<Path>) -> Result<(), BakeError> {

@@ -3,6 +3,8 @@
 
 use std::path::PathBuf;
 
+pub mod mesh;
+
 /// A small deterministic PRNG (xorshift64*), so the tests need no extra crate.
 pub struct Rng(u64);
 

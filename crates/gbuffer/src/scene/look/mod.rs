@@ -2,6 +2,7 @@
 //! and head frames by node name, without editing the model. See `docs/toon-materials.md`.
 
 pub mod auto;
+mod face_projection;
 mod outlines;
 mod schema;
 
@@ -110,6 +111,7 @@ pub fn apply_look(scene: &mut Scene, look_path: &Path, limits: &Limits) -> Resul
         textures: HashMap::new(),
         decoded: scene.images.iter().map(|i| i.rgba8.len() as u64).sum(),
     };
+    let mut projections = Vec::new();
     for m in 0..scene.materials.len() {
         let name = scene.materials[m].name.clone();
         let mut merged: Option<LookMaterial> = None;
@@ -139,9 +141,20 @@ pub fn apply_look(scene: &mut Scene, look_path: &Path, limits: &Limits) -> Resul
             Failure::Scene(e) => e,
         })?;
         scene.materials[m].toon = Some(toon);
+        if let Some(p) = merged.face_shadow_projection {
+            projections.push((m, name, p));
+        }
     }
     if let Some(problem) = unresolved_head(scene) {
         return Err(look_err(problem));
+    }
+    for (m, name, p) in projections {
+        let projection = auto::FaceProjection {
+            centre: p.centre,
+            half_size: p.half_size,
+        };
+        face_projection::apply(scene, m, projection)
+            .map_err(|problem| look_err(format!("material {name:?}: {problem}")))?;
     }
     outlines::apply(scene, &look.outlines).map_err(look_err)
 }

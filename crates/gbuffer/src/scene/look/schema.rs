@@ -180,6 +180,15 @@ path_or_table!(
     }
 );
 
+/// `face_shadow_projection = { centre = [x, y, z], half_size = s }`: the face shadow map
+/// is read through the head projection (head space, metres) instead of the face's UVs.
+#[derive(Deserialize, Debug, Clone, Copy)]
+#[serde(deny_unknown_fields)]
+pub(super) struct ProjectionTable {
+    pub centre: [f32; 3],
+    pub half_size: f32,
+}
+
 /// A `[[materials]]` entry: a glob and the toon keys it sets.
 #[derive(Deserialize, Debug, Clone, Default)]
 #[serde(deny_unknown_fields)]
@@ -194,6 +203,7 @@ pub(super) struct LookMaterial {
     pub ao_intensity: Option<f32>,
     pub face_shadow_map: Option<LookTexture>,
     pub face_shadow_smoothing: Option<f32>,
+    pub face_shadow_projection: Option<ProjectionTable>,
     pub head: Option<String>,
     pub highlight_mask: Option<LookTexture>,
     pub highlight_intensity: Option<f32>,
@@ -230,6 +240,7 @@ impl LookMaterial {
             ao_intensity,
             face_shadow_map,
             face_shadow_smoothing,
+            face_shadow_projection,
             head,
             highlight_mask,
             highlight_intensity,

@@ -2,7 +2,7 @@
 //! sits relative to the head, and the first-person annotations on its meshes.
 
 use super::head_frame::HeadFrame;
-use super::rest_geometry::rest_vertices;
+use super::rest_geometry::{rest_vertices, used_vertices};
 use crate::scene::{AnnotationTarget, FirstPersonType, Instance, Scene};
 use glam::Vec3;
 
@@ -35,7 +35,8 @@ pub fn gather(scene: &Scene, head: Option<&HeadFrame>) -> Vec<Evidence> {
         let primitive = &scene.primitives[instance.primitive];
         let m = primitive.material;
         let Some(e) = out.get_mut(m) else { continue };
-        e.vertices += primitive.vertices.len();
+        let used = used_vertices(primitive);
+        e.vertices += used.iter().filter(|u| **u).count();
         if third_person_only(scene, instance) {
             e.third_person_only = true;
         }
@@ -48,10 +49,11 @@ pub fn gather(scene: &Scene, head: Option<&HeadFrame>) -> Vec<Evidence> {
         let (Some(head), Some(under_head)) = (head, &under_head) else {
             continue;
         };
-        let (on_head, total) = head_weights(scene, instance, under_head);
+        let (on_head, total) = head_weights(scene, instance, under_head, &used);
         head_weight[m] += on_head;
         total_weight[m] += total;
-        for (p, _) in rest_vertices(scene, instance) {
+        let rest = rest_vertices(scene, instance);
+        for ((p, _), _) in rest.into_iter().zip(&used).filter(|(_, u)| **u) {
             position_sum[m] += head.to_head_space(p);
         }
     }
@@ -90,13 +92,19 @@ fn subtree(scene: &Scene, root: usize) -> Vec<bool> {
 
 /// The skin weight of `instance` on head nodes, and its total weight (rigid vertices count
 /// 1 each, on the head when the instance's node is).
-fn head_weights(scene: &Scene, instance: &Instance, under_head: &[bool]) -> (f64, f64) {
+fn head_weights(
+    scene: &Scene,
+    instance: &Instance,
+    under_head: &[bool],
+    used: &[bool],
+) -> (f64, f64) {
     let primitive = &scene.primitives[instance.primitive];
     let skin = instance.skin.and_then(|s| scene.skins.get(s));
     match (skin, &primitive.skin) {
         (Some(skin), Some(weights)) => {
             let (mut head, mut total) = (0.0f64, 0.0f64);
-            for (joints, ws) in weights.joints.iter().zip(&weights.weights) {
+            let vertices = weights.joints.iter().zip(&weights.weights).zip(used);
+            for ((joints, ws), _) in vertices.filter(|(_, u)| **u) {
                 for (j, w) in joints.iter().zip(ws) {
                     let w = f64::from(*w);
                     total += w;
@@ -109,7 +117,7 @@ fn head_weights(scene: &Scene, instance: &Instance, under_head: &[bool]) -> (f64
             (head, total)
         }
         _ => {
-            let n = primitive.vertices.len() as f64;
+            let n = used.iter().filter(|u| **u).count() as f64;
             (if under_head[instance.node] { n } else { 0.0 }, n)
         }
     }

@@ -1,7 +1,7 @@
 //! The head frame the automatic look uses: the head node and the face's front and right
 //! vectors, from the humanoid head bone (or a head frame the model already has).
 
-use crate::scene::{HumanBone, Scene};
+use crate::scene::{Head, HumanBone, Scene};
 use glam::{Mat4, Vec3};
 
 /// Where the head is and which way it faces.
@@ -56,6 +56,17 @@ impl HeadFrame {
             Some(_) => "the humanoid has no head bone".into(),
             None => "the model is not a VRM avatar and has no head frame".into(),
         })
+    }
+
+    /// The frame of one of the scene's head frames.
+    pub fn of_head(scene: &Scene, head: &Head) -> HeadFrame {
+        HeadFrame::new(
+            scene,
+            head.node,
+            head.local_front.normalize_or_zero(),
+            head.local_right.normalize_or_zero(),
+            format!("head frame {:?}", head.name),
+        )
     }
 
     fn new(

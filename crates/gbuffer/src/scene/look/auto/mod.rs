@@ -6,12 +6,14 @@
 
 mod evidence;
 mod head_frame;
+mod projection;
 mod rest_geometry;
 mod roles;
 mod write;
 
 pub use evidence::Evidence;
 pub use head_frame::HeadFrame;
+pub use projection::{uv_set_1_user, FaceProjection};
 pub use rest_geometry::{head_space_triangles, rest_vertices, HeadSpaceTriangles};
 pub use roles::{roles_from_name, NameMatch, Role};
 pub use write::{write_look, LookImages, AUTO_HEAD};

@@ -18,6 +18,17 @@ pub struct HeadSpaceTriangles {
     pub indices: Vec<u32>,
 }
 
+/// Which vertices of `primitive` its indices use.
+pub(super) fn used_vertices(primitive: &crate::scene::Primitive) -> Vec<bool> {
+    let mut used = vec![false; primitive.vertices.len()];
+    for &i in &primitive.indices {
+        if let Some(u) = used.get_mut(i as usize) {
+            *u = true;
+        }
+    }
+    used
+}
+
 /// The rest-pose world position and normal of every vertex of `instance`.
 pub fn rest_vertices(scene: &Scene, instance: &Instance) -> Vec<(Vec3, Vec3)> {
     let primitive = &scene.primitives[instance.primitive];
@@ -78,17 +89,22 @@ pub fn head_space_triangles(
         if primitive.material != material {
             continue;
         }
-        let base = out.positions.len() as u32;
-        for ((p, n), v) in rest_vertices(scene, instance)
-            .into_iter()
-            .zip(&primitive.vertices)
-        {
-            out.positions.push(head.to_head_space(p).to_array());
-            out.normals.push(head.dir_to_head_space(n).to_array());
-            out.uvs.push(v.uv0);
+        // Primitives may share one vertex buffer: keep only the vertices the indices use.
+        let mut remap = vec![u32::MAX; primitive.vertices.len()];
+        let rest = rest_vertices(scene, instance);
+        for &i in &primitive.indices {
+            let Some(slot) = remap.get_mut(i as usize) else {
+                continue;
+            };
+            if *slot == u32::MAX {
+                *slot = out.positions.len() as u32;
+                let (p, n) = rest[i as usize];
+                out.positions.push(head.to_head_space(p).to_array());
+                out.normals.push(head.dir_to_head_space(n).to_array());
+                out.uvs.push(primitive.vertices[i as usize].uv0);
+            }
+            out.indices.push(*slot);
         }
-        out.indices
-            .extend(primitive.indices.iter().map(|i| base + *i));
     }
     out
 }

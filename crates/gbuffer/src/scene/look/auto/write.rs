@@ -1,6 +1,6 @@
 //! Writes an automatic look as an ordinary, commented look file that a user can edit.
 
-use super::{AutoLook, MaterialRole, Role};
+use super::{AutoLook, FaceProjection, MaterialRole, Role};
 use crate::scene::{Material, Scene, ToonModel};
 use std::collections::HashMap;
 use std::fmt::Write;
@@ -22,6 +22,9 @@ pub struct LookImages {
     pub face_maps: HashMap<usize, String>,
     /// Hair highlight bands made from the hair meshes.
     pub hair_masks: HashMap<usize, String>,
+    /// Face maps baked in the head projection (the face's own UVs were mirrored or
+    /// asymmetric), with the projection.
+    pub face_projections: HashMap<usize, FaceProjection>,
 }
 
 /// The look file text for `auto` on `scene`. `source` names the model in the header.
@@ -105,6 +108,14 @@ fn entry(
         if let Some(file) = face_map {
             let _ = writeln!(s, "face_shadow_map = {}", quote(file));
             let _ = writeln!(s, "face_shadow_smoothing = {FACE_SMOOTHING}");
+            if let Some(p) = images.face_projections.get(&m.material) {
+                let _ = writeln!(
+                    s,
+                    "face_shadow_projection = {{ centre = {}, half_size = {} }}",
+                    vec3(p.centre),
+                    round6(p.half_size)
+                );
+            }
         }
     }
     if model == ToonModel::Hair && toon.is_none_or(|t| t.highlight_mask.is_none()) {
@@ -152,10 +163,12 @@ fn quote(text: &str) -> String {
 }
 
 fn vec3(v: [f32; 3]) -> String {
-    let n = |x: f32| {
-        let r = (x * 1e6).round() / 1e6;
-        let r = if r == 0.0 { 0.0 } else { r };
-        format!("{r:?}")
-    };
-    format!("[{}, {}, {}]", n(v[0]), n(v[1]), n(v[2]))
+    format!("[{}, {}, {}]", round6(v[0]), round6(v[1]), round6(v[2]))
+}
+
+/// A number rounded to 6 decimals, written so TOML reads it as a float.
+fn round6(x: f32) -> String {
+    let r = (x * 1e6).round() / 1e6;
+    let r = if r == 0.0 { 0.0 } else { r };
+    format!("{r:?}")
 }

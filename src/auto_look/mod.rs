@@ -1,0 +1,132 @@
+//! The automatic toon look (`--look auto`, `sumi look --auto`): the roles inferred by
+//! [`sumi_gbuffer::scene::auto`], the face shadow map and hair highlight band baked from the
+//! avatar's own meshes, written as an ordinary look file (with its images beside it) and
+//! applied like one. `docs/auto-look.md` describes the rules.
+
+mod cache;
+mod images;
+
+pub use cache::{cache_root, CACHE_ENV};
+pub use images::{make_images, MadeImage, MadeImages};
+
+use anyhow::{Context, Result};
+use std::path::{Path, PathBuf};
+use std::str::FromStr;
+use sumi_gbuffer::scene::auto::{write_look, AutoLook};
+use sumi_gbuffer::scene::{self, Limits, Scene};
+
+/// Which look a render uses.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum LookChoice {
+    /// A look file.
+    File(PathBuf),
+    /// The automatic look, made from the model itself (cached by the model file's hash).
+    Auto,
+}
+
+impl FromStr for LookChoice {
+    type Err = String;
+    /// `auto` is the automatic look; anything else is a look file's path (write `./auto`
+    /// for a file named `auto`).
+    fn from_str(text: &str) -> Result<Self, String> {
+        match text {
+            "" => Err("the look must be `auto` or a look file's path".into()),
+            "auto" => Ok(LookChoice::Auto),
+            path => Ok(LookChoice::File(PathBuf::from(path))),
+        }
+    }
+}
+
+/// A scene loaded with its look, and what the automatic look found.
+pub struct LoadedScene {
+    /// The scene, look applied.
+    pub scene: Scene,
+    /// The inference, when the look was automatic.
+    pub auto: Option<AutoLook>,
+    /// What fell back and why (automatic look only): one line per feature.
+    pub fallbacks: Vec<String>,
+    /// The look file that was applied (a cache entry for the automatic look).
+    pub look_file: Option<PathBuf>,
+}
+
+/// Loads `model` with `look` (none, a file, or the automatic look).
+pub fn load_scene(model: &Path, look: Option<&LookChoice>, limits: &Limits) -> Result<LoadedScene> {
+    match look {
+        None => Ok(LoadedScene {
+            scene: scene::load(model, None, limits)?,
+            auto: None,
+            fallbacks: Vec::new(),
+            look_file: None,
+        }),
+        Some(LookChoice::File(path)) => Ok(LoadedScene {
+            scene: scene::load(model, Some(path), limits)?,
+            auto: None,
+            fallbacks: Vec::new(),
+            look_file: Some(path.clone()),
+        }),
+        Some(LookChoice::Auto) => load_auto(model, limits),
+    }
+}
+
+/// The automatic look: infer, then apply the cached look file for this model (made first
+/// when the cache has none).
+fn load_auto(model: &Path, limits: &Limits) -> Result<LoadedScene> {
+    let mut scene = scene::load(model, None, limits)?;
+    let auto = AutoLook::infer(&scene);
+    let entry = cache::entry_for(model, limits)?;
+    let look_file = entry.join(cache::LOOK_FILE);
+    let mut fallbacks = auto.fallbacks();
+    if look_file.is_file() {
+        fallbacks.extend(cache::read_notes(&entry));
+    } else {
+        let made = make_images(&scene, &auto, "");
+        let text = write_look(&scene, &auto, &made.look_images(), &source_name(model));
+        fallbacks.extend(made.notes.iter().cloned());
+        cache::store(&entry, &text, &made, &made.notes)?;
+    }
+    scene::apply_look(&mut scene, &look_file, limits)
+        .with_context(|| format!("applying the automatic look {}", look_file.display()))?;
+    Ok(LoadedScene {
+        scene,
+        auto: Some(auto),
+        fallbacks,
+        look_file: Some(look_file),
+    })
+}
+
+/// Writes the automatic look of `model` to `out` (a `.look.toml`), its images beside it,
+/// named after `out`'s stem. Returns the inference and the fallback lines.
+pub fn write_auto_look(
+    model: &Path,
+    out: &Path,
+    limits: &Limits,
+) -> Result<(AutoLook, Vec<String>)> {
+    let scene = scene::load(model, None, limits)?;
+    let auto = AutoLook::infer(&scene);
+    let stem = out
+        .file_name()
+        .and_then(|n| n.to_str())
+        .map(|n| n.trim_end_matches(".toml").trim_end_matches(".look"))
+        .filter(|s| !s.is_empty())
+        .unwrap_or("auto");
+    let made = make_images(&scene, &auto, &format!("{stem}."));
+    let text = write_look(&scene, &auto, &made.look_images(), &source_name(model));
+    let folder = out
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    for image in &made.files {
+        cache::write_atomically(&folder.join(&image.file), &image.png)?;
+    }
+    cache::write_atomically(out, text.as_bytes())?;
+    let mut fallbacks = auto.fallbacks();
+    fallbacks.extend(made.notes);
+    Ok((auto, fallbacks))
+}
+
+fn source_name(model: &Path) -> String {
+    model.file_name().map_or_else(
+        || model.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    )
+}
