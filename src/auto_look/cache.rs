@@ -41,8 +41,8 @@ pub fn cache_root() -> PathBuf {
     std::env::temp_dir().join("sumi-cache")
 }
 
-/// The entry folder of `model` (it may not exist yet).
-pub(super) fn entry_for(model: &Path, limits: &Limits) -> Result<PathBuf> {
+/// The entry folder of `model` under `root` (it may not exist yet).
+pub(super) fn entry_for(model: &Path, limits: &Limits, root: &Path) -> Result<PathBuf> {
     let len = std::fs::metadata(model)
         .with_context(|| format!("reading {}", model.display()))?
         .len();
@@ -57,7 +57,7 @@ pub(super) fn entry_for(model: &Path, limits: &Limits) -> Result<PathBuf> {
     hash.update(VERSION.as_bytes());
     hash.update(&bytes);
     let hex: String = hash.finalize().iter().map(|b| format!("{b:02x}")).collect();
-    Ok(cache_root().join("auto-look").join(hex))
+    Ok(root.join("auto-look").join(hex))
 }
 
 /// The notes stored with an entry.

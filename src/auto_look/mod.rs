@@ -49,8 +49,19 @@ pub struct LoadedScene {
     pub look_file: Option<PathBuf>,
 }
 
-/// Loads `model` with `look` (none, a file, or the automatic look).
+/// Loads `model` with `look` (none, a file, or the automatic look, cached under
+/// [`cache_root`]).
 pub fn load_scene(model: &Path, look: Option<&LookChoice>, limits: &Limits) -> Result<LoadedScene> {
+    load_scene_with_cache(model, look, limits, &cache_root())
+}
+
+/// [`load_scene`] with the automatic look's cache under `cache`.
+pub fn load_scene_with_cache(
+    model: &Path,
+    look: Option<&LookChoice>,
+    limits: &Limits,
+    cache: &Path,
+) -> Result<LoadedScene> {
     match look {
         None => Ok(LoadedScene {
             scene: scene::load(model, None, limits)?,
@@ -64,16 +75,16 @@ pub fn load_scene(model: &Path, look: Option<&LookChoice>, limits: &Limits) -> R
             fallbacks: Vec::new(),
             look_file: Some(path.clone()),
         }),
-        Some(LookChoice::Auto) => load_auto(model, limits),
+        Some(LookChoice::Auto) => load_auto(model, limits, cache),
     }
 }
 
 /// The automatic look: infer, then apply the cached look file for this model (made first
 /// when the cache has none).
-fn load_auto(model: &Path, limits: &Limits) -> Result<LoadedScene> {
+fn load_auto(model: &Path, limits: &Limits, cache: &Path) -> Result<LoadedScene> {
     let mut scene = scene::load(model, None, limits)?;
     let auto = AutoLook::infer(&scene);
-    let entry = cache::entry_for(model, limits)?;
+    let entry = cache::entry_for(model, limits, cache)?;
     let look_file = entry.join(cache::LOOK_FILE);
     let mut fallbacks = auto.fallbacks();
     if look_file.is_file() {

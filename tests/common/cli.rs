@@ -5,12 +5,20 @@ use std::process::{Command, Output};
 /// Runs `sumi ARGS` with `SUMI_VALIDATION=1` (and no persistent pipeline cache) and returns
 /// its output.
 pub fn sumi(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sumi"))
+    sumi_with(args, &[])
+}
+
+/// [`sumi`] with extra environment variables.
+pub fn sumi_with(args: &[&str], env: &[(&str, &std::path::Path)]) -> Output {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_sumi"));
+    command
         .env("SUMI_VALIDATION", "1")
         .env("SUMI_PIPELINE_CACHE", "0")
-        .args(args)
-        .output()
-        .expect("the sumi binary runs")
+        .args(args);
+    for (key, value) in env {
+        command.env(key, value);
+    }
+    command.output().expect("the sumi binary runs")
 }
 
 /// [`sumi`], asserting that it succeeded (the assertion message is its stderr).

@@ -3,7 +3,7 @@
 
 use super::head_frame::HeadFrame;
 use super::rest_geometry::{rest_vertices, used_vertices};
-use crate::scene::{AnnotationTarget, FirstPersonType, Instance, Scene};
+use crate::scene::{AlphaMode, AnnotationTarget, FirstPersonType, Instance, Scene};
 use glam::Vec3;
 
 /// The measured facts about one material.
@@ -22,11 +22,20 @@ pub struct Evidence {
     pub third_person_only: bool,
     /// The names of the meshes that draw it.
     pub mesh_names: Vec<String>,
+    /// It is transparent (BLEND): drawn by the forward pass, outside the G-buffer.
+    pub transparent: bool,
 }
 
 /// The evidence for every material of `scene`, in material order.
 pub fn gather(scene: &Scene, head: Option<&HeadFrame>) -> Vec<Evidence> {
-    let mut out = vec![Evidence::default(); scene.materials.len()];
+    let mut out: Vec<Evidence> = scene
+        .materials
+        .iter()
+        .map(|m| Evidence {
+            transparent: m.alpha_mode == AlphaMode::Blend,
+            ..Evidence::default()
+        })
+        .collect();
     let under_head = head.map(|h| subtree(scene, h.node));
     let mut head_weight = vec![0.0f64; scene.materials.len()];
     let mut total_weight = vec![0.0f64; scene.materials.len()];

@@ -95,6 +95,17 @@ impl AutoLook {
         if self.with_role(Role::Hair).count() == 0 {
             out.push("hair highlight band: not made (no material has the hair role)".into());
         }
+        for m in &self.materials {
+            if matches!(m.role, Some(Role::Eyebrow | Role::Eyelash)) && m.evidence.transparent {
+                out.push(format!(
+                    "material {:?} ({}): transparent (BLEND), so the forward pass draws it after \
+                     the G-buffer and the fringe hides it; only opaque and masked eyebrows show \
+                     through the fringe",
+                    m.name,
+                    m.role.map_or("", Role::name)
+                ));
+            }
+        }
         for m in self.materials.iter().filter(|m| m.role.is_none()) {
             if m.evidence.vertices > 0 {
                 out.push(format!(
@@ -142,7 +153,9 @@ fn decide(material: usize, name: &str, evidence: Evidence) -> MaterialRole {
         .collect();
     let fits = |role: Role| match head_share {
         Some(s) if role.on_head() => s >= 0.5,
-        Some(s) if matches!(role, Role::Skin | Role::Cloth) => s <= HEAD_PART_SHARE,
+        // Skin and accessories are found anywhere (ears and neck, hats); clothes are not
+        // wholly on the head.
+        Some(s) if role == Role::Cloth => s <= HEAD_PART_SHARE,
         _ => true,
     };
     match named.as_slice() {

@@ -70,7 +70,8 @@ impl fmt::Display for Role {
     }
 }
 
-/// One naming rule: a role and the lower-case name fragments that suggest it.
+/// One naming rule: a role and the lower-case name fragments that suggest it (a fragment
+/// written `=word` must be a whole word of the name: `Eye`, `L_eye`, not `Eyeline`).
 struct NameRule {
     role: Role,
     fragments: &'static [&'static str],
@@ -102,6 +103,7 @@ const RULES: &[NameRule] = &[
             "_eye",
             "eye_",
             "eyes",
+            "=eye",
         ],
     },
     NameRule {
@@ -166,12 +168,21 @@ pub struct NameMatch {
 /// suffix, which only says which texture atlas the material uses).
 pub fn roles_from_name(name: &str) -> Vec<NameMatch> {
     let lower = name.to_ascii_lowercase();
+    let tokens: Vec<&str> = lower
+        .split(|c: char| !c.is_ascii_alphabetic())
+        .filter(|t| !t.is_empty())
+        .collect();
     let mut found: Vec<NameMatch> = Vec::new();
     for rule in RULES {
         if found.iter().any(|m| m.role == rule.role) {
             continue;
         }
-        if let Some(fragment) = rule.fragments.iter().find(|f| lower.contains(**f)) {
+        let hit = |f: &&&str| match f.strip_prefix('=') {
+            Some(word) => tokens.contains(&word),
+            None => lower.contains(**f),
+        };
+        if let Some(fragment) = rule.fragments.iter().find(hit) {
+            let fragment = fragment.trim_start_matches('=');
             found.push(NameMatch {
                 role: rule.role,
                 fragment,
@@ -292,6 +303,9 @@ mod tests {
         assert_eq!(roles("Backpack"), vec![Role::Accessory]);
         assert_eq!(roles("mat_kami_front"), vec![Role::Hair]);
         assert_eq!(roles("Skirt"), vec![Role::Cloth]);
+        assert_eq!(roles("Eye"), vec![Role::Eye]);
+        assert_eq!(roles("eye.L"), vec![Role::Eye]);
+        assert!(roles("Eyepatch").is_empty());
         assert!(roles("material 3").is_empty());
         assert!(roles("ScrollX").is_empty());
     }

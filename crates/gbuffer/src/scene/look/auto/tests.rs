@@ -166,14 +166,17 @@ fn unknown_names_are_placed_by_geometry_or_reported() {
 
 #[test]
 fn names_that_contradict_the_geometry_are_reported() {
-    // "Surface" contains "face" but sits on the body; "Skin" sits wholly on the head.
+    // "Surface" contains "face" but sits on the body; "Shirt" sits wholly on the head; skin
+    // may sit anywhere (ears, neck).
     let parts = [
         ("Surface", false, Vec3::ZERO),
-        ("Skin", true, Vec3::new(0.0, 1.5, 0.05)),
+        ("Shirt", true, Vec3::new(0.0, 1.5, 0.05)),
         ("Face", true, Vec3::new(0.0, 1.5, 0.05)),
+        ("Skin", true, Vec3::new(0.0, 1.5, 0.05)),
     ];
     let auto = AutoLook::infer(&scene(&parts, true));
-    for name in ["Surface", "Skin"] {
+    assert_eq!(role_of(&auto, "Skin"), Some(Role::Skin));
+    for name in ["Surface", "Shirt"] {
         let m = auto.materials.iter().find(|m| m.name == name).unwrap();
         assert_eq!(m.role, None, "{name}");
         assert!(m.reason.contains("disagree"), "{}", m.reason);
