@@ -296,6 +296,13 @@ fn bad_job_files_are_one_line_errors_naming_the_key_before_any_rendering() {
         ),
         (good.replace("version = 1", "version = 7"), "version = 7"),
         (good.replace("size = [48, 48]", "size = [0, 48]"), "size"),
+        (
+            good.replace(
+                "normalize = \"unit-box\"",
+                "normalize = \"unit-box\"\nlook = \"nope.toml\"",
+            ),
+            "look: ",
+        ),
     ];
     for (text, expect) in cases {
         let path = dir.join("bad.toml");

@@ -4,6 +4,7 @@
 use anyhow::{bail, Context, Result};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
+use sumi::auto_look::LookChoice;
 
 /// The job format version this sumi reads.
 pub const JOB_VERSION: u32 = 1;
@@ -38,6 +39,9 @@ pub struct JobFile {
     /// a list of them (each view is rendered under each).
     #[serde(default)]
     pub lights: LightSetups,
+    /// The look of every model: `"auto"` (the automatic toon look, `docs/auto-look.md`) or
+    /// a look file relative to the job file; none: each model's authored look.
+    pub look: Option<String>,
     /// Models: paths or globs, relative to the job file.
     pub models: Vec<ModelEntry>,
     /// Views, in order.
@@ -200,6 +204,8 @@ pub struct Job {
     pub pose_files: Vec<Option<PathBuf>>,
     /// The job file's folder (relative paths in the job are resolved against it).
     pub folder: PathBuf,
+    /// The look applied to every model (`look`, resolved).
+    pub look: Option<LookChoice>,
 }
 
 fn check_range(key: &str, v: f32, lo: f32, hi: f32) -> Result<()> {
@@ -348,6 +354,17 @@ impl Job {
             .filter(|p| !p.as_os_str().is_empty())
             .unwrap_or(Path::new("."))
             .to_path_buf();
+        let look = match file.look.as_deref() {
+            None => None,
+            Some("auto") => Some(LookChoice::Auto),
+            Some(other) => {
+                let look = folder.join(other);
+                if !look.is_file() {
+                    bail!("look: {} is not \"auto\" or a file", look.display());
+                }
+                Some(LookChoice::File(look))
+            }
+        };
         let mut models = Vec::new();
         for (i, m) in file.models.iter().enumerate() {
             models.extend(resolve_models(&folder, i, m)?);
@@ -398,6 +415,7 @@ impl Job {
             models,
             pose_files,
             folder,
+            look,
         })
     }
 }

@@ -18,6 +18,7 @@ use model::ModelRun;
 use output::ItemWriter;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use sumi::auto_look::{load_scene, LookChoice};
 use sumi::capture::Aov;
 use sumi::renderer::Renderer;
 use sumi_core::{Device, DeviceOptions};
@@ -110,8 +111,15 @@ fn merge(job: &Job, n: usize) -> Result<()> {
 /// on the render thread: uploading while another model's frames run made the frames of the
 /// model in flight differ from a run without the overlap (and `vkDeviceWaitIdle` in a
 /// renderer's teardown raced the upload's queue submissions), so shards would not match.
-fn load_later(path: PathBuf) -> std::thread::JoinHandle<Result<Scene>> {
-    std::thread::spawn(move || Ok(sumi_gbuffer::scene::load(&path, None, &Limits::default())?))
+/// The automatic look's bakes run here too (CPU only, deterministic).
+fn load_later(path: PathBuf, look: Option<LookChoice>) -> std::thread::JoinHandle<Result<Scene>> {
+    std::thread::spawn(move || {
+        let loaded = load_scene(&path, look.as_ref(), &Limits::default())?;
+        for line in &loaded.fallbacks {
+            eprintln!("sumi: warning: {}: look auto: {line}", path.display());
+        }
+        Ok(loaded.scene)
+    })
 }
 
 /// Runs `sumi batch`.
@@ -172,7 +180,9 @@ pub fn run(args: &BatchArgs) -> Result<()> {
         }
         Ok(())
     };
-    let mut next = runs.first().map(|r| load_later(r.path.to_path_buf()));
+    let mut next = runs
+        .first()
+        .map(|r| load_later(r.path.to_path_buf(), job.look.clone()));
     let mut result = Ok(());
     for (k, run) in runs.iter().enumerate() {
         let scene = match next.take().map(|h| h.join()) {
@@ -182,7 +192,9 @@ pub fn run(args: &BatchArgs) -> Result<()> {
                 run.path.display()
             )),
         };
-        next = runs.get(k + 1).map(|r| load_later(r.path.to_path_buf()));
+        next = runs
+            .get(k + 1)
+            .map(|r| load_later(r.path.to_path_buf(), job.look.clone()));
         let renderer = scene.and_then(|s| Renderer::new(&device, s));
         result = model::run_model(run, renderer, &mut writer, &mut done);
         if result.is_err() {

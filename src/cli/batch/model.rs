@@ -266,6 +266,7 @@ pub fn run_model(
                     fov_degrees: camera.fov,
                     normalization: n,
                     pose: &pose_name,
+                    look: job.file.look.as_deref().unwrap_or("authored"),
                     expressions: &expressions,
                     seed: camera.seed,
                     yaw_pitch: [camera.yaw, camera.pitch],

@@ -43,6 +43,8 @@ pub struct Sidecar {
     pub normalization: [[f32; 4]; 4],
     /// The pose (`rest`, `tpose`, `apose` or the pose file).
     pub pose: String,
+    /// The look: `authored` (the model's own materials), `auto` or the look file.
+    pub look: String,
     /// The expression weights applied.
     pub expressions: std::collections::BTreeMap<String, f32>,
     /// The seed of a random view.
@@ -63,6 +65,8 @@ pub struct SidecarInputs<'a> {
     pub normalization: Mat4,
     /// The pose's name.
     pub pose: &'a str,
+    /// The look's name.
+    pub look: &'a str,
     /// Expression weights.
     pub expressions: &'a std::collections::BTreeMap<String, f32>,
     /// Random view seed.
@@ -112,6 +116,7 @@ impl Sidecar {
             projection_opengl: rows(&projection),
             normalization: rows(&n),
             pose: inputs.pose.to_string(),
+            look: inputs.look.to_string(),
             expressions: inputs.expressions.clone(),
             seed: inputs.seed,
             yaw_pitch_degrees: inputs.yaw_pitch,

@@ -44,13 +44,7 @@ impl HeadFrame {
             }
         }
         if let Some(head) = scene.heads.first() {
-            return Ok(HeadFrame::new(
-                scene,
-                head.node,
-                head.local_front.normalize_or_zero(),
-                head.local_right.normalize_or_zero(),
-                format!("the model's head frame {:?}", head.name),
-            ));
+            return Ok(HeadFrame::of_head(scene, head));
         }
         Err(match &scene.avatar {
             Some(_) => "the humanoid has no head bone".into(),
@@ -65,7 +59,7 @@ impl HeadFrame {
             head.node,
             head.local_front.normalize_or_zero(),
             head.local_right.normalize_or_zero(),
-            format!("head frame {:?}", head.name),
+            format!("the model's head frame {:?}", head.name),
         )
     }
 
