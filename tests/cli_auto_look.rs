@@ -200,3 +200,53 @@ fn bake_face_writes_the_map_or_says_why_not() {
         text(&out.stderr)
     );
 }
+
+#[test]
+fn a_damaged_or_unwritable_cache_does_not_stop_the_render() {
+    let Some(assets) = assets() else { return };
+    let dir = fresh_dir("auto_look_cache");
+    let cache = dir.join("cache");
+    let model = assets.join("vrm0/Godette_vrm_v4.vrm");
+    let render = |cache: &Path, out: &str| {
+        let out = dir.join(out);
+        let (_, err) = run_ok(
+            &[
+                "render",
+                model.to_str().unwrap(),
+                "--look",
+                "auto",
+                "--size",
+                "48x48",
+                "-o",
+                out.to_str().unwrap(),
+            ],
+            cache,
+        );
+        (std::fs::read(out).unwrap(), err)
+    };
+    let (first, _) = render(&cache, "first.exr");
+    // Damage the entry: its face map goes missing.
+    let entry = std::fs::read_dir(cache.join("auto-look"))
+        .unwrap()
+        .next()
+        .unwrap()
+        .unwrap()
+        .path();
+    std::fs::remove_file(entry.join("face_map.0_Face.png")).unwrap();
+    let (again, err) = render(&cache, "again.exr");
+    assert!(err.contains("remaking it"), "{err}");
+    assert_eq!(first, again, "the remade entry gives the same image");
+    assert!(
+        entry.join("face_map.0_Face.png").is_file(),
+        "the entry is whole again"
+    );
+    // A cache folder that cannot be made (a file is in the way).
+    let blocked = dir.join("blocked");
+    std::fs::write(&blocked, b"a file").unwrap();
+    let (uncached, err) = render(&blocked, "uncached.exr");
+    assert!(
+        err.contains("cache:") && err.contains("without caching"),
+        "{err}"
+    );
+    assert_eq!(first, uncached);
+}

@@ -82,26 +82,66 @@ pub fn load_scene_with_cache(
 /// The automatic look: infer, then apply the cached look file for this model (made first
 /// when the cache has none).
 fn load_auto(model: &Path, limits: &Limits, cache: &Path) -> Result<LoadedScene> {
-    let mut scene = scene::load(model, None, limits)?;
-    let auto = AutoLook::infer(&scene);
+    let plain = scene::load(model, None, limits)?;
+    let auto = AutoLook::infer(&plain);
     let entry = cache::entry_for(model, limits, cache)?;
-    let look_file = entry.join(cache::LOOK_FILE);
     let mut fallbacks = auto.fallbacks();
-    if look_file.is_file() {
-        fallbacks.extend(cache::read_notes(&entry));
-    } else {
-        let made = make_images(&scene, &auto, "");
-        let text = write_look(&scene, &auto, &made.look_images(), &source_name(model));
-        fallbacks.extend(made.notes.iter().cloned());
-        cache::store(&entry, &text, &made, &made.notes)?;
+    if entry.join(cache::LOOK_FILE).is_file() {
+        let mut scene = plain.clone();
+        match scene::apply_look(&mut scene, &entry.join(cache::LOOK_FILE), limits) {
+            Ok(()) => {
+                fallbacks.extend(cache::read_notes(&entry));
+                return Ok(LoadedScene {
+                    scene,
+                    auto: Some(auto),
+                    fallbacks,
+                    look_file: Some(entry.join(cache::LOOK_FILE)),
+                });
+            }
+            Err(e) => {
+                // A damaged or hand-edited entry: made again.
+                tracing::warn!(
+                    "the cached automatic look {} is unusable ({e}); remaking it",
+                    entry.display()
+                );
+                let _ = std::fs::remove_dir_all(&entry);
+            }
+        }
     }
-    scene::apply_look(&mut scene, &look_file, limits)
-        .with_context(|| format!("applying the automatic look {}", look_file.display()))?;
+    let made = make_images(&plain, &auto, "");
+    let text = write_look(&plain, &auto, &made.look_images(), &source_name(model));
+    fallbacks.extend(made.notes.iter().cloned());
+    // An unwritable cache does not stop the render: the entry goes to a private temporary
+    // folder, removed once the look is applied.
+    let (folder, temporary) = match cache::store(&entry, &text, &made, &made.notes) {
+        Ok(()) => (entry, false),
+        Err(e) => {
+            let temp = std::env::temp_dir().join(format!(
+                "sumi-auto-look-{}-{}",
+                std::process::id(),
+                entry
+                    .file_name()
+                    .and_then(|n| n.to_str())
+                    .unwrap_or("entry")
+            ));
+            fallbacks.push(format!("cache: {e:#}; the look is used without caching it"));
+            cache::store(&temp, &text, &made, &made.notes)?;
+            (temp, true)
+        }
+    };
+    let look_file = folder.join(cache::LOOK_FILE);
+    let mut scene = plain;
+    let applied = scene::apply_look(&mut scene, &look_file, limits)
+        .with_context(|| format!("applying the automatic look {}", look_file.display()));
+    if temporary {
+        let _ = std::fs::remove_dir_all(&folder);
+    }
+    applied?;
     Ok(LoadedScene {
         scene,
         auto: Some(auto),
         fallbacks,
-        look_file: Some(look_file),
+        look_file: (!temporary).then_some(look_file),
     })
 }
 
