@@ -59,6 +59,11 @@ fn the_written_look_renders_exactly_as_the_automatic_look() {
         "{written}"
     );
     assert!(dir.join("godette.face_map.0_Face.png").is_file());
+    assert!(
+        written.contains("ramp = { image = \"godette.ramps.png\", row = 0, rows = 2 }"),
+        "the two MToon materials get ramps from their shade colours: {written}"
+    );
+    assert!(dir.join("godette.ramps.png").is_file());
     assert_eq!(
         entries(&cache),
         0,

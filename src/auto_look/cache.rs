@@ -15,7 +15,7 @@ use sumi_gbuffer::scene::Limits;
 pub const CACHE_ENV: &str = "SUMI_CACHE_DIR";
 
 /// Bumped whenever the inference or the bakers change what they write.
-const VERSION: &str = "auto-look-1";
+const VERSION: &str = "auto-look-2";
 
 /// The look file's name in an entry.
 pub(super) const LOOK_FILE: &str = "look.toml";

@@ -1,6 +1,8 @@
 //! The automatic look's images: a face shadow map baked from each face material's mesh and
 //! a hair highlight band from each hair material's mesh (only where the model has none).
 
+use super::ramps::{mtoon_ramps, RAMP_WIDTH};
+use image::ImageEncoder;
 use std::collections::HashMap;
 use sumi_bake::face_mesh::{bake_face_from_mesh, FaceMeshOptions, FaceMeshReport};
 use sumi_bake::face_mesh::{HeadProxy, HeadSpaceMesh};
@@ -35,6 +37,8 @@ pub struct MadeImages {
     pub hair_masks: HashMap<usize, String>,
     /// Face maps baked in the head projection, by material index.
     pub face_projections: HashMap<usize, FaceProjection>,
+    /// MToon-derived ramps by material index: (atlas file, row, rows).
+    pub ramps: HashMap<usize, (String, u32, u32)>,
     /// Notes: bakes that failed or warn, naming the material.
     pub notes: Vec<String>,
 }
@@ -46,6 +50,7 @@ impl MadeImages {
             face_maps: self.face_maps.clone(),
             hair_masks: self.hair_masks.clone(),
             face_projections: self.face_projections.clone(),
+            ramps: self.ramps.clone(),
         }
     }
 }
@@ -55,6 +60,20 @@ impl MadeImages {
 /// fails is a note, not an error (the material falls back to another model).
 pub fn make_images(scene: &Scene, auto: &AutoLook, prefix: &str) -> MadeImages {
     let mut made = MadeImages::default();
+    if let Some((pixels, rows, by_material)) = mtoon_ramps(scene, auto) {
+        let file = format!("{prefix}ramps.png");
+        match encode_rgba(&pixels, RAMP_WIDTH, rows) {
+            Ok(png) => {
+                for (m, row) in by_material {
+                    made.ramps.insert(m, (file.clone(), row, rows));
+                }
+                made.files.push(MadeImage { file, png });
+            }
+            Err(e) => made
+                .notes
+                .push(format!("ramps: {e}; the built-in ramp is used")),
+        }
+    }
     let Ok(head) = &auto.head else {
         return made;
     };
@@ -190,6 +209,18 @@ fn projected(mesh: &HeadSpaceMesh) -> Option<(FaceProjection, HeadSpaceMesh)> {
         .copied()
         .collect();
     Some((projection, out))
+}
+
+/// RGBA8 pixels as PNG bytes.
+fn encode_rgba(pixels: &[u8], width: u32, height: u32) -> Result<Vec<u8>, image::ImageError> {
+    let mut out = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut out).write_image(
+        pixels,
+        width,
+        height,
+        image::ExtendedColorType::Rgba8,
+    )?;
+    Ok(out)
 }
 
 fn mesh_of(scene: &Scene, material: usize, head: &HeadFrame) -> HeadSpaceMesh {

@@ -5,9 +5,11 @@
 
 mod cache;
 mod images;
+mod ramps;
 
 pub use cache::{cache_root, CACHE_ENV};
 pub use images::{make_images, MadeImage, MadeImages};
+pub use ramps::{mtoon_ramps, ramp_value, RAMP_WIDTH};
 
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};

@@ -25,6 +25,8 @@ pub struct LookImages {
     /// Face maps baked in the head projection (the face's own UVs were mirrored or
     /// asymmetric), with the projection.
     pub face_projections: HashMap<usize, FaceProjection>,
+    /// Ramps made from MToon's shading: (atlas file, row, rows).
+    pub ramps: HashMap<usize, (String, u32, u32)>,
 }
 
 /// The look file text for `auto` on `scene`. `source` names the model in the header.
@@ -101,6 +103,15 @@ fn entry(
         _ => ToonModel::Body,
     };
     let _ = writeln!(s, "model = {}", quote(model_name(model)));
+    if model != ToonModel::Hair && toon.is_none_or(|t| t.ramp.is_none()) {
+        if let Some((file, row, rows)) = images.ramps.get(&m.material) {
+            let _ = writeln!(
+                s,
+                "ramp = {{ image = {}, row = {row}, rows = {rows} }}  # from its MToon shade colour, shift and toony",
+                quote(file)
+            );
+        }
+    }
     if model == ToonModel::Face {
         if toon.is_none_or(|t| t.head.is_none()) {
             let _ = writeln!(s, "head = {}", quote(super::AUTO_HEAD));
