@@ -59,7 +59,8 @@ pub fn mtoon_ramps(scene: &Scene, auto: &AutoLook) -> Option<(Vec<u8>, u32, Hash
         }
         rows.insert(m.material, rows.len() as u32);
     }
-    (!rows.is_empty()).then(|| (pixels, rows.len() as u32, rows))
+    let count = rows.len() as u32;
+    (count > 0).then_some((pixels, count, rows))
 }
 
 #[cfg(test)]
