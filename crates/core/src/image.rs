@@ -172,7 +172,29 @@ impl Image {
         device: &Device,
         state: (vk::PipelineStageFlags2, vk::AccessFlags2, vk::ImageLayout),
     ) -> Result<Vec<u8>> {
-        let size = self.desc.byte_size()?;
+        self.read_back_mip(device, state, 0)
+    }
+
+    /// [`Image::read_back`] of mip `mip` (tightly packed, its extent halved `mip` times).
+    pub fn read_back_mip(
+        &self,
+        device: &Device,
+        state: (vk::PipelineStageFlags2, vk::AccessFlags2, vk::ImageLayout),
+        mip: u32,
+    ) -> Result<Vec<u8>> {
+        if mip >= self.desc.mip_levels.max(1) {
+            return Err(CoreError::Invalid(format!(
+                "mip {mip} of an image with {} mips",
+                self.desc.mip_levels
+            )));
+        }
+        let level = ImageDesc {
+            width: (self.desc.width >> mip).max(1),
+            height: (self.desc.height >> mip).max(1),
+            mip_levels: 1,
+            ..self.desc
+        };
+        let size = level.byte_size()?;
         let buffer = Buffer::new(
             device,
             "image readback",
@@ -190,14 +212,21 @@ impl Image {
         );
         device.one_shot(|cmd| {
             self.barrier(cmd, state, copy_state);
-            // SAFETY: buffer is large enough for mip 0.
+            // SAFETY: buffer is large enough for the mip.
             unsafe {
                 device.raw.cmd_copy_image_to_buffer(
                     cmd,
                     self.raw,
                     vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
                     buffer.raw,
-                    &[copy_region(&self.desc, aspect)],
+                    &[
+                        copy_region(&level, aspect).image_subresource(vk::ImageSubresourceLayers {
+                            aspect_mask: aspect,
+                            mip_level: mip,
+                            base_array_layer: 0,
+                            layer_count: 1,
+                        }),
+                    ],
                 )
             };
             self.barrier(cmd, copy_state, (state.0, state.1, state.2));

@@ -12,6 +12,7 @@ pub mod gpu_struct;
 pub mod graph;
 pub mod image;
 mod instance;
+pub mod mip_chain;
 pub mod mipmap;
 pub mod physical;
 pub mod pipeline;

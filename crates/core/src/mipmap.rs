@@ -1,10 +1,11 @@
-//! Uploading a texture with a full mip chain, generated on the GPU by linear blits.
+//! Uploading a texture with a full mip chain (made on the CPU, `crate::mip_chain`).
 
 use crate::buffer::Buffer;
 use crate::device::Device;
 use crate::error::{CoreError, Result};
 use crate::format;
-use crate::image::{copy_region, Image, ImageDesc};
+use crate::image::{Image, ImageDesc};
+use crate::mip_chain::mip_chain_rgba8;
 use ash::vk;
 
 /// Number of mips of a full chain for a `width` x `height` image.
@@ -19,11 +20,6 @@ const TRANSFER_DST: State = (
     vk::AccessFlags2::TRANSFER_WRITE,
     vk::ImageLayout::TRANSFER_DST_OPTIMAL,
 );
-const TRANSFER_SRC: State = (
-    vk::PipelineStageFlags2::ALL_TRANSFER,
-    vk::AccessFlags2::TRANSFER_READ,
-    vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-);
 const SHADER_READ: State = (
     vk::PipelineStageFlags2::from_raw(
         vk::PipelineStageFlags2::FRAGMENT_SHADER.as_raw()
@@ -33,37 +29,14 @@ const SHADER_READ: State = (
     vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
 );
 
-fn mip_barrier(
-    image: &Image,
-    mip: u32,
-    src: State,
-    dst: State,
-) -> vk::ImageMemoryBarrier2<'static> {
-    vk::ImageMemoryBarrier2::default()
-        .src_stage_mask(src.0)
-        .src_access_mask(src.1)
-        .old_layout(src.2)
-        .dst_stage_mask(dst.0)
-        .dst_access_mask(dst.1)
-        .new_layout(dst.2)
-        .image(image.raw)
-        .subresource_range(vk::ImageSubresourceRange {
-            aspect_mask: format::primary_aspect(image.desc.format),
-            base_mip_level: mip,
-            level_count: 1,
-            base_array_layer: 0,
-            layer_count: 1,
-        })
-}
-
-fn mip_extent(size: u32, mip: u32) -> i32 {
-    (size >> mip).max(1) as i32
+fn mip_extent(size: u32, mip: u32) -> u32 {
+    (size >> mip).max(1)
 }
 
 impl Image {
     /// Creates a sampled colour image from `data` (tightly packed mip 0) with a full mip
-    /// chain made by linear blits, left in `SHADER_READ_ONLY_OPTIMAL`. The format must
-    /// support linear blits (8-bit RGBA UNORM/SRGB do everywhere).
+    /// chain made on the CPU by the filter of a linear blit ([`crate::mip_chain`]), left in
+    /// `SHADER_READ_ONLY_OPTIMAL`. The format must be 8-bit RGBA, UNORM or SRGB.
     pub fn with_mipmapped_data(
         device: &Device,
         name: &str,
@@ -74,9 +47,10 @@ impl Image {
     }
 }
 
-/// Creates a sampled image from `data` (tightly packed mip 0) with `mip_levels` mips, the
-/// ones past 0 made by linear blits, left in `SHADER_READ_ONLY_OPTIMAL` for fragment and
-/// compute shaders. [`Image::with_data`] is the one-mip case.
+/// Creates a sampled image from `data` (tightly packed mip 0) with `mip_levels` mips (the
+/// ones past 0 made on the CPU: 8-bit RGBA formats only), left in `SHADER_READ_ONLY_OPTIMAL`
+/// for fragment and compute shaders. [`Image::with_data`] is the one-mip case. One staging
+/// buffer holds every level; one submission copies them.
 pub(crate) fn upload(
     device: &Device,
     name: &str,
@@ -92,13 +66,47 @@ pub(crate) fn upload(
         )));
     }
     desc.mip_levels = mip_levels.max(1);
+    let levels = if desc.mip_levels > 1 {
+        let srgb = match desc.format {
+            vk::Format::R8G8B8A8_SRGB => true,
+            vk::Format::R8G8B8A8_UNORM => false,
+            other => {
+                return Err(CoreError::Invalid(format!(
+                    "image {name:?}: mips are made for 8-bit RGBA images, not {other:?}"
+                )))
+            }
+        };
+        mip_chain_rgba8(data, desc.width, desc.height, desc.mip_levels, srgb)
+    } else {
+        vec![data.to_vec()]
+    };
     desc.usage |= vk::ImageUsageFlags::TRANSFER_DST | vk::ImageUsageFlags::SAMPLED;
-    if desc.mip_levels > 1 {
-        desc.usage |= vk::ImageUsageFlags::TRANSFER_SRC;
-    }
     let aspect = format::primary_aspect(desc.format);
     let image = Image::new(device, name, desc)?;
-    let staging = Buffer::staging(device, &format!("{name} (staging)"), data)?;
+    let staging = Buffer::staging(device, &format!("{name} (staging)"), &levels.concat())?;
+    let mut offset = 0u64;
+    let regions: Vec<vk::BufferImageCopy> = levels
+        .iter()
+        .enumerate()
+        .map(|(mip, bytes)| {
+            let mip = mip as u32;
+            let region = vk::BufferImageCopy::default()
+                .buffer_offset(offset)
+                .image_subresource(vk::ImageSubresourceLayers {
+                    aspect_mask: aspect,
+                    mip_level: mip,
+                    base_array_layer: 0,
+                    layer_count: 1,
+                })
+                .image_extent(vk::Extent3D {
+                    width: mip_extent(desc.width, mip),
+                    height: mip_extent(desc.height, mip),
+                    depth: 1,
+                });
+            offset += bytes.len() as u64;
+            region
+        })
+        .collect();
     let undefined = (
         vk::PipelineStageFlags2::NONE,
         vk::AccessFlags2::NONE,
@@ -106,60 +114,17 @@ pub(crate) fn upload(
     );
     device.one_shot(|cmd| {
         image.barrier(cmd, undefined, TRANSFER_DST);
-        let barrier = |b: &[vk::ImageMemoryBarrier2<'_>]| {
-            let dep = vk::DependencyInfo::default().image_memory_barriers(b);
-            // SAFETY: recording; the barriers name this image's mips.
-            unsafe { device.raw.cmd_pipeline_barrier2(cmd, &dep) };
-        };
-        // SAFETY: the staging buffer holds the whole mip 0.
+        // SAFETY: the staging buffer holds every level, tightly packed, at these offsets.
         unsafe {
             device.raw.cmd_copy_buffer_to_image(
                 cmd,
                 staging.raw,
                 image.raw,
                 vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                &[copy_region(&desc, aspect)],
+                &regions,
             )
         };
-        for mip in 1..desc.mip_levels {
-            barrier(&[mip_barrier(&image, mip - 1, TRANSFER_DST, TRANSFER_SRC)]);
-            let layers = |m: u32| vk::ImageSubresourceLayers {
-                aspect_mask: aspect,
-                mip_level: m,
-                base_array_layer: 0,
-                layer_count: 1,
-            };
-            let corner = |m: u32| vk::Offset3D {
-                x: mip_extent(desc.width, m),
-                y: mip_extent(desc.height, m),
-                z: 1,
-            };
-            let blit = vk::ImageBlit {
-                src_subresource: layers(mip - 1),
-                src_offsets: [vk::Offset3D::default(), corner(mip - 1)],
-                dst_subresource: layers(mip),
-                dst_offsets: [vk::Offset3D::default(), corner(mip)],
-            };
-            // SAFETY: mip - 1 is TRANSFER_SRC, mip is TRANSFER_DST.
-            unsafe {
-                device.raw.cmd_blit_image(
-                    cmd,
-                    image.raw,
-                    vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                    image.raw,
-                    vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                    &[blit],
-                    vk::Filter::LINEAR,
-                )
-            };
-            barrier(&[mip_barrier(&image, mip - 1, TRANSFER_SRC, SHADER_READ)]);
-        }
-        barrier(&[mip_barrier(
-            &image,
-            desc.mip_levels - 1,
-            TRANSFER_DST,
-            SHADER_READ,
-        )]);
+        image.barrier(cmd, TRANSFER_DST, SHADER_READ);
     })?;
     Ok(image)
 }
