@@ -287,6 +287,26 @@ fn rgba16f_to_f32(bytes: &[u8]) -> Vec<[f32; 4]> {
 }
 
 /// The linear emissive factor of each material as `gpu`'s material table holds it now.
+/// Checks the frame against the device's memory, then runs it; a frame that fails either
+/// way leaves the kept shadow map marked stale (it may not have been drawn).
+fn run_checked<'e>(
+    device: &Device,
+    executor: &'e mut GraphExecutor,
+    lighting: &ToonLighting,
+    graph: RenderGraph<'_>,
+    request: &FrameRequest,
+) -> Result<sumi_core::graph::FrameOutput<'e>> {
+    if let Err(e) = budget::check(device, executor, &graph, request) {
+        lighting.invalidate_shadow_cache();
+        return Err(e);
+    }
+    let out = executor.run(graph);
+    if out.is_err() {
+        lighting.invalidate_shadow_cache();
+    }
+    Ok(out?)
+}
+
 fn emissive_factors(gpu: &GpuScene) -> Vec<Vec3> {
     gpu.material_params
         .iter()
@@ -403,8 +423,13 @@ impl Renderer {
             self.state.ids = Some(pipelines);
         }
         let (graph, ids) = self.state.render_graph(request);
-        budget::check(&self.device, &self.executor, &graph, request)?;
-        let out = self.executor.run(graph)?;
+        let out = run_checked(
+            &self.device,
+            &mut self.executor,
+            &self.state.lighting,
+            graph,
+            request,
+        )?;
         let (beauty_id, display_id) = (ids.beauty, ids.display);
         let beauty_rgba16f = out.readback(beauty_id).to_vec();
         let gbuffer = ids.gbuffer.map(|(targets, depth, stencil)| GBufferData {
@@ -460,8 +485,13 @@ impl Renderer {
                 extent: [1, 1],
             },
         );
-        budget::check(&self.device, &self.executor, &graph, request)?;
-        let out = self.executor.run(graph)?;
+        let out = run_checked(
+            &self.device,
+            &mut self.executor,
+            &self.state.lighting,
+            graph,
+            request,
+        )?;
         let info = pixel.decode(&out, &self.state.gpu);
         let bytes = out.readback(lit);
         let h = |i: usize| {
@@ -537,8 +567,13 @@ impl Renderer {
             Ok(())
         });
         graph.export_image(&host, target.after);
-        budget::check(&self.device, &self.executor, &graph, request)?;
-        self.executor.run(graph)?;
+        run_checked(
+            &self.device,
+            &mut self.executor,
+            &self.state.lighting,
+            graph,
+            request,
+        )?;
         Ok(())
     }
 
@@ -553,8 +588,13 @@ impl Renderer {
         let mut graph = RenderGraph::new();
         let passes = self.state.passes(&mut graph, request);
         graph.readback(&passes.beauty);
-        budget::check(&self.device, &self.executor, &graph, request)?;
-        let out = self.executor.run(graph)?;
+        let out = run_checked(
+            &self.device,
+            &mut self.executor,
+            &self.state.lighting,
+            graph,
+            request,
+        )?;
         let timings = out
             .timings()
             .iter()

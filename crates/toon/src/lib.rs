@@ -12,6 +12,7 @@ pub mod forward;
 pub mod gpu_types;
 pub mod lighting_pass;
 pub mod lights;
+mod shadow_cache;
 pub mod twin;
 
 /// The shaders of this crate, compiled from `glsl/toon` at build time.

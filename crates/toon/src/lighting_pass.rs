@@ -5,6 +5,8 @@ use crate::error::Result;
 use crate::gpu_types::{LightData, LightingParams, MAX_LIGHTS};
 use crate::lights::LightRig;
 use crate::shaders::{self, lighting_comp, lighting_frag as b};
+use crate::shadow_cache::ShadowCache;
+use std::hash::{Hash, Hasher};
 use sumi_core::graph::{ClearValue, ImageHandle, LoadOp, PassKind, RenderGraph, TransientImage};
 use sumi_core::pipeline::DepthState;
 use sumi_core::vk;
@@ -99,6 +101,11 @@ pub struct ToonLighting {
     pub(crate) params: Buffer,
     shadow_frame: Buffer,
     rig: LightRig,
+    device: Device,
+    /// The shadow map kept across frames (while the rig casts one).
+    shadow_cache: Option<ShadowCache>,
+    /// A hash of the shadow view and resolution the last `set_lights` wrote.
+    light_key: u64,
 }
 
 fn host_buffer(
@@ -202,6 +209,9 @@ impl ToonLighting {
                 uniform,
             )?,
             rig: LightRig::default(),
+            device: device.clone(),
+            shadow_cache: None,
+            light_key: 0,
         };
         lighting.set_lights(&LightRig::default(), &sumi_gbuffer::scene::Aabb::EMPTY)?;
         Ok(lighting)
@@ -232,6 +242,18 @@ impl ToonLighting {
             ..View::default().uniforms()
         };
         self.shadow_frame.write(0, shadow_view.as_bytes())?;
+        let mut key = std::hash::DefaultHasher::new();
+        (shadow_view.as_bytes(), resolution).hash(&mut key);
+        self.light_key = key.finish();
+        if !rig.casts_shadow_map() {
+            self.shadow_cache = None;
+        } else if self
+            .shadow_cache
+            .as_ref()
+            .is_none_or(|c| c.resolution() != resolution)
+        {
+            self.shadow_cache = Some(ShadowCache::new(&self.device, resolution)?);
+        }
         self.rig = rig.clone();
         Ok(())
     }
@@ -241,8 +263,10 @@ impl ToonLighting {
         &self.rig
     }
 
-    /// Adds the main light's shadow-map pass when the rig casts one, drawing `geometry`
-    /// (the frame's posed vertices, or `SceneGeometry::REST`); returns its depth.
+    /// Adds the main light's shadow map when the rig casts one, drawing `geometry` (the
+    /// frame's posed vertices, or `SceneGeometry::REST`); returns its depth. The map is kept
+    /// across frames and redrawn only when the light's view or the pose changed
+    /// (`crate::shadow_cache`).
     pub fn add_shadow_pass<'a>(
         &'a self,
         graph: &mut RenderGraph<'a>,
@@ -254,19 +278,27 @@ impl ToonLighting {
             return None;
         }
         let resolution = self.rig.shadows.map_or(2048, |s| s.resolution);
-        Some(add_depth_pass(
-            graph,
-            scene,
-            pipelines,
-            DepthPass {
-                name: "shadow map",
-                geometry,
-                frame_uniforms: self.shadow_frame.raw,
-                width: resolution,
-                height: resolution,
-            },
-            |_| true,
-        ))
+        let pass = DepthPass {
+            name: "shadow map",
+            geometry,
+            frame_uniforms: self.shadow_frame.raw,
+            width: resolution,
+            height: resolution,
+        };
+        Some(match &self.shadow_cache {
+            Some(cache) if cache.resolution() == resolution => {
+                cache.add(graph, scene, pipelines, pass, self.light_key)
+            }
+            _ => add_depth_pass(graph, scene, pipelines, pass, |_| true),
+        })
+    }
+
+    /// Forgets the kept shadow map's content, so the next frame draws it (after a frame
+    /// that failed).
+    pub fn invalidate_shadow_cache(&self) {
+        if let Some(cache) = &self.shadow_cache {
+            cache.invalidate();
+        }
     }
 
     /// Adds the lighting pass: `gbuffer` lit by the rig into a new HDR image (alpha 0 on

@@ -5,8 +5,8 @@ mod passes;
 mod pipelines;
 
 pub use passes::{
-    add_base_passes, add_base_passes_with, add_depth_pass, push_constants, read_geometry,
-    record_draws, DepthPass, DrawBinding, GBufferTargets,
+    add_base_passes, add_base_passes_with, add_depth_pass, add_depth_pass_into, push_constants,
+    read_geometry, record_draws, DepthPass, DrawBinding, GBufferTargets,
 };
 pub use pipelines::{
     raster_state, vertex_input, BasePipelines, CUSTOM_DEPTH_FORMAT, DEPTH_FORMAT, SLOT_BINDINGS,

@@ -273,7 +273,7 @@ pub fn add_depth_pass<'a>(
     pass: DepthPass<'_>,
     select: impl Fn(&Draw) -> bool + 'a,
 ) -> ImageHandle {
-    let mut target = graph.create_image(
+    let target = graph.create_image(
         pass.name,
         TransientImage {
             format: CUSTOM_DEPTH_FORMAT,
@@ -281,6 +281,19 @@ pub fn add_depth_pass<'a>(
             height: pass.height,
         },
     );
+    add_depth_pass_into(graph, scene, pipelines, pass, select, target)
+}
+
+/// [`add_depth_pass`] into `target` (a [`CUSTOM_DEPTH_FORMAT`] image of the pass's size,
+/// e.g. an imported one that outlives the frame).
+pub fn add_depth_pass_into<'a>(
+    graph: &mut RenderGraph<'a>,
+    scene: &'a GpuScene,
+    pipelines: &'a BasePipelines,
+    pass: DepthPass<'_>,
+    select: impl Fn(&Draw) -> bool + 'a,
+    mut target: ImageHandle,
+) -> ImageHandle {
     let frame = pass.frame_uniforms;
     let posed = pass.geometry.posed.is_some();
     let mut node = graph.add_pass(pass.name, PassKind::Raster);

@@ -21,6 +21,7 @@ use crate::camera::View;
 use crate::error::{GBufferError, Result};
 use crate::gpu_types::{FrameUniforms, InstanceData, MaterialParams, TEXTURE_SLOTS};
 use crate::scene::{AlphaMode, Scene, ToonModel, Vertex};
+use std::hash::{Hash, Hasher};
 use sumi_core::graph::StaticDescriptor;
 use sumi_core::vk;
 use sumi_core::{Buffer, BufferDesc, DescriptorKind, Device, Image, ImageDesc, MemoryLocation};
@@ -134,7 +135,17 @@ pub struct GpuScene {
     /// Materials the last pose's expression binds changed (their rows are rewritten, and
     /// restored when a later pose no longer binds them).
     pub bound_materials: Vec<usize>,
+    /// A hash of everything the last pose wrote (node transforms, morph weights, the
+    /// material rows its binds changed): equal fingerprints draw the same geometry, so a
+    /// pass whose view has not moved either (the shadow map of a fixed rig) can be reused.
+    pub pose_fingerprint: u64,
+    /// Unique among the scenes this process uploaded (what a pass kept across frames is
+    /// keyed by, with the pose fingerprint).
+    pub uid: u64,
 }
+
+/// The next [`GpuScene::uid`].
+static NEXT_SCENE_UID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
 
 /// Whether instance `i` is drawn with a toon eyebrow material.
 fn is_eyebrow(scene: &Scene, i: usize) -> bool {
@@ -405,6 +416,8 @@ impl GpuScene {
             draw_centres: Vec::new(),
             transparent_order: Vec::new(),
             bound_materials: Vec::new(),
+            pose_fingerprint: 0,
+            uid: NEXT_SCENE_UID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
         };
         gpu.set_view(&View::default())?;
         gpu.set_pose(scene, &crate::scene::Pose::rest(scene))?;
@@ -438,6 +451,7 @@ impl GpuScene {
     /// bounds follow the posed geometry. Call between frames.
     pub fn set_pose(&mut self, scene: &Scene, pose: &crate::scene::Pose) -> Result<()> {
         let worlds = pose.world_transforms(scene);
+        let mut fingerprint = std::hash::DefaultHasher::new();
         let rows: Vec<InstanceData> = self
             .instance_rows
             .iter()
@@ -445,6 +459,16 @@ impl GpuScene {
             .collect();
         self.instances
             .write(0, InstanceData::slice_as_bytes(&rows))?;
+        InstanceData::slice_as_bytes(&rows).hash(&mut fingerprint);
+        for w in &worlds {
+            w.to_cols_array().map(f32::to_bits).hash(&mut fingerprint);
+        }
+        for weights in &pose.weights {
+            weights
+                .iter()
+                .map(|w| w.to_bits())
+                .for_each(|b| b.hash(&mut fingerprint));
+        }
         if let Some(deform) = &mut self.deform {
             deform.write_pose(scene, pose, &worlds)?;
         }
@@ -460,11 +484,13 @@ impl GpuScene {
             let posed = crate::scene::motion::posed_material(material, m, pose);
             let row = material_params(scene, &posed, &self.ramp_atlas);
             self.materials.write((m * size) as u64, row.as_bytes())?;
+            (m, row.as_bytes()).hash(&mut fingerprint);
             if let Some(slot) = self.material_params.get_mut(m) {
                 *slot = row;
             }
         }
         self.bound_materials = bound;
+        self.pose_fingerprint = fingerprint.finish();
         let boxes = self.posed_bounds.instance_bounds(scene, pose, &worlds);
         let union = |keep: &dyn Fn(usize) -> bool| {
             boxes
