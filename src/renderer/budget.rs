@@ -65,15 +65,17 @@ mod tests {
         let pixels = w * h;
         // G-buffer 6 x RGBA8, scene depth D32S8 (8), eyebrow and hair depth D32 (4 + 4),
         // HDR RGBA16F (8; the post passes draw into it in place), edge segments R32G32 (8),
-        // display RGBA8 (4); plus R8 line tiles of 8x8 pixels and the D32 shadow map.
+        // display RGBA8 (4); plus R8 line tiles of 8x8 pixels. The shadow map is not a
+        // frame's: the lighting keeps it across frames (allocated by `set_lights`, so the
+        // memory check counts it as resident).
         let per_pixel = 6 * 4 + 8 + 4 + 4 + 8 + 8 + 4;
         let tiles = w.div_ceil(8) * h.div_ceil(8);
-        let shadow = 2048 * 2048 * 4;
         assert_eq!(
             estimate.image_bytes(),
-            pixels * per_pixel + tiles + shadow,
+            pixels * per_pixel + tiles,
             "{names:?}"
         );
+        assert!(!names.contains(&"shadow map"), "{names:?}");
         // The beauty (RGBA16F) and the display image (RGBA8) are read back.
         assert_eq!(estimate.readback_bytes, pixels * (8 + 4));
         let formats = |f| estimate.images.iter().filter(|i| i.format == f).count();
@@ -81,7 +83,7 @@ mod tests {
             formats(vk::Format::R8G8B8A8_UNORM) + formats(vk::Format::R8G8B8A8_SRGB),
             7
         );
-        assert_eq!(formats(vk::Format::D32_SFLOAT), 3, "{names:?}");
+        assert_eq!(formats(vk::Format::D32_SFLOAT), 2, "{names:?}");
     }
 
     #[test]

@@ -407,8 +407,9 @@ impl Renderer {
     }
 
     /// The estimated device memory of a frame of `request` as [`Renderer::render`] runs
-    /// it: its transient images (G-buffer, depths, shadow map, HDR and post images) and
-    /// readback buffers at the rendered size. Allocates nothing.
+    /// it: its transient images (G-buffer, depths, HDR and post images) and readback buffers
+    /// at the rendered size. Allocates nothing. The shadow map is not among them: the
+    /// lighting keeps it across frames, allocated when the lights are set.
     pub fn estimate_frame_memory(&self, request: &FrameRequest) -> Result<MemoryEstimate> {
         let (graph, _) = self.state.render_graph(request);
         Ok(graph.memory_estimate()?)

@@ -28,7 +28,10 @@ pub(crate) struct ShadowCache {
 impl ShadowCache {
     /// A `resolution`² depth image, not drawn yet.
     pub(crate) fn new(device: &Device, resolution: u32) -> Result<ShadowCache> {
-        let usage = vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT | vk::ImageUsageFlags::SAMPLED;
+        // Transfer source too: a frame may read it back (tests compare it with the twin).
+        let usage = vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT
+            | vk::ImageUsageFlags::SAMPLED
+            | vk::ImageUsageFlags::TRANSFER_SRC;
         let desc = ImageDesc::new(CUSTOM_DEPTH_FORMAT, resolution, resolution, usage);
         Ok(ShadowCache {
             image: Image::new(device, "shadow map (kept)", desc)?,
