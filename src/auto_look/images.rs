@@ -8,8 +8,7 @@ use sumi_bake::face_mesh::{bake_face_from_mesh, FaceMeshOptions, FaceMeshReport}
 use sumi_bake::face_mesh::{HeadProxy, HeadSpaceMesh};
 use sumi_bake::hair_band::{bake_hair_band, HairBandOptions};
 use sumi_gbuffer::scene::auto::{
-    head_space_triangles, uv_set_1_user, AutoLook, FaceProjection, HeadFrame, HeadSpaceTriangles,
-    LookImages, Role,
+    head_space_triangles, uv_set_1_user, AutoLook, FaceProjection, HeadFrame, LookImages, Role,
 };
 use sumi_gbuffer::scene::Scene;
 
@@ -80,7 +79,7 @@ pub fn make_images(scene: &Scene, auto: &AutoLook, prefix: &str) -> MadeImages {
     let mut face_proxy = None;
     for m in auto.with_role(Role::Face) {
         let toon = scene.materials[m.material].toon.as_ref();
-        let mesh = mesh_of(scene, m.material, head);
+        let mesh = face_mesh_of(scene, m.material, head);
         let Some(proxy) = HeadProxy::from_face_bounds(&mesh) else {
             made.notes.push(format!(
                 "face shadow map of {:?}: its mesh has no extent; drawn with the body model",
@@ -156,7 +155,7 @@ pub fn make_images(scene: &Scene, auto: &AutoLook, prefix: &str) -> MadeImages {
         if toon.is_some_and(|t| t.highlight_mask.is_some()) {
             continue;
         }
-        let mesh = mesh_of(scene, m.material, head);
+        let mesh = face_mesh_of(scene, m.material, head);
         let Some(proxy) = face_proxy.or_else(|| HeadProxy::from_face_bounds(&mesh)) else {
             continue;
         };
@@ -185,11 +184,7 @@ fn unusable_uvs(r: &FaceMeshReport) -> bool {
 
 /// The face mesh with its UVs replaced by the head projection, and the projection.
 fn projected(mesh: &HeadSpaceMesh) -> Option<(FaceProjection, HeadSpaceMesh)> {
-    let triangles = HeadSpaceTriangles {
-        positions: mesh.positions.clone(),
-        ..HeadSpaceTriangles::default()
-    };
-    let projection = FaceProjection::fit(&triangles)?;
+    let projection = FaceProjection::fit(&mesh.positions)?;
     let mut out = mesh.clone();
     out.uvs = mesh.positions.iter().map(|p| projection.uv(*p)).collect();
     // Only the triangles that face the front: the back of a whole-head mesh projects onto
@@ -223,7 +218,8 @@ fn encode_rgba(pixels: &[u8], width: u32, height: u32) -> Result<Vec<u8>, image:
     Ok(out)
 }
 
-fn mesh_of(scene: &Scene, material: usize, head: &HeadFrame) -> HeadSpaceMesh {
+/// The triangles of `material` in the rest pose and `head`'s space, as the bakers take them.
+pub fn face_mesh_of(scene: &Scene, material: usize, head: &HeadFrame) -> HeadSpaceMesh {
     let t = head_space_triangles(scene, material, head);
     HeadSpaceMesh {
         positions: t.positions,

@@ -8,10 +8,12 @@ mod images;
 mod ramps;
 
 pub use cache::{cache_root, CACHE_ENV};
-pub use images::{make_images, MadeImage, MadeImages};
+pub use images::{face_mesh_of, make_images, MadeImage, MadeImages};
 pub use ramps::{mtoon_ramps, ramp_value, RAMP_WIDTH};
 
+use crate::capture::write_atomically;
 use anyhow::{Context, Result};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 use sumi_gbuffer::scene::auto::{write_look, AutoLook};
@@ -168,10 +170,16 @@ pub fn write_auto_look(
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
+    let write = |path: &Path, bytes: &[u8]| {
+        write_atomically(path, |w| {
+            w.write_all(bytes)
+                .with_context(|| format!("writing {}", path.display()))
+        })
+    };
     for image in &made.files {
-        cache::write_atomically(&folder.join(&image.file), &image.png)?;
+        write(&folder.join(&image.file), &image.png)?;
     }
-    cache::write_atomically(out, text.as_bytes())?;
+    write(out, text.as_bytes())?;
     let mut fallbacks = auto.fallbacks();
     fallbacks.extend(made.notes);
     Ok((auto, fallbacks))

@@ -3,8 +3,8 @@
 
 use anyhow::{bail, Context, Result};
 use std::path::PathBuf;
-use sumi_bake::face_mesh::{bake_face_from_mesh, FaceMeshOptions, HeadProxy, HeadSpaceMesh};
-use sumi_gbuffer::scene::auto::{head_space_triangles, AutoLook, Role};
+use sumi_bake::face_mesh::{bake_face_from_mesh, FaceMeshOptions, HeadProxy};
+use sumi_gbuffer::scene::auto::{AutoLook, Role};
 use sumi_gbuffer::scene::{self, Limits};
 
 /// Arguments of `sumi bake`.
@@ -62,13 +62,7 @@ pub fn run(args: &BakeArgs) -> Result<()> {
             ),
         },
     };
-    let t = head_space_triangles(&scene, material, head);
-    let mesh = HeadSpaceMesh {
-        positions: t.positions,
-        normals: t.normals,
-        uvs: t.uvs,
-        indices: t.indices,
-    };
+    let mesh = sumi::auto_look::face_mesh_of(&scene, material, head);
     let name = &scene.materials[material].name;
     let proxy = HeadProxy::from_face_bounds(&mesh)
         .with_context(|| format!("material {name:?}: its mesh has no extent"))?;

@@ -8,7 +8,6 @@ use sumi_bake::face_mesh::{
     analytic_threshold, bake_face_from_mesh, FaceMeshBake, FaceMeshOptions, HeadProxy,
     HeadSpaceMesh,
 };
-use sumi_bake::BakeError;
 
 const RADIUS: f64 = 0.1;
 const SIZE: u32 = 128;
@@ -355,26 +354,13 @@ fn assert_gutter_copies_the_nearest_texel(bake: &FaceMeshBake) {
     }
 }
 
-fn bake_error(mesh: &HeadSpaceMesh, proxy: &HeadProxy, opts: &FaceMeshOptions) -> String {
-    match bake_face_from_mesh(mesh, proxy, opts) {
-        Ok(_) => panic!("baked a bad input"),
-        Err(e) => {
-            assert!(
-                matches!(e, BakeError::Mesh { .. } | BakeError::InvalidOptions(_)),
-                "{e:?}"
-            );
-            e.to_string()
-        }
-    }
-}
-
 #[test]
 fn bad_input_is_an_error_naming_the_problem() {
     let mesh = face_cap();
     let proxy = HeadProxy::from_face_bounds(&mesh).expect("proxy");
     let opts = options();
     let check = |mesh: &HeadSpaceMesh, proxy: &HeadProxy, opts: &FaceMeshOptions, want: &[&str]| {
-        let message = bake_error(mesh, proxy, opts);
+        let message = common::mesh::bake_error(bake_face_from_mesh(mesh, proxy, opts));
         for w in want {
             assert!(message.contains(w), "{message:?} does not say {w:?}");
         }

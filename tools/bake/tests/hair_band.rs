@@ -4,7 +4,6 @@ mod common;
 
 use common::mesh::{texel_uv, Patch};
 use sumi_bake::hair_band::{bake_hair_band, HairBand, HairBandOptions, HeadProxy, HeadSpaceMesh};
-use sumi_bake::BakeError;
 
 const RADIUS: f64 = 0.1;
 const SIZE: u32 = 128;
@@ -151,25 +150,12 @@ fn png_bytes_decode_to_the_image_and_are_the_written_file() {
     let _ = std::fs::remove_dir_all(dir);
 }
 
-fn bake_error(mesh: &HeadSpaceMesh, proxy: &HeadProxy, opts: &HairBandOptions) -> String {
-    match bake_hair_band(mesh, proxy, opts) {
-        Ok(_) => panic!("baked a bad input"),
-        Err(e) => {
-            assert!(
-                matches!(e, BakeError::Mesh { .. } | BakeError::InvalidOptions(_)),
-                "{e:?}"
-            );
-            e.to_string()
-        }
-    }
-}
-
 #[test]
 fn bad_input_is_an_error_naming_the_problem() {
     let mesh = hair_cap();
     let opts = options();
     let check = |mesh: &HeadSpaceMesh, proxy: &HeadProxy, opts: &HairBandOptions, want: &[&str]| {
-        let message = bake_error(mesh, proxy, opts);
+        let message = common::mesh::bake_error(bake_hair_band(mesh, proxy, opts));
         for w in want {
             assert!(message.contains(w), "{message:?} does not say {w:?}");
         }

@@ -1,6 +1,21 @@
 //! Sphere patches in head space, the test meshes of the mesh bakers.
 
 use sumi_bake::face_mesh::HeadSpaceMesh;
+use sumi_bake::BakeError;
+
+/// The message of a mesh bake that must fail on bad input (a mesh or an options error).
+pub fn bake_error<T>(result: Result<T, BakeError>) -> String {
+    match result {
+        Ok(_) => panic!("baked a bad input"),
+        Err(e) => {
+            assert!(
+                matches!(e, BakeError::Mesh { .. } | BakeError::InvalidOptions(_)),
+                "{e:?}"
+            );
+            e.to_string()
+        }
+    }
+}
 
 /// A patch of the sphere of radius `radius` centred at the origin, around the pole `pole`,
 /// out to the polar angle `max_polar_deg`, on a grid of `rings` rings of `segments` vertices

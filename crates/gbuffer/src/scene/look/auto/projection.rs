@@ -3,7 +3,6 @@
 //! so a face shadow map baked in it mirrors correctly for light from the other side even
 //! when the face's own UVs are mirrored (both halves on the same texels) or asymmetric.
 
-use super::rest_geometry::HeadSpaceTriangles;
 use crate::scene::{Material, TextureRef};
 
 /// Where the projection's square sits in head space: its centre (x right, y up, z front;
@@ -17,11 +16,11 @@ pub struct FaceProjection {
 }
 
 impl FaceProjection {
-    /// The square that holds `face` (centred on the head's mid-plane, x = 0), with a 2%
-    /// margin; `None` when the face has no extent.
-    pub fn fit(face: &HeadSpaceTriangles) -> Option<FaceProjection> {
+    /// The square that holds a face's head-space `positions` (centred on the head's
+    /// mid-plane, x = 0), with a 2% margin; `None` when the face has no extent.
+    pub fn fit(positions: &[[f32; 3]]) -> Option<FaceProjection> {
         let (mut half_x, mut min_y, mut max_y) = (0.0f32, f32::INFINITY, f32::NEG_INFINITY);
-        for p in &face.positions {
+        for p in positions {
             half_x = half_x.max(p[0].abs());
             min_y = min_y.min(p[1]);
             max_y = max_y.max(p[1]);
