@@ -108,6 +108,39 @@ fn every_shading_model_matches_the_rust_twin_with_three_kinds_of_light() {
     common::assert_clean(&device);
 }
 
+/// The main light is lit before the loop over the others (outside its branch, which CPU
+/// rasterisers would run once per light): a rig whose main light is last in its list must
+/// still match the twin, with the point and spot lights summed around it.
+#[test]
+fn a_main_light_listed_last_matches_the_rust_twin() {
+    let device = common::validated_device();
+    let scene = spheres();
+    let mut rig = three_lights();
+    rig.lights.rotate_left(1);
+    assert_eq!(
+        rig.main_light(),
+        Some(2),
+        "the directional light is now last"
+    );
+    let lit = render_lit(&device, &scene, &view(), &rig, LightingVariant::Fullscreen);
+    for model in [
+        ShadingModel::DefaultLit,
+        ShadingModel::ToonBody,
+        ShadingModel::ToonFace,
+        ShadingModel::ToonHair,
+    ] {
+        let (worst, count, at) = lit.worst_error(Some(model as u8));
+        assert!(count > 1000, "{model:?}: {count} pixels covered");
+        assert!(
+            worst <= BOUND,
+            "{model:?}: GPU and twin differ by {worst} at pixel {at} (GPU {:?}, twin {:?})",
+            lit.hdr[at],
+            lit.twin(at)
+        );
+    }
+    common::assert_clean(&device);
+}
+
 #[test]
 fn shadowed_frame_matches_the_rust_twin() {
     let device = common::validated_device();

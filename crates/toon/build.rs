@@ -19,10 +19,11 @@ fn main() {
     header += &gpu_struct::glsl_struct("LightingParams", gpu_types::LightingParams::FIELDS);
     header += &format!(
         "const uint OPTION_RIM_LIT_SIDE = {}u;\nconst uint OPTION_SHADOWS = {}u;\n\
-         const uint OPTION_DIRECT_OVER_PI = {}u;\n\n#endif\n",
+         const uint OPTION_DIRECT_OVER_PI = {}u;\nconst uint MAX_LIGHTS = {}u;\n\n#endif\n",
         gpu_types::OPTION_RIM_LIT_SIDE,
         gpu_types::OPTION_SHADOWS,
-        gpu_types::OPTION_DIRECT_OVER_PI
+        gpu_types::OPTION_DIRECT_OVER_PI,
+        gpu_types::MAX_LIGHTS
     );
     let mut includes = vec![("toon_types.glsl".to_string(), header)];
     includes.extend(sumi_shader_build::dependency_includes("SUMI_GBUFFER"));

@@ -59,25 +59,32 @@ vec3 shade_mtoon(GBuffer g, uint mi, vec3 p, vec3 v, bool main_only) {
     vec3 total = vec3(0.0);
     vec3 main_radiance = vec3(0.0);
     vec3 additional_rim = vec3(0.0);
-    for (uint i = 0u; i < count; i++) {
+    if (main_light < count) {
+        LightData light = lights[main_light];
+        vec4 la = light_direction_attenuation(light, p);
+        vec3 radiance = light.color.rgb * la.w * scale;
+        float ndotl = dot(g.normal, la.xyz);
+        float visibility = mix(1.0, shadow_visibility(u_shadow, params, p, g.normal), receives);
+        float s = mtoon_shade_main(ndotl, shift, toony, visibility);
+        total += mix(shade, lit, s) * radiance;
+        main_radiance = radiance;
+    }
+    // The other lights after the main one, outside its branch (see shade_pixel).
+    for (uint i = 0u; i < count && !main_only; i++) {
+        if (i == main_light) {
+            continue;
+        }
         LightData light = lights[i];
         vec4 la = light_direction_attenuation(light, p);
-        if ((la.w <= 0.0 || main_only) && i != main_light) {
+        if (la.w <= 0.0) {
             continue;
         }
         vec3 radiance = light.color.rgb * la.w * scale;
         float ndotl = dot(g.normal, la.xyz);
-        if (i == main_light) {
-            float visibility = mix(1.0, shadow_visibility(u_shadow, params, p, g.normal), receives);
-            float s = mtoon_shade_main(ndotl, shift, toony, visibility);
-            total += mix(shade, lit, s) * radiance;
-            main_radiance = radiance;
-        } else {
-            float s = mtoon_shade_additional(ndotl, shift, toony);
-            float shadow = mtoon_additional_shadow(ndotl, 1.0);
-            total += mix(shade, lit, s) * radiance * shadow;
-            additional_rim += radiance * shadow;
-        }
+        float s = mtoon_shade_additional(ndotl, shift, toony);
+        float shadow = mtoon_additional_shadow(ndotl, 1.0);
+        total += mix(shade, lit, s) * radiance * shadow;
+        additional_rim += radiance * shadow;
     }
     vec3 sky = params.ambient.rgb;
     vec3 ground = params.ambient_ground.rgb;

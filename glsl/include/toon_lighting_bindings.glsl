@@ -21,8 +21,8 @@ layout(binding = 9, std140) uniform Params {
 layout(binding = 10, std430) readonly buffer Materials {
     MaterialParams materials[];
 };
-layout(binding = 11, std430) readonly buffer Lights {
-    LightData lights[];
+layout(binding = 11, std140) uniform Lights {
+    LightData lights[MAX_LIGHTS];
 };
 
 #endif

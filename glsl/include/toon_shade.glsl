@@ -31,9 +31,31 @@ float toon_value(GBuffer g, uint model, uint mi, vec4 toon, vec3 l, float visibi
     return body_shade(half_lambert(g.normal, l), g.ao, g.shadow_mask, toon.x, visibility);
 }
 
+// One light's term for a pixel of shading model `model`: direction `l`, arriving
+// `radiance`, received-shadow `visibility`; `main` says whether it is the main light (whose
+// ramp band is taken whole; another light adds only what it lifts above the ramp's floor).
+vec3 light_term(GBuffer g, uint model, uint mi, vec4 toon, int row, vec3 ramp_floor, vec3 v,
+                vec3 l, vec3 radiance, float visibility, bool main) {
+    vec3 base = g.base_color;
+    if (model == SHADING_MODEL_DEFAULT_LIT) {
+        return default_lit(base, g.metallic, g.roughness, g.normal, v, l) * radiance * visibility;
+    }
+    if (model == SHADING_MODEL_TOON_HAIR) {
+        vec4 hair = materials[mi].hair;
+        return hair_light(base, g.normal, l, v, g.highlight_mask, hair.x, hair.y, hair.zw,
+                          visibility) * radiance;
+    }
+    vec3 ramp = ramp_lookup(toon_value(g, model, mi, toon, l, visibility), row);
+    vec3 band = main ? ramp : max(ramp - ramp_floor, vec3(0.0));
+    return base * band * radiance;
+}
+
 // The lit colour of a pixel of shading model `model` (a constant in the specialised
 // per-model pipelines, so the branches below fold away) and material row `mi`;
-// `main_only` lights it by the main light alone (MToon's outline pass does).
+// `main_only` lights it by the main light alone (MToon's outline pass does). The main
+// light (with its shadow map) is lit first, outside the loop over the others: CPU
+// rasterisers run every branch of a loop body, so a shadow lookup inside the loop would be
+// paid once per light.
 vec3 shade_pixel(GBuffer g, uint model, uint mi, vec3 p, vec3 v, bool main_only) {
     vec3 base = g.base_color;
     vec3 emission = materials[mi].emissive_cutoff.rgb * g.emission;
@@ -52,30 +74,25 @@ vec3 shade_pixel(GBuffer g, uint model, uint mi, vec3 p, vec3 v, bool main_only)
     int row = int(toon.w * float(textureSize(u_ramp, 0).y));
     vec3 ramp_floor = ramp_lookup(0.0, row);
     vec3 main_l = vec3(0.0);
-    for (uint i = 0u; i < count; i++) {
+    if (main_light < count) {
+        LightData light = lights[main_light];
+        vec4 la = light_direction_attenuation(light, p);
+        main_l = la.xyz;
+        float visibility = mix(1.0, shadow_visibility(u_shadow, params, p, g.normal), receives);
+        total += light_term(g, model, mi, toon, row, ramp_floor, v, la.xyz,
+                            light.color.rgb * la.w, visibility, true);
+    }
+    for (uint i = 0u; i < count && !main_only; i++) {
+        if (i == main_light) {
+            continue;
+        }
         LightData light = lights[i];
         vec4 la = light_direction_attenuation(light, p);
-        if ((la.w <= 0.0 || main_only) && i != main_light) {
+        if (la.w <= 0.0) {
             continue; // out of range or outside the cone: this light does not touch the pixel
         }
-        vec3 l = la.xyz;
-        vec3 radiance = light.color.rgb * la.w;
-        float visibility = 1.0;
-        if (i == main_light) {
-            main_l = l;
-            visibility = mix(1.0, shadow_visibility(u_shadow, params, p, g.normal), receives);
-        }
-        if (model == SHADING_MODEL_DEFAULT_LIT) {
-            total += default_lit(base, g.metallic, g.roughness, g.normal, v, l) * radiance * visibility;
-        } else if (model == SHADING_MODEL_TOON_HAIR) {
-            vec4 hair = materials[mi].hair;
-            total += hair_light(base, g.normal, l, v, g.highlight_mask, hair.x, hair.y, hair.zw,
-                                visibility) * radiance;
-        } else {
-            vec3 ramp = ramp_lookup(toon_value(g, model, mi, toon, l, visibility), row);
-            vec3 band = i == main_light ? ramp : max(ramp - ramp_floor, vec3(0.0));
-            total += base * band * radiance;
-        }
+        total += light_term(g, model, mi, toon, row, ramp_floor, v, la.xyz,
+                            light.color.rgb * la.w, 1.0, false);
     }
     if (model >= SHADING_MODEL_TOON_BODY) {
         vec4 rim_color = materials[mi].rim;

@@ -28,8 +28,8 @@ layout(binding = 14) uniform sampler2D u_shadow;
 layout(binding = 15, std140) uniform Params {
     LightingParams params;
 };
-layout(binding = 16, std430) readonly buffer Lights {
-    LightData lights[];
+layout(binding = 16, std140) uniform Lights {
+    LightData lights[MAX_LIGHTS];
 };
 
 #include "material_surface.glsl"

@@ -83,7 +83,7 @@ fn decls(output: Option<u32>) -> Vec<BindingDecl> {
         b::MATERIALS,
         DescriptorKind::StorageBuffer,
     ));
-    d.push(BindingDecl::new(b::LIGHTS, DescriptorKind::StorageBuffer));
+    d.push(BindingDecl::new(b::LIGHTS, DescriptorKind::UniformBuffer));
     if let Some(o) = output {
         d.push(BindingDecl::new(o, DescriptorKind::StorageImage));
     }
@@ -182,7 +182,6 @@ impl ToonLighting {
             &[],
         )?;
         let white = ImageDesc::new(vk::Format::R32_SFLOAT, 1, 1, vk::ImageUsageFlags::SAMPLED);
-        let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
         let uniform = vk::BufferUsageFlags::UNIFORM_BUFFER;
         let mut lighting = ToonLighting {
             classes,
@@ -194,7 +193,7 @@ impl ToonLighting {
                 device,
                 "lights",
                 MAX_LIGHTS * std::mem::size_of::<LightData>(),
-                storage,
+                uniform,
             )?,
             params: host_buffer(
                 device,
@@ -358,7 +357,7 @@ impl ToonLighting {
         )
         .bind_static_buffer(
             b::LIGHTS,
-            DescriptorKind::StorageBuffer,
+            DescriptorKind::UniformBuffer,
             self.lights.raw,
             0,
             whole,

@@ -56,7 +56,7 @@ fn bind_lighting<'a>(
     )
     .bind_static_buffer(
         f::LIGHTS,
-        DescriptorKind::StorageBuffer,
+        DescriptorKind::UniformBuffer,
         lighting.lights.raw,
         0,
         whole,

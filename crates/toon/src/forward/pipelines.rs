@@ -62,7 +62,7 @@ fn decls() -> Vec<BindingDecl> {
         BindingDecl::new(f::U_RAMP, DescriptorKind::CombinedImageSampler),
         BindingDecl::new(f::U_SHADOW, DescriptorKind::CombinedImageSampler),
         BindingDecl::new(f::PARAMS, DescriptorKind::UniformBuffer),
-        BindingDecl::new(f::LIGHTS, DescriptorKind::StorageBuffer),
+        BindingDecl::new(f::LIGHTS, DescriptorKind::UniformBuffer),
     ];
     d.extend(
         SLOT_BINDINGS

@@ -106,25 +106,30 @@ pub fn shade_mtoon(g: &GBuffer, m: &MaterialParams, p: Vec3, inputs: &LightingIn
     let mut total = Vec3::ZERO;
     let mut main_radiance = Vec3::ZERO;
     let mut additional_rim = Vec3::ZERO;
-    for (i, light) in inputs.lights[..count].iter().enumerate() {
+    // The main light first, then the others in order (the GLSL's order of summation).
+    if let Some(light) = inputs.lights[..count].get(main_light) {
         let (l, att) = light_direction_attenuation(light, p);
-        if (att <= 0.0 || inputs.main_only) && i != main_light {
+        let radiance = v3(&light.color) * att * scale;
+        let shadow = shadow_visibility(inputs.shadow_map.as_ref(), params, p, g.normal);
+        let visibility = 1.0 + (shadow - 1.0) * receives;
+        let s = shade_main(g.normal.dot(l), shift, toony, visibility);
+        total += shade.lerp(lit, s) * radiance;
+        main_radiance = radiance;
+    }
+    for (i, light) in inputs.lights[..count].iter().enumerate() {
+        if inputs.main_only || i == main_light {
+            continue;
+        }
+        let (l, att) = light_direction_attenuation(light, p);
+        if att <= 0.0 {
             continue;
         }
         let radiance = v3(&light.color) * att * scale;
         let ndotl = g.normal.dot(l);
-        if i == main_light {
-            let shadow = shadow_visibility(inputs.shadow_map.as_ref(), params, p, g.normal);
-            let visibility = 1.0 + (shadow - 1.0) * receives;
-            let s = shade_main(ndotl, shift, toony, visibility);
-            total += shade.lerp(lit, s) * radiance;
-            main_radiance = radiance;
-        } else {
-            let s = shade_additional(ndotl, shift, toony);
-            let shadow = additional_shadow(ndotl, 1.0);
-            total += shade.lerp(lit, s) * radiance * shadow;
-            additional_rim += radiance * shadow;
-        }
+        let s = shade_additional(ndotl, shift, toony);
+        let shadow = additional_shadow(ndotl, 1.0);
+        total += shade.lerp(lit, s) * radiance * shadow;
+        additional_rim += radiance * shadow;
     }
     let sky = v3(&params.ambient);
     let ground = v3(&params.ambient_ground);

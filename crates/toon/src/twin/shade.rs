@@ -78,38 +78,46 @@ pub fn shade_pixel(
     let row = ((m.toon[3] * rows as f32) as u32).min(rows.saturating_sub(1));
     let ramp_floor = inputs.ramp.sample(row, 0.0);
     let mut main_l = Vec3::ZERO;
-    for (i, light) in inputs.lights[..count].iter().enumerate() {
-        let (l, att) = light_direction_attenuation(light, p);
-        if (att <= 0.0 || inputs.main_only) && i != main_light {
-            continue;
-        }
-        let radiance = v3(&light.color) * att;
-        let mut visibility = 1.0;
-        if i == main_light {
-            main_l = l;
-            let shadow = shadow_visibility(inputs.shadow_map.as_ref(), params, p, g.normal);
-            visibility = 1.0 + (shadow - 1.0) * receives;
-        }
+    let term = |l: Vec3, radiance: Vec3, visibility: f32, main: bool| -> Vec3 {
         if model == ShadingModel::DefaultLit as u8 {
-            total +=
-                default_lit(base, g.metallic, g.roughness, g.normal, v, l) * radiance * visibility;
-        } else if model == ShadingModel::ToonHair as u8 {
+            return default_lit(base, g.metallic, g.roughness, g.normal, v, l)
+                * radiance
+                * visibility;
+        }
+        if model == ShadingModel::ToonHair as u8 {
             let hair = HairInputs {
                 mask: g.highlight_mask,
                 intensity: m.hair[0],
                 shininess: m.hair[1],
                 edges: Vec2::new(m.hair[2], m.hair[3]),
             };
-            total += hair_light(base, g.normal, l, v, &hair, visibility) * radiance;
-        } else {
-            let ramp = inputs.ramp.sample(row, toon_value(g, m, l, visibility));
-            let band = if i == main_light {
-                ramp
-            } else {
-                (ramp - ramp_floor).max(Vec3::ZERO)
-            };
-            total += base * band * radiance;
+            return hair_light(base, g.normal, l, v, &hair, visibility) * radiance;
         }
+        let ramp = inputs.ramp.sample(row, toon_value(g, m, l, visibility));
+        let band = if main {
+            ramp
+        } else {
+            (ramp - ramp_floor).max(Vec3::ZERO)
+        };
+        base * band * radiance
+    };
+    // The main light first, then the others in order (the GLSL's order of summation).
+    if let Some(light) = inputs.lights[..count].get(main_light) {
+        let (l, att) = light_direction_attenuation(light, p);
+        main_l = l;
+        let shadow = shadow_visibility(inputs.shadow_map.as_ref(), params, p, g.normal);
+        let visibility = 1.0 + (shadow - 1.0) * receives;
+        total += term(l, v3(&light.color) * att, visibility, true);
+    }
+    for (i, light) in inputs.lights[..count].iter().enumerate() {
+        if inputs.main_only || i == main_light {
+            continue;
+        }
+        let (l, att) = light_direction_attenuation(light, p);
+        if att <= 0.0 {
+            continue;
+        }
+        total += term(l, v3(&light.color) * att, 1.0, false);
     }
     if model >= ShadingModel::ToonBody as u8 {
         let mut rim = rim_light(g.normal, v, v3(&m.rim), m.rim[3], m.rim_params[0]);
