@@ -337,14 +337,20 @@ impl Renderer {
         tracing::debug!("{} base-pass pipelines in {:.0} ms", base.count(), ms(t));
         let t = std::time::Instant::now();
         let lighting = ToonLighting::new(device).context("creating the lighting pass")?;
-        tracing::debug!("lighting pipelines in {:.0} ms", ms(t));
+        tracing::debug!(
+            "lighting set up in {:.0} ms (its pipelines are made on first use)",
+            ms(t)
+        );
         let t = std::time::Instant::now();
         let forward =
             ForwardPipelines::new(device, &gpu).context("creating the forward pipelines")?;
         tracing::debug!("{} forward pipelines in {:.0} ms", forward.count(), ms(t));
         let t = std::time::Instant::now();
         let post = PostPipelines::new(device).context("creating the post passes")?;
-        tracing::debug!("post pipelines in {:.0} ms", ms(t));
+        tracing::debug!(
+            "post pipelines in {:.0} ms (edge and line variants on first use)",
+            ms(t)
+        );
         Ok(Renderer {
             device: device.clone(),
             scene,

@@ -33,6 +33,6 @@ pub use buffer::{Buffer, BufferDesc, MemoryLocation};
 pub use device::{Device, DeviceOptions, ExternalDevice};
 pub use error::{CoreError, Result};
 pub use image::{Image, ImageDesc};
-pub use pipeline::{BindingDecl, BlendMode, GraphicsPipelineDesc, Pipeline};
+pub use pipeline::{BindingDecl, BlendMode, GraphicsPipelineDesc, LazyPipeline, Pipeline};
 pub use sampler::{Sampler, SamplerDesc};
 pub use shader::{DescriptorKind, ShaderSource, ShaderStage};

@@ -103,8 +103,9 @@ fn add_line_pass<'a>(
     } else {
         0
     };
-    let pipeline = &pipelines.lines[variant];
+    let lazy = &pipelines.lines[variant];
     pass.execute(move |ctx| {
+        let pipeline = lazy.get(ctx.device)?;
         ctx.bind_pipeline(pipeline)?;
         ctx.push_constants(pipeline, constants.as_bytes())?;
         ctx.draw(tiles * 6);

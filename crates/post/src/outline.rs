@@ -260,10 +260,11 @@ pub(crate) fn add_named_edge_pass<'a>(
             return Ok(());
         };
         ctx.clear_color_rect(0, cleared, ClearValue::ColorUint([0; 4]));
-        for (pipeline, rect) in [line_draw, brow_draw].into_iter().flatten() {
+        for (lazy, rect) in [line_draw, brow_draw].into_iter().flatten() {
             let Some((x, y, w, h)) = rect else {
                 continue;
             };
+            let pipeline = lazy.get(ctx.device)?;
             ctx.set_scissor(x, y, w, h);
             ctx.bind_pipeline(pipeline)?;
             ctx.set_stencil_reference(STENCIL_TOON);

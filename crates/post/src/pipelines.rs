@@ -5,7 +5,7 @@ use crate::shaders::{self, display_frag as d, edges_frag as e, hair_shadow_frag 
 use crate::shaders::{line_tiles_frag as t, lines_frag as l, tile_quads_vert as q};
 use sumi_core::vk;
 use sumi_core::{BindingDecl, DescriptorKind, Device, GraphicsPipelineDesc, Image, ImageDesc};
-use sumi_core::{Pipeline, Result, Sampler, SamplerDesc, ShaderSource};
+use sumi_core::{LazyPipeline, Pipeline, Result, Sampler, SamplerDesc, ShaderSource};
 use sumi_gbuffer::base_pass::DEPTH_FORMAT;
 use sumi_gbuffer::gpu_types::{STENCIL_HAIR, STENCIL_TOON};
 
@@ -87,11 +87,11 @@ pub(crate) const HAIR_SHADOW_STENCIL: (u32, u32) = (STENCIL_TOON | STENCIL_HAIR,
 /// need.
 pub struct PostPipelines {
     /// Edge pass variants: lines only, lines and eyebrows, eyebrows only.
-    pub(crate) edges: [Pipeline; 3],
+    pub(crate) edges: [LazyPipeline; 3],
     pub(crate) tiles: Pipeline,
     /// Line pass variants: index 0 reads the search reach from the push constants, index
     /// 1..=[`UNROLLED_REACH`] has that reach built in (loops unrolled, about 40 % faster).
-    pub(crate) lines: [Pipeline; UNROLLED_REACH as usize + 1],
+    pub(crate) lines: [LazyPipeline; UNROLLED_REACH as usize + 1],
     /// The hair-shadow pass (multiply blend, stencil [`HAIR_SHADOW_STENCIL`]).
     pub(crate) hair_shadow: Pipeline,
     /// Display pass variants, indexed by `TONEMAP_*`.
@@ -116,26 +116,31 @@ impl PostPipelines {
             ],
             &[(e::FRAME, ub), (e::MATERIALS, sb)],
         );
-        let edge = |name: &str, lines: bool, eyebrow: bool| {
-            graphics(
-                device,
-                &Spec {
-                    name,
-                    vertex: None,
-                    fragment: &shaders::EDGES_FRAG,
-                    decls: &edge_decls,
-                    formats: &[EDGE_FORMAT],
-                    blend: false,
-                    multiply: false,
-                    stencil_mask: Some(STENCIL_TOON),
-                    specialization: &[(0, u32::from(lines)), (1, u32::from(eyebrow))],
-                },
-            )
+        // The edge and line variants are made on first use: a frame binds one or two
+        // of the three edge variants and one of the four line variants.
+        let edge = |name: &'static str, lines: bool, eyebrow: bool| {
+            let decls = edge_decls.clone();
+            LazyPipeline::new(name, move |device| {
+                graphics(
+                    device,
+                    &Spec {
+                        name,
+                        vertex: None,
+                        fragment: &shaders::EDGES_FRAG,
+                        decls: &decls,
+                        formats: &[EDGE_FORMAT],
+                        blend: false,
+                        multiply: false,
+                        stencil_mask: Some(STENCIL_TOON),
+                        specialization: &[(0, u32::from(lines)), (1, u32::from(eyebrow))],
+                    },
+                )
+            })
         };
         let edges = [
-            edge("post edges (lines)", true, false)?,
-            edge("post edges (lines, eyebrows)", true, true)?,
-            edge("post edges (eyebrows)", false, true)?,
+            edge("post edges (lines)", true, false),
+            edge("post edges (lines, eyebrows)", true, true),
+            edge("post edges (eyebrows)", false, true),
         ];
         let tiles = graphics(
             device,
@@ -152,27 +157,30 @@ impl PostPipelines {
             },
         )?;
         let line_decls = decls(&[q::U_TILES, l::U_SEGMENTS], &[(l::MATERIALS, sb)]);
-        let line_variant = |name: &str, fragment: &ShaderSource| {
-            graphics(
-                device,
-                &Spec {
-                    name,
-                    vertex: Some(&shaders::TILE_QUADS_VERT),
-                    fragment,
-                    decls: &line_decls,
-                    formats: &[HDR_FORMAT],
-                    blend: true,
-                    multiply: false,
-                    stencil_mask: None,
-                    specialization: &[],
-                },
-            )
+        let line_variant = |name: &'static str, fragment: &'static ShaderSource| {
+            let decls = line_decls.clone();
+            LazyPipeline::new(name, move |device| {
+                graphics(
+                    device,
+                    &Spec {
+                        name,
+                        vertex: Some(&shaders::TILE_QUADS_VERT),
+                        fragment,
+                        decls: &decls,
+                        formats: &[HDR_FORMAT],
+                        blend: true,
+                        multiply: false,
+                        stencil_mask: None,
+                        specialization: &[],
+                    },
+                )
+            })
         };
         let lines = [
-            line_variant("post lines", &shaders::LINES_FRAG)?,
-            line_variant("post lines (reach 1)", &shaders::LINES_REACH1_FRAG)?,
-            line_variant("post lines (reach 2)", &shaders::LINES_REACH2_FRAG)?,
-            line_variant("post lines (reach 3)", &shaders::LINES_REACH3_FRAG)?,
+            line_variant("post lines", &shaders::LINES_FRAG),
+            line_variant("post lines (reach 1)", &shaders::LINES_REACH1_FRAG),
+            line_variant("post lines (reach 2)", &shaders::LINES_REACH2_FRAG),
+            line_variant("post lines (reach 3)", &shaders::LINES_REACH3_FRAG),
         ];
         let hair_decls = decls(
             &[h::U_DEPTH, h::U_NORMAL, h::U_MASKS, h::U_HAIR_DEPTH],

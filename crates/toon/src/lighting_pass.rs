@@ -11,7 +11,7 @@ use sumi_core::graph::{ClearValue, ImageHandle, LoadOp, PassKind, RenderGraph, T
 use sumi_core::pipeline::DepthState;
 use sumi_core::vk;
 use sumi_core::{BindingDecl, Buffer, BufferDesc, DescriptorKind, Device, GraphicsPipelineDesc};
-use sumi_core::{Image, ImageDesc, MemoryLocation, Pipeline, Sampler, SamplerDesc};
+use sumi_core::{Image, ImageDesc, LazyPipeline, MemoryLocation, Pipeline, Sampler, SamplerDesc};
 use sumi_gbuffer::base_pass::{
     add_depth_pass, BasePipelines, DepthPass, GBufferTargets, DEPTH_FORMAT,
 };
@@ -92,9 +92,9 @@ fn decls(output: Option<u32>) -> Vec<BindingDecl> {
 
 /// The lighting pipelines, samplers, the per-frame light buffers and the shadow view.
 pub struct ToonLighting {
-    classes: Vec<Pipeline>,
-    unified: Pipeline,
-    compute: Pipeline,
+    classes: Vec<LazyPipeline>,
+    unified: LazyPipeline,
+    compute: LazyPipeline,
     pub(crate) nearest: Sampler,
     pub(crate) no_shadow: Image,
     pub(crate) lights: Buffer,
@@ -125,62 +125,70 @@ fn host_buffer(
     )?)
 }
 
+/// The full-screen lighting pipeline of class `class` (`CLASS_STENCIL[class]`: its stencil
+/// test admits only that class's pixels; the shader is specialised to it).
+fn class_pipeline(device: &Device, name: &str, class: usize) -> sumi_core::Result<Pipeline> {
+    let frag_decls = decls(None);
+    let mut desc =
+        GraphicsPipelineDesc::new(name, &shaders::LIGHTING_VERT, Some(&shaders::LIGHTING_FRAG));
+    desc.bindings = &frag_decls;
+    desc.color_formats = &[HDR_FORMAT];
+    desc.blend = &[false];
+    desc.depth_format = Some(DEPTH_FORMAT);
+    desc.depth = Some(DepthState {
+        test: true,
+        write: false,
+        compare: vk::CompareOp::GREATER,
+    });
+    desc.stencil = Some(vk::StencilOpState {
+        fail_op: vk::StencilOp::KEEP,
+        pass_op: vk::StencilOp::KEEP,
+        depth_fail_op: vk::StencilOp::KEEP,
+        compare_op: vk::CompareOp::EQUAL,
+        compare_mask: CLASS_STENCIL[class].0,
+        write_mask: 0,
+        reference: 0,
+    });
+    let spec = [(0, class as u32 + 1)];
+    desc.specialization = &spec;
+    Pipeline::graphics(device, &desc)
+}
+
 impl ToonLighting {
     /// Creates the pipelines and buffers (once).
     pub fn new(device: &Device) -> Result<ToonLighting> {
-        let frag_decls = decls(None);
-        let mut desc = GraphicsPipelineDesc::new(
-            "toon lighting (unified)",
-            &sumi_core::shaders::FULLSCREEN_VERT,
-            Some(&shaders::LIGHTING_FRAG),
-        );
-        desc.bindings = &frag_decls;
-        desc.color_formats = &[HDR_FORMAT];
-        desc.blend = &[false];
-        let unified = Pipeline::graphics(device, &desc)?;
-        let classes = CLASS_STENCIL
-            .iter()
-            .enumerate()
-            .map(|(i, &(mask, _))| {
+        // Created on first use: most scenes bind a few of the five classes, and the unified
+        // and compute forms only when asked for.
+        let unified = LazyPipeline::new("toon lighting (unified)", |device| {
+            let frag_decls = decls(None);
+            let mut desc = GraphicsPipelineDesc::new(
+                "toon lighting (unified)",
+                &sumi_core::shaders::FULLSCREEN_VERT,
+                Some(&shaders::LIGHTING_FRAG),
+            );
+            desc.bindings = &frag_decls;
+            desc.color_formats = &[HDR_FORMAT];
+            desc.blend = &[false];
+            Pipeline::graphics(device, &desc)
+        });
+        let classes = (0..CLASS_STENCIL.len())
+            .map(|i| {
                 let name = format!(
                     "toon lighting ({})",
                     ["body", "face", "hair", "non-toon", "MToon"][i]
                 );
-                let mut desc = GraphicsPipelineDesc::new(
-                    &name,
-                    &shaders::LIGHTING_VERT,
-                    Some(&shaders::LIGHTING_FRAG),
-                );
-                desc.bindings = &frag_decls;
-                desc.color_formats = &[HDR_FORMAT];
-                desc.blend = &[false];
-                desc.depth_format = Some(DEPTH_FORMAT);
-                desc.depth = Some(DepthState {
-                    test: true,
-                    write: false,
-                    compare: vk::CompareOp::GREATER,
-                });
-                desc.stencil = Some(vk::StencilOpState {
-                    fail_op: vk::StencilOp::KEEP,
-                    pass_op: vk::StencilOp::KEEP,
-                    depth_fail_op: vk::StencilOp::KEEP,
-                    compare_op: vk::CompareOp::EQUAL,
-                    compare_mask: mask,
-                    write_mask: 0,
-                    reference: 0,
-                });
-                let spec = [(0, i as u32 + 1)];
-                desc.specialization = &spec;
-                Pipeline::graphics(device, &desc)
+                LazyPipeline::new(name.clone(), move |device| class_pipeline(device, &name, i))
             })
-            .collect::<sumi_core::Result<Vec<_>>>()?;
-        let compute = Pipeline::compute(
-            device,
-            "toon lighting (compute)",
-            &shaders::LIGHTING_COMP,
-            &decls(Some(lighting_comp::O_COLOR)),
-            &[],
-        )?;
+            .collect();
+        let compute = LazyPipeline::new("toon lighting (compute)", |device| {
+            Pipeline::compute(
+                device,
+                "toon lighting (compute)",
+                &shaders::LIGHTING_COMP,
+                &decls(Some(lighting_comp::O_COLOR)),
+                &[],
+            )
+        });
         let white = ImageDesc::new(vk::Format::R32_SFLOAT, 1, 1, vk::ImageUsageFlags::SAMPLED);
         let uniform = vk::BufferUsageFlags::UNIFORM_BUFFER;
         let mut lighting = ToonLighting {
@@ -385,7 +393,7 @@ impl ToonLighting {
                         if !present {
                             continue;
                         }
-                        ctx.bind_pipeline(pipeline)?;
+                        ctx.bind_pipeline(pipeline.get(ctx.device)?)?;
                         ctx.set_stencil_reference(reference);
                         ctx.draw(3);
                     }
@@ -395,7 +403,7 @@ impl ToonLighting {
             LightingVariant::FullscreenUnified => {
                 pass.color(&mut out, LoadOp::DontCare);
                 pass.execute(move |ctx| {
-                    ctx.bind_pipeline(&self.unified)?;
+                    ctx.bind_pipeline(self.unified.get(ctx.device)?)?;
                     ctx.draw(3);
                     Ok(())
                 });
@@ -403,7 +411,7 @@ impl ToonLighting {
             LightingVariant::Compute => {
                 pass.bind_storage_write(lighting_comp::O_COLOR, &mut out);
                 pass.execute(move |ctx| {
-                    ctx.bind_pipeline(&self.compute)?;
+                    ctx.bind_pipeline(self.compute.get(ctx.device)?)?;
                     ctx.dispatch_2d(width, height, [16, 8]);
                     Ok(())
                 });

@@ -3,10 +3,12 @@
 mod cache;
 mod cache_file;
 mod layout;
+mod lazy;
 
 pub(crate) use cache::PipelineCache;
 pub use cache_file::{PipelineCacheDir, ENV_CACHE_DIR, ENV_PIPELINE_CACHE, MAX_CACHE_BYTES};
 pub use layout::{check_bindings, BindingDecl, LayoutBinding, PipelineLayout};
+pub use lazy::LazyPipeline;
 
 use crate::device::{Device, DeviceShared};
 use crate::error::{CoreError, Result, VkContext};
@@ -191,9 +193,24 @@ fn check_stage(source: &ShaderSource, stage: ShaderStage, pipeline: &str) -> Res
     }
 }
 
+/// Logs (at trace level) how long creating pipeline `name` took.
+fn log_creation(name: &str, start: std::time::Instant) {
+    tracing::trace!(
+        "pipeline {name:?} created in {:.1} ms",
+        start.elapsed().as_secs_f64() * 1e3
+    );
+}
+
 impl Pipeline {
     /// Creates a graphics pipeline for dynamic rendering.
     pub fn graphics(device: &Device, desc: &GraphicsPipelineDesc<'_>) -> Result<Pipeline> {
+        let start = std::time::Instant::now();
+        let pipeline = Pipeline::create_graphics(device, desc);
+        log_creation(desc.name, start);
+        pipeline
+    }
+
+    fn create_graphics(device: &Device, desc: &GraphicsPipelineDesc<'_>) -> Result<Pipeline> {
         check_stage(desc.vertex, ShaderStage::Vertex, desc.name)?;
         let mut shaders = vec![desc.vertex];
         if let Some(f) = desc.fragment {
@@ -335,6 +352,19 @@ impl Pipeline {
 
     /// Creates a compute pipeline.
     pub fn compute(
+        device: &Device,
+        name: &str,
+        shader: &ShaderSource,
+        bindings: &[BindingDecl],
+        specialization: &[(u32, u32)],
+    ) -> Result<Pipeline> {
+        let start = std::time::Instant::now();
+        let pipeline = Pipeline::create_compute(device, name, shader, bindings, specialization);
+        log_creation(name, start);
+        pipeline
+    }
+
+    fn create_compute(
         device: &Device,
         name: &str,
         shader: &ShaderSource,
