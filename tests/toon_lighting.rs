@@ -79,6 +79,26 @@ fn view() -> View {
     )
 }
 
+/// Each lit shading model covers more than 1000 pixels of `lit` and agrees with the twin
+/// within `BOUND` there (`label` names the case in the messages).
+fn assert_every_model_matches(lit: &common::lit::Lit, label: &str) {
+    for model in [
+        ShadingModel::DefaultLit,
+        ShadingModel::ToonBody,
+        ShadingModel::ToonFace,
+        ShadingModel::ToonHair,
+    ] {
+        let (worst, count, at) = lit.worst_error(Some(model as u8));
+        assert!(count > 1000, "{label} {model:?}: {count} pixels covered");
+        assert!(
+            worst <= BOUND,
+            "{label} {model:?}: GPU and twin differ by {worst} at pixel {at} (GPU {:?}, twin {:?})",
+            lit.hdr[at],
+            lit.twin(at)
+        );
+    }
+}
+
 #[test]
 fn every_shading_model_matches_the_rust_twin_with_three_kinds_of_light() {
     let device = common::validated_device();
@@ -89,21 +109,7 @@ fn every_shading_model_matches_the_rust_twin_with_three_kinds_of_light() {
         LightingVariant::Compute,
     ] {
         let lit = render_lit(&device, &scene, &view(), &three_lights(), variant);
-        for model in [
-            ShadingModel::DefaultLit,
-            ShadingModel::ToonBody,
-            ShadingModel::ToonFace,
-            ShadingModel::ToonHair,
-        ] {
-            let (worst, count, at) = lit.worst_error(Some(model as u8));
-            assert!(count > 1000, "{model:?}: {count} pixels covered");
-            assert!(
-                worst <= BOUND,
-                "{variant:?} {model:?}: GPU and twin differ by {worst} at pixel {at} (GPU {:?}, twin {:?})",
-                lit.hdr[at],
-                lit.twin(at)
-            );
-        }
+        assert_every_model_matches(&lit, &format!("{variant:?}"));
     }
     common::assert_clean(&device);
 }
@@ -123,21 +129,7 @@ fn a_main_light_listed_last_matches_the_rust_twin() {
         "the directional light is now last"
     );
     let lit = render_lit(&device, &scene, &view(), &rig, LightingVariant::Fullscreen);
-    for model in [
-        ShadingModel::DefaultLit,
-        ShadingModel::ToonBody,
-        ShadingModel::ToonFace,
-        ShadingModel::ToonHair,
-    ] {
-        let (worst, count, at) = lit.worst_error(Some(model as u8));
-        assert!(count > 1000, "{model:?}: {count} pixels covered");
-        assert!(
-            worst <= BOUND,
-            "{model:?}: GPU and twin differ by {worst} at pixel {at} (GPU {:?}, twin {:?})",
-            lit.hdr[at],
-            lit.twin(at)
-        );
-    }
+    assert_every_model_matches(&lit, "main light last");
     common::assert_clean(&device);
 }
 
