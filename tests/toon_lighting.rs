@@ -115,8 +115,8 @@ fn every_shading_model_matches_the_rust_twin_with_three_kinds_of_light() {
 }
 
 /// The main light is lit before the loop over the others (outside its branch, which CPU
-/// rasterisers would run once per light): a rig whose main light is last in its list must
-/// still match the twin, with the point and spot lights summed around it.
+/// rasterisers would run once per light), and the GPU's light list puts it first: a rig
+/// whose main light is last in its list must still match the twin.
 #[test]
 fn a_main_light_listed_last_matches_the_rust_twin() {
     let device = common::validated_device();

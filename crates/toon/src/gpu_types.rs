@@ -18,7 +18,7 @@ gpu_struct! {
 gpu_struct! {
     /// Per-frame lighting settings.
     LightingParams {
-        /// Light count, main light index, option bits (1 = rim on the lit side only, 2 = shadow map on, 4 = MToon direct light / pi), unused.
+        /// Light count, main light index (0: `LightRig::light_data` puts it first; `u32::MAX` for none), option bits (1 = rim on the lit side only, 2 = shadow map on, 4 = MToon direct light / pi), unused.
         counts: uvec4,
         /// Ambient colour times intensity (rgb), unused (w); the sky colour of MToon's GI.
         ambient: vec4,

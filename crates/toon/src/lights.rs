@@ -212,10 +212,21 @@ impl LightRig {
         out
     }
 
-    /// The lights as the GPU reads them (at most `MAX_LIGHTS`).
+    /// The lights as the GPU reads them (at most `MAX_LIGHTS`): the main light first, then
+    /// the others in the rig's order. The shaders' loop over the other lights starts after
+    /// it, so it never runs an iteration for the main light (on a CPU rasteriser even a
+    /// skipped iteration costs what a lit one does).
     pub fn light_data(&self) -> Vec<LightData> {
-        self.lights
+        let main = self.main_light();
+        let others = self
+            .lights
             .iter()
+            .enumerate()
+            .filter(|&(i, _)| Some(i) != main)
+            .map(|(_, l)| l);
+        main.map(|i| &self.lights[i])
+            .into_iter()
+            .chain(others)
             .take(crate::gpu_types::MAX_LIGHTS)
             .map(RigLight::data)
             .collect()
@@ -278,7 +289,8 @@ impl LightRig {
         LightingParams {
             counts: [
                 count,
-                self.main_light().unwrap_or(u32::MAX as usize) as u32,
+                // `light_data` puts the main light first.
+                self.main_light().map_or(u32::MAX, |_| 0),
                 options,
                 0,
             ],
