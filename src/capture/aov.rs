@@ -150,6 +150,27 @@ pub fn beauty_halves(frame: &Frame) -> [Vec<half::f16>; 4] {
 /// `Z` when asked for), for writers that take the beauty as half floats directly. Each pixel
 /// of the G-buffer is decoded once, straight into the requested channels.
 pub fn aov_layers(frame: &Frame, aovs: &[Aov]) -> Vec<Layer> {
+    warn_missing(frame, aovs);
+    quiet_aov_layers(frame, aovs)
+}
+
+/// Warns of the layers of `aovs` that `frame` cannot give (the emission target or the ID
+/// image not read back); [`quiet_aov_layers`] leaves them out.
+pub(super) fn warn_missing(frame: &Frame, aovs: &[Aov]) {
+    let emission_missing = frame.gbuffer.as_ref().is_some_and(|g| !g.has_emission());
+    if aovs.contains(&Aov::Emission) && emission_missing {
+        tracing::warn!(
+            "no emission layer: the emission target was not read back \
+             (FrameRequest::emission)"
+        );
+    }
+    if frame.ids.is_none() && aovs.iter().any(|a| matches!(a, Aov::Object | Aov::Bone)) {
+        tracing::warn!("no object/bone layer: the frame has no ID image (FrameRequest::ids)");
+    }
+}
+
+/// [`aov_layers`] without its warnings (for writers that call it for each band of rows).
+pub(super) fn quiet_aov_layers(frame: &Frame, aovs: &[Aov]) -> Vec<Layer> {
     let mut main = Layer {
         name: "",
         channels: Vec::new(),
@@ -162,12 +183,6 @@ pub fn aov_layers(frame: &Frame, aovs: &[Aov]) -> Vec<Layer> {
     };
     if aovs.contains(&Aov::Depth) {
         main.channels.push(("Z", linear_depth(frame, g)));
-    }
-    if aovs.contains(&Aov::Emission) && !g.has_emission() {
-        tracing::warn!(
-            "no emission layer: the emission target was not read back \
-             (FrameRequest::emission)"
-        );
     }
     let specs: Vec<LayerSpec> = aovs
         .iter()
@@ -203,9 +218,6 @@ pub fn bone_legend() -> String {
 /// The `object` and `bone` layers of `aovs` from the frame's ID image (none without one).
 fn id_layers(frame: &Frame, aovs: &[Aov]) -> Vec<Layer> {
     let Some(ids) = frame.ids.as_ref() else {
-        if aovs.iter().any(|a| matches!(a, Aov::Object | Aov::Bone)) {
-            tracing::warn!("no object/bone layer: the frame has no ID image (FrameRequest::ids)");
-        }
         return Vec::new();
     };
     [(Aov::Object, "object", 0), (Aov::Bone, "bone", 1)]

@@ -86,6 +86,20 @@ impl Rect {
         if window == DataWindow::Full || width == 0 {
             return Rect::full(width, height);
         }
+        Rect::covered(width, beauty_rgba16f, layers).unwrap_or(Rect {
+            width: 1.min(width),
+            height: 1.min(height),
+            ..Rect::full(width, height)
+        })
+    }
+
+    /// The smallest rectangle of a `width`-wide frame holding every pixel whose beauty
+    /// (when given) or any channel of `layers` is not zero; `None` when there is none.
+    pub(super) fn covered(
+        width: usize,
+        beauty_rgba16f: Option<&[u8]>,
+        layers: &[Layer],
+    ) -> Option<Rect> {
         let mut bounds = Bounds::empty();
         if let Some(bytes) = beauty_rgba16f {
             let mut pixels = Vec::with_capacity(width);
@@ -104,18 +118,24 @@ impl Rect {
                 bounds.add_row(y, row, |v: f32| v.to_bits() != 0);
             }
         }
-        if bounds.y0 > bounds.y1 {
-            return Rect {
-                width: 1.min(width),
-                height: 1.min(height),
-                ..Rect::full(width, height)
-            };
-        }
-        Rect {
+        (bounds.y0 <= bounds.y1).then(|| Rect {
             x: bounds.x0,
             y: bounds.y0,
             width: bounds.x1 + 1 - bounds.x0,
             height: bounds.y1 + 1 - bounds.y0,
+        })
+    }
+
+    /// The smallest rectangle holding both `self` and `other`.
+    pub(super) fn union(self, other: Rect) -> Rect {
+        let (x0, y0) = (self.x.min(other.x), self.y.min(other.y));
+        let x1 = (self.x + self.width).max(other.x + other.width);
+        let y1 = (self.y + self.height).max(other.y + other.height);
+        Rect {
+            x: x0,
+            y: y0,
+            width: x1 - x0,
+            height: y1 - y0,
         }
     }
 
@@ -134,6 +154,9 @@ impl Rect {
     /// the bits are moved, never converted.
     pub fn beauty_planes(&self, rgba16f: &[u8], width: usize) -> [Vec<f16>; 4] {
         let mut planes = [(); 4].map(|_| vec![f16::ZERO; self.width * self.height]);
+        if self.width == 0 {
+            return planes;
+        }
         let [r, g, b, a] = &mut planes;
         let rows = r
             .chunks_exact_mut(self.width)

@@ -103,39 +103,80 @@ pub fn write_exr_with_halves(
 ) -> Result<()> {
     let (full_width, full_height) = (width as usize, height as usize);
     let rect = Rect::of(format.window, full_width, full_height, rgba16f, layers);
-    let encoding = Encoding {
-        compression: format.compression.exr(),
-        ..Encoding::SMALL_LOSSLESS
-    };
+    let channels = file_channels(rect, full_width, rgba16f, layers, format.float);
+    let image = exr_image(rect, (full_width, full_height), channels, format, header);
+    let mut bytes = std::io::Cursor::new(Vec::new());
+    image
+        .write()
+        .non_parallel()
+        .to_buffered(&mut bytes)
+        .map_err(super::exr_error)
+        .with_context(|| format!("{}: cannot write OpenEXR", path.display()))?;
+    finish_exr(path, bytes.into_inner())
+}
+
+/// The file's channels: the beauty's `R, G, B, A` half floats (when given) and then every
+/// channel of `layers`, named with their layer prefix, stored as half floats unless `float`
+/// or [`stored_as_float`] says otherwise, with their samples cropped to `rect` of a frame
+/// `full_width` wide.
+pub(super) fn file_channels(
+    rect: Rect,
+    full_width: usize,
+    rgba16f: Option<&[u8]>,
+    layers: &[Layer],
+    float: bool,
+) -> SmallVec<[AnyChannel<FlatSamples>; 4]> {
     let halves = rgba16f.into_iter().flat_map(|bytes| {
         ["R", "G", "B", "A"]
             .into_iter()
             .zip(rect.beauty_planes(bytes, full_width))
             .map(|(name, plane)| AnyChannel::new(name, FlatSamples::F16(plane)))
     });
-    let channels: SmallVec<[AnyChannel<FlatSamples>; 4]> = halves
+    halves
         .chain(layers.iter().flat_map(|layer| {
             layer.channels.iter().map(move |(name, values)| {
-                let full = if layer.name.is_empty() {
-                    (*name).to_string()
-                } else {
-                    format!("{}.{name}", layer.name)
-                };
                 let values = rect.crop(values, full_width);
-                let samples = if format.float
-                    || *name == "Z" && layer.name.is_empty()
-                    || always_float(layer.name)
-                {
+                let samples = if stored_as_float(layer.name, name, float) {
                     FlatSamples::F32(values)
                 } else {
                     let mut halves = vec![f16::ZERO; values.len()];
                     halves.convert_from_f32_slice(&values);
                     FlatSamples::F16(halves)
                 };
-                AnyChannel::new(full.as_str(), samples)
+                AnyChannel::new(channel_name(layer.name, name).as_str(), samples)
             })
         }))
-        .collect();
+        .collect()
+}
+
+/// The file name of channel `channel` of layer `layer` (`albedo.R`; the main layer's bare).
+pub(super) fn channel_name(layer: &str, channel: &str) -> String {
+    if layer.is_empty() {
+        channel.to_string()
+    } else {
+        format!("{layer}.{channel}")
+    }
+}
+
+/// Whether channel `channel` of layer `layer` is stored as 32-bit float: all of them in a
+/// `float` file, else depth `Z` and the layers [`always_float`] names.
+pub(super) fn stored_as_float(layer: &str, channel: &str, float: bool) -> bool {
+    float || channel == "Z" && layer.is_empty() || always_float(layer)
+}
+
+/// The one-layer image of `channels` (covering `rect` of a `full` frame) with `header`'s
+/// attributes, encoded as `format` says.
+pub(super) fn exr_image(
+    rect: Rect,
+    full: (usize, usize),
+    channels: SmallVec<[AnyChannel<FlatSamples>; 4]>,
+    format: ExrFormat,
+    header: &ExrHeader,
+) -> Image<exr::image::Layer<AnyChannels<FlatSamples>>> {
+    let encoding = Encoding {
+        compression: format.compression.exr(),
+        ..Encoding::SMALL_LOSSLESS
+    };
     let attributes = LayerAttributes {
         layer_position: Vec2(rect.x as i32, rect.y as i32),
         world_to_camera: Some(header.world_to_camera),
@@ -160,18 +201,15 @@ pub fn write_exr_with_halves(
         encoding,
         AnyChannels::sort(channels),
     );
-    let image = Image::new(
-        ImageAttributes::new(IntegerBounds::from_dimensions((full_width, full_height))),
+    Image::new(
+        ImageAttributes::new(IntegerBounds::from_dimensions(full)),
         layer,
-    );
-    let mut bytes = std::io::Cursor::new(Vec::new());
-    image
-        .write()
-        .non_parallel()
-        .to_buffered(&mut bytes)
-        .map_err(super::exr_error)
-        .with_context(|| format!("{}: cannot write OpenEXR", path.display()))?;
-    let mut bytes = bytes.into_inner();
+    )
+}
+
+/// Orders the header attributes of the encoded file `bytes` and writes it to `path`
+/// atomically.
+pub(super) fn finish_exr(path: &Path, mut bytes: Vec<u8>) -> Result<()> {
     sort_header_attributes(&mut bytes)
         .with_context(|| format!("{}: ordering the EXR header", path.display()))?;
     write_atomically(path, |out| {

@@ -11,6 +11,7 @@ pub mod cryptomatte;
 mod data_window;
 mod exr_header_order;
 mod exr_layers;
+mod exr_stream;
 
 pub use aov::{
     aov_layers, beauty_halves, bone_legend, downsample, gbuffer_targets, layers, linear_depth, Aov,
@@ -21,6 +22,7 @@ pub use data_window::{DataWindow, Rect};
 pub use exr_layers::{
     write_exr_layers, write_exr_with_halves, ExrCompression, ExrFormat, ExrHeader,
 };
+pub use exr_stream::{write_exr_streamed, StreamedExr};
 
 use anyhow::{bail, Context, Result};
 use std::path::Path;

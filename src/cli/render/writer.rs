@@ -8,8 +8,8 @@ use std::sync::Arc;
 use std::thread::JoinHandle;
 use sumi::capture::cryptomatte::{cryptomatte_layers, CryptoNames};
 use sumi::capture::{
-    aov_layers, downsample, layers, write_exr_layers, write_exr_with_halves, write_png, Aov,
-    ExrFormat, ExrHeader, Layer,
+    downsample, layers, write_exr_layers, write_exr_streamed, write_png, Aov, ExrFormat, ExrHeader,
+    Layer, StreamedExr,
 };
 use sumi::Frame;
 use sumi_post::output::display_bytes;
@@ -91,33 +91,29 @@ pub fn write_job(job: &WriteJob, encoding: Encoding) -> Result<()> {
     if is_png {
         return png(&job.path);
     }
-    let mut header = job.header.clone();
-    let crypto = match (&job.crypto, &job.frame.ids) {
-        (Some(names), Some(ids)) if job.aovs.contains(&Aov::Cryptomatte) => {
+    let crypto_names = job
+        .crypto
+        .as_deref()
+        .filter(|_| job.aovs.contains(&Aov::Cryptomatte) && job.frame.ids.is_some());
+    if n == 1 && !encoding.exr.float {
+        // The beauty goes to the file as the half floats the GPU wrote, and each block's
+        // AOV samples are made as it is written (no full-frame planes).
+        let content = StreamedExr {
+            frame: &job.frame,
+            aovs: &job.aovs,
+            crypto: crypto_names,
+        };
+        write_exr_streamed(&job.path, &content, encoding.exr, &job.header)?;
+    } else {
+        let mut header = job.header.clone();
+        let full = layers(&job.frame, &job.aovs);
+        let mut all = downsample(&full, job.frame.width, job.frame.height, n);
+        if let (Some(names), Some(ids)) = (crypto_names, &job.frame.ids) {
             let (layers, attributes) =
                 cryptomatte_layers(ids, names, width as usize, height as usize, n as usize);
             header.attributes.extend(attributes);
-            layers
+            all.extend(layers);
         }
-        _ => Vec::new(),
-    };
-    if n == 1 && !encoding.exr.float {
-        // The beauty goes to the file as the half floats the GPU wrote.
-        let mut all = aov_layers(&job.frame, &job.aovs);
-        all.extend(crypto);
-        write_exr_with_halves(
-            &job.path,
-            width,
-            height,
-            Some(&job.frame.beauty_rgba16f),
-            &all,
-            encoding.exr,
-            &header,
-        )?;
-    } else {
-        let full = layers(&job.frame, &job.aovs);
-        let mut all = downsample(&full, job.frame.width, job.frame.height, n);
-        all.extend(crypto);
         write_exr_layers(&job.path, width, height, &all, encoding.exr, &header)?;
     }
     if job.preview {
