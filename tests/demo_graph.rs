@@ -66,6 +66,34 @@ fn demo_graph_matches_cpu_reference_and_is_validation_clean() {
     common::drop_and_assert_clean(device);
 }
 
+/// An executor told not to keep its images frees them once the GPU is done (the readback
+/// is still there to copy) and makes them again for the next frame, with the same output.
+#[test]
+fn an_executor_that_keeps_no_images_frees_them_after_each_frame() {
+    let device = common::validated_device();
+    let demo = DemoGraph::new(&device).unwrap();
+    let mut executor = GraphExecutor::new(&device).unwrap();
+    let (w, h) = (96, 64);
+    let kept = render(&mut executor, &demo, w, h);
+    assert!(
+        executor.pooled_images() > 0,
+        "frames keep their images by default"
+    );
+    executor.keep_images(false);
+    for _ in 0..2 {
+        let freed = render(&mut executor, &demo, w, h);
+        assert_eq!(freed, kept, "the readback survives the images");
+        assert_eq!(executor.pooled_images(), 0, "no image is kept");
+    }
+    executor.keep_images(true);
+    assert_eq!(render(&mut executor, &demo, w, h), kept);
+    assert!(executor.pooled_images() > 0);
+    common::assert_clean(&device);
+    drop(executor);
+    drop(demo);
+    common::drop_and_assert_clean(device);
+}
+
 #[test]
 fn missing_barriers_are_reported_as_hazards() {
     let device = common::validated_device();

@@ -412,6 +412,15 @@ impl Renderer {
         self.state.gpu.bounds
     }
 
+    /// Whether frames keep their transient images (G-buffer, depths, HDR and post images)
+    /// for the next frame: the default, so steady-state frames create no Vulkan objects. With
+    /// `false` each frame frees them once the GPU is done, before its readbacks are copied
+    /// into the [`Frame`], which lowers the peak memory of a last frame (or a single still)
+    /// by their size; the next frame makes them again.
+    pub fn keep_frame_images(&mut self, keep: bool) {
+        self.executor.keep_images(keep);
+    }
+
     /// The estimated device memory of a frame of `request` as [`Renderer::render`] runs
     /// it: its transient images (G-buffer, depths, HDR and post images) and readback buffers
     /// at the rendered size. Allocates nothing. The shadow map is not among them: the

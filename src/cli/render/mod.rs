@@ -291,10 +291,13 @@ fn render_frames(args: &RenderArgs, frames: &[u32], paths: &[PathBuf]) -> Result
     let mut writer = Writer::start(encoding)?;
     let mut queued = 0;
     let result = (|| -> Result<()> {
-        for (frame, path) in frames.iter().zip(paths) {
+        for (i, (frame, path)) in frames.iter().zip(paths).enumerate() {
             if interrupt::requested() {
                 break;
             }
+            // The last frame frees the G-buffer and post images before its readbacks are
+            // copied: the peak of a still is then their size lower.
+            renderer.keep_frame_images(i + 1 < frames.len());
             let turn = match args.turntable {
                 Some(t) => *frame as f32 / t as f32,
                 None => 0.0,

@@ -66,6 +66,7 @@ pub struct GraphExecutor {
     timings: Vec<PassTiming>,
     cpu_times: FrameCpuTimes,
     skip_barriers: bool,
+    keep_images: bool,
 }
 
 /// What a frame produced: pass timings and readback bytes (valid until the next frame).
@@ -139,6 +140,7 @@ impl GraphExecutor {
             timings: Vec::new(),
             cpu_times: FrameCpuTimes::default(),
             skip_barriers: false,
+            keep_images: true,
         };
         executor.ensure_queries(64)?;
         Ok(executor)
@@ -147,6 +149,14 @@ impl GraphExecutor {
     /// The device this executor records for.
     pub fn device(&self) -> &Device {
         &self.device
+    }
+
+    /// Whether frames keep their transient images in the pool for the next frame (the
+    /// default, so steady-state frames create none) or destroy them once the GPU has
+    /// finished, before the caller copies the readbacks: for a last frame, whose peak memory
+    /// this lowers by the images' size.
+    pub fn keep_images(&mut self, keep: bool) {
+        self.keep_images = keep;
     }
 
     /// Number of transient images currently pooled.
@@ -219,6 +229,9 @@ impl GraphExecutor {
         };
         self.read_timings(&graph, &compiled)
             .map_err(|e| e.within(format!("reading the timestamps of {}", frame())))?;
+        if !self.keep_images {
+            self.pool.release_images();
+        }
         Ok(FrameOutput { executor: self })
     }
 

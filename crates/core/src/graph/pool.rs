@@ -107,6 +107,12 @@ impl TransientPool {
         images + buffers
     }
 
+    /// Destroys every pooled image (the buffers stay). Call only when the GPU has finished
+    /// with them.
+    pub(crate) fn release_images(&mut self) {
+        self.images.clear();
+    }
+
     /// Number of images the pool holds.
     pub fn image_count(&self) -> usize {
         self.images.values().map(Vec::len).sum()
