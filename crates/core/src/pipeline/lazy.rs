@@ -47,11 +47,6 @@ impl LazyPipeline {
     pub fn is_created(&self) -> bool {
         self.cell.get().is_some()
     }
-
-    /// Its name (the debug name of the pipeline it makes).
-    pub fn name(&self) -> &str {
-        &self.name
-    }
 }
 
 impl std::fmt::Debug for LazyPipeline {
