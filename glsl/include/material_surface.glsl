@@ -21,6 +21,15 @@ layout(binding = 10) uniform sampler2D t_highlight_mask;
 layout(binding = 11) uniform sampler2D t_lines_mask;
 layout(binding = 12) uniform sampler2D t_emissive;
 
+// The material's feature row (`MaterialParams::ids`), specialised per pipeline
+// (`PipelineKey::features`; ids from MATERIAL_FEATURES_CONSTANT_ID): CPU rasterisers run
+// both sides of every branch under a lane mask, so the slot and flag tests below must fold
+// when the pipeline is made, or every fragment pays for every texture slot.
+layout(constant_id = 16) const uint MATERIAL_IDS_X = 0u;
+layout(constant_id = 17) const uint MATERIAL_IDS_Y = 0u;
+layout(constant_id = 18) const uint MATERIAL_IDS_Z = 0u;
+layout(constant_id = 19) const uint MATERIAL_IDS_W = 0u;
+
 layout(location = 0) in vec3 v_normal;
 layout(location = 1) in vec4 v_tangent;
 layout(location = 2) in vec2 v_uv0;
@@ -76,7 +85,7 @@ void material_surface(bool front_facing, bool alpha_test, out GBuffer g, out flo
     uv0 = v_uv0;
     uv1 = v_uv1;
     uint mi = draw.material;
-    uvec4 ids = materials[mi].ids;
+    uvec4 ids = uvec4(MATERIAL_IDS_X, MATERIAL_IDS_Y, MATERIAL_IDS_Z, MATERIAL_IDS_W);
     uint model = ids.x & 15u;
     bool mtoon = model == SHADING_MODEL_MTOON;
     if (mtoon && (ids.w & MATERIAL_UV_ANIMATION) != 0u) {

@@ -54,7 +54,7 @@ void main() {
     }
     // Opaque and alpha-tested materials' outlines are opaque; BLEND keeps its alpha, and
     // (as UniVRM) a fragment under 1/1024 is dropped, so it writes no depth either.
-    bool blend = (materials[mi].ids.w & 255u) == 2u;
+    bool blend = (MATERIAL_IDS_W & 255u) == 2u;
     if (blend && alpha < 1.0 / 1024.0) {
         discard;
     }

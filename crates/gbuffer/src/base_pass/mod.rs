@@ -9,6 +9,6 @@ pub use passes::{
     read_geometry, record_draws, DepthPass, DrawBinding, GBufferTargets,
 };
 pub use pipelines::{
-    raster_state, vertex_input, BasePipelines, CUSTOM_DEPTH_FORMAT, DEPTH_FORMAT, SLOT_BINDINGS,
-    TABLE_BINDINGS,
+    material_specialization, raster_state, vertex_input, BasePipelines, CUSTOM_DEPTH_FORMAT,
+    DEPTH_FORMAT, MATERIAL_FEATURES_CONSTANT_ID, SLOT_BINDINGS, TABLE_BINDINGS,
 };

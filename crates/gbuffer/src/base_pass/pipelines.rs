@@ -156,9 +156,19 @@ fn gbuffer_pipeline(device: &Device, key: PipelineKey) -> Result<Pipeline> {
     desc.stencil = Some(stencil);
     desc.cull_mode = cull;
     desc.front_face = front;
-    let spec = [(0, u32::from(key.alpha_test))];
+    let spec = material_specialization(key, &[(0, u32::from(key.alpha_test))]);
     desc.specialization = &spec;
     Ok(Pipeline::graphics(device, &desc)?)
+}
+
+/// First constant id of the material feature row in shaders that include
+/// `material_surface.glsl` (its `MATERIAL_IDS_*` constants).
+pub const MATERIAL_FEATURES_CONSTANT_ID: u32 = 16;
+
+/// `own` specialisation constants followed by `key`'s material feature row.
+pub fn material_specialization(key: PipelineKey, own: &[(u32, u32)]) -> Vec<(u32, u32)> {
+    let features = (MATERIAL_FEATURES_CONSTANT_ID..).zip(key.features);
+    own.iter().copied().chain(features).collect()
 }
 
 fn depth_pipeline(device: &Device, key: PipelineKey, format: vk::Format) -> Result<Pipeline> {
@@ -211,14 +221,15 @@ impl BasePipelines {
         let mut depth = BTreeMap::new();
         let mut prepass = BTreeMap::new();
         for d in &scene.draws {
-            if let (true, Entry::Vacant(slot)) = (d.opaque(), prepass.entry(d.key)) {
-                slot.insert(depth_pipeline(device, d.key, DEPTH_FORMAT)?);
+            let depth_key = d.key.depth_only();
+            if let (true, Entry::Vacant(slot)) = (d.opaque(), prepass.entry(depth_key)) {
+                slot.insert(depth_pipeline(device, depth_key, DEPTH_FORMAT)?);
             }
             if let Entry::Vacant(slot) = gbuffer.entry(d.key) {
                 slot.insert(gbuffer_pipeline(device, d.key)?);
             }
-            if let Entry::Vacant(slot) = depth.entry(d.key) {
-                slot.insert(depth_pipeline(device, d.key, CUSTOM_DEPTH_FORMAT)?);
+            if let Entry::Vacant(slot) = depth.entry(depth_key) {
+                slot.insert(depth_pipeline(device, depth_key, CUSTOM_DEPTH_FORMAT)?);
             }
         }
         let deform = match scene.deform {
@@ -245,12 +256,12 @@ impl BasePipelines {
 
     /// The depth-only pipeline of `key`.
     pub fn depth(&self, key: PipelineKey) -> Option<&Pipeline> {
-        self.depth.get(&key)
+        self.depth.get(&key.depth_only())
     }
 
     /// The scene-depth prepass pipeline of `key` (opaque draws).
     pub fn prepass(&self, key: PipelineKey) -> Option<&Pipeline> {
-        self.prepass.get(&key)
+        self.prepass.get(&key.depth_only())
     }
 
     /// Number of pipelines created.

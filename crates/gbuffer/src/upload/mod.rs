@@ -36,6 +36,22 @@ pub struct PipelineKey {
     pub double_sided: bool,
     /// The instance's transform mirrors (negative determinant): front faces are clockwise.
     pub mirrored: bool,
+    /// The material's feature row (`MaterialParams::ids`: shading model, texture slots, UV
+    /// sets, transforms, MToon flags), specialised into the fragment shaders that read a
+    /// material: CPU rasterisers run both sides of every branch, so the slot tests must fold
+    /// when the pipeline is made (docs/performance.md, "Materials specialised").
+    pub features: [u32; 4],
+}
+
+impl PipelineKey {
+    /// The key of the depth-only variants, which read no material feature (the draws of
+    /// one raster state share them).
+    pub fn depth_only(self) -> PipelineKey {
+        PipelineKey {
+            features: [0; 4],
+            ..self
+        }
+    }
 }
 
 /// One draw of the base pass.
@@ -191,7 +207,7 @@ fn instance_row(
     Some(row)
 }
 
-fn draw_list(scene: &Scene) -> Result<DrawList> {
+fn draw_list(scene: &Scene, materials: &[MaterialParams]) -> Result<DrawList> {
     let mut first_index = 0u32;
     let mut first_vertex = 0i32;
     let mut offsets = Vec::with_capacity(scene.primitives.len());
@@ -223,7 +239,8 @@ fn draw_list(scene: &Scene) -> Result<DrawList> {
         ) else {
             continue;
         };
-        let Some(m) = scene.materials.get(p.material) else {
+        let (Some(m), Some(params)) = (scene.materials.get(p.material), materials.get(p.material))
+        else {
             continue;
         };
         if p.indices.is_empty() {
@@ -252,6 +269,7 @@ fn draw_list(scene: &Scene) -> Result<DrawList> {
                 alpha_test: m.alpha_mode != AlphaMode::Opaque,
                 double_sided: m.double_sided,
                 mirrored: inst.world.determinant() < 0.0,
+                features: params.ids,
             },
             stencil,
             posed_vertex_offset,
@@ -317,6 +335,12 @@ impl GpuScene {
             .iter()
             .flat_map(|p| p.indices.iter().copied())
             .collect();
+        let ramp_atlas = RampAtlas::build(scene);
+        let material_params: Vec<MaterialParams> = scene
+            .materials
+            .iter()
+            .map(|m| material_params(scene, m, &ramp_atlas))
+            .collect();
         let DrawList {
             draws,
             instances,
@@ -324,14 +348,8 @@ impl GpuScene {
             deform: layout,
             bones,
             bone_base,
-        } = draw_list(scene)?;
+        } = draw_list(scene, &material_params)?;
         let deform = crate::deform::GpuDeform::new(device, scene, layout)?;
-        let ramp_atlas = RampAtlas::build(scene);
-        let material_params: Vec<MaterialParams> = scene
-            .materials
-            .iter()
-            .map(|m| material_params(scene, m, &ramp_atlas))
-            .collect();
         let uses = scene.materials.iter().flat_map(|m| {
             tables::material_slots(m)
                 .into_iter()

@@ -8,7 +8,7 @@ use std::collections::btree_map::{BTreeMap, Entry};
 use sumi_core::pipeline::DepthState;
 use sumi_core::vk;
 use sumi_core::{BindingDecl, BlendMode, DescriptorKind, Device, GraphicsPipelineDesc, Pipeline};
-use sumi_gbuffer::base_pass::{raster_state, vertex_input, DEPTH_FORMAT};
+use sumi_gbuffer::base_pass::{material_specialization, raster_state, vertex_input, DEPTH_FORMAT};
 use sumi_gbuffer::upload::{Draw, GpuScene, PipelineKey};
 
 /// Which forward pipeline a draw needs.
@@ -114,7 +114,10 @@ fn pipeline(device: &Device, key: ForwardKey) -> Result<Pipeline> {
     desc.cull_mode = cull;
     desc.front_face = front;
     let alpha_test = key.base.alpha_test && !key.blend;
-    let spec = [(0, u32::from(alpha_test)), (1, u32::from(key.outline))];
+    let spec = material_specialization(
+        key.base,
+        &[(0, u32::from(alpha_test)), (1, u32::from(key.outline))],
+    );
     desc.specialization = &spec;
     Ok(Pipeline::graphics(device, &desc)?)
 }
