@@ -28,12 +28,14 @@ vec4 light_direction_attenuation(LightData light, vec3 p) {
     return vec4(l, att);
 }
 
+// Whether the pipeline may read a shadow map (a pipeline variant; the frame's
+// OPTION_SHADOWS still decides). False folds the lookup away: CPU rasterisers would run it
+// under a lane mask for every pixel even with shadows off.
+layout(constant_id = 8) const bool SHADOW_MAP = true;
+
 // Crisp received shadow from a 3x3 depth comparison: the lit fraction through a
 // smoothstep of half-width `edge` around 0.5 (a hard step when `edge` is 0).
-float shadow_visibility(sampler2D shadow_map, LightingParams params, vec3 p, vec3 n) {
-    if ((params.counts.z & OPTION_SHADOWS) == 0u) {
-        return 1.0;
-    }
+float shadow_lookup(sampler2D shadow_map, LightingParams params, vec3 p, vec3 n) {
     vec4 c = params.shadow_view_proj * vec4(p + n * params.shadow.z, 1.0);
     vec3 s = c.xyz / c.w;
     vec2 uv = s.xy * 0.5 + 0.5;
@@ -52,6 +54,14 @@ float shadow_visibility(sampler2D shadow_map, LightingParams params, vec3 p, vec
     float pcf = lit / 9.0;
     float edge = params.shadow.x;
     return edge > 0.0 ? smoothstep(0.5 - edge, 0.5 + edge, pcf) : step(0.5, pcf);
+}
+
+// The main light's received-shadow visibility at `p` (normal `n`): 1 without shadows.
+float shadow_visibility(sampler2D shadow_map, LightingParams params, vec3 p, vec3 n) {
+    if (SHADOW_MAP && (params.counts.z & OPTION_SHADOWS) != 0u) {
+        return shadow_lookup(shadow_map, params, p, n);
+    }
+    return 1.0;
 }
 
 #endif

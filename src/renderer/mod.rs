@@ -7,6 +7,7 @@ mod budget;
 mod frame;
 
 pub use budget::size_label;
+
 pub use frame::{add_frame_passes, FramePasses, FramePipelines, FrameRequest};
 
 use anyhow::{Context, Result};
@@ -28,6 +29,17 @@ use sumi_gbuffer::scene::{self, Limits, Pose, Scene};
 use sumi_gbuffer::upload::GpuScene;
 use sumi_post::PostPipelines;
 use sumi_toon::{ForwardPipelines, LightRig, ToonLighting};
+
+/// The timings of one frame of [`Renderer::render_timed`].
+#[derive(Debug, Clone)]
+pub struct TimedFrame {
+    /// GPU time of each pass, by pass name, in ms.
+    pub passes: Vec<(String, f64)>,
+    /// GPU time of the whole frame, in ms.
+    pub gpu_total_ms: f64,
+    /// CPU time of the graph's compile, record and submit-and-wait phases.
+    pub cpu: sumi_core::graph::FrameCpuTimes,
+}
 
 /// A scene on the GPU with everything needed to render it.
 pub struct Renderer {
@@ -599,8 +611,8 @@ impl Renderer {
     }
 
     /// Runs one frame of `request` (the beauty read back but not converted); returns the
-    /// per-pass GPU times and the total. For benchmarks.
-    pub fn render_timed(&mut self, request: &FrameRequest) -> Result<(Vec<(String, f64)>, f64)> {
+    /// per-pass GPU times, the total and the frame's CPU phases. For benchmarks.
+    pub fn render_timed(&mut self, request: &FrameRequest) -> Result<TimedFrame> {
         let mut graph = RenderGraph::new();
         let passes = self.state.passes(&mut graph, request);
         graph.readback(&passes.beauty);
@@ -616,7 +628,11 @@ impl Renderer {
             .iter()
             .map(|t| (t.name.clone(), t.gpu_ms))
             .collect();
-        Ok((timings, out.total_gpu_ms()))
+        Ok(TimedFrame {
+            passes: timings,
+            gpu_total_ms: out.total_gpu_ms(),
+            cpu: out.cpu_times(),
+        })
     }
 }
 

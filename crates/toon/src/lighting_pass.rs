@@ -92,7 +92,8 @@ fn decls(output: Option<u32>) -> Vec<BindingDecl> {
 
 /// The lighting pipelines, samplers, the per-frame light buffers and the shadow view.
 pub struct ToonLighting {
-    classes: Vec<LazyPipeline>,
+    /// Per class: the variant without the shadow lookup, then the one with it.
+    classes: Vec<[LazyPipeline; 2]>,
     unified: LazyPipeline,
     compute: LazyPipeline,
     pub(crate) nearest: Sampler,
@@ -125,9 +126,18 @@ fn host_buffer(
     )?)
 }
 
+/// Constant id of `SHADOW_MAP` in `toon_lights.glsl`.
+const SHADOW_MAP_CONSTANT_ID: u32 = 8;
+
 /// The full-screen lighting pipeline of class `class` (`CLASS_STENCIL[class]`: its stencil
-/// test admits only that class's pixels; the shader is specialised to it).
-fn class_pipeline(device: &Device, name: &str, class: usize) -> sumi_core::Result<Pipeline> {
+/// test admits only that class's pixels; the shader is specialised to it), with or without
+/// the shadow lookup.
+fn class_pipeline(
+    device: &Device,
+    name: &str,
+    class: usize,
+    shadowed: bool,
+) -> sumi_core::Result<Pipeline> {
     let frag_decls = decls(None);
     let mut desc =
         GraphicsPipelineDesc::new(name, &shaders::LIGHTING_VERT, Some(&shaders::LIGHTING_FRAG));
@@ -149,7 +159,10 @@ fn class_pipeline(device: &Device, name: &str, class: usize) -> sumi_core::Resul
         write_mask: 0,
         reference: 0,
     });
-    let spec = [(0, class as u32 + 1)];
+    let spec = [
+        (0, class as u32 + 1),
+        (SHADOW_MAP_CONSTANT_ID, u32::from(shadowed)),
+    ];
     desc.specialization = &spec;
     Pipeline::graphics(device, &desc)
 }
@@ -173,11 +186,16 @@ impl ToonLighting {
         });
         let classes = (0..CLASS_STENCIL.len())
             .map(|i| {
-                let name = format!(
-                    "toon lighting ({})",
-                    ["body", "face", "hair", "non-toon", "MToon"][i]
-                );
-                LazyPipeline::new(name.clone(), move |device| class_pipeline(device, &name, i))
+                let class = ["body", "face", "hair", "non-toon", "MToon"][i];
+                [false, true].map(|shadowed| {
+                    let name = format!(
+                        "toon lighting ({class}{})",
+                        if shadowed { ", shadowed" } else { "" }
+                    );
+                    LazyPipeline::new(name.clone(), move |device| {
+                        class_pipeline(device, &name, i, shadowed)
+                    })
+                })
             })
             .collect();
         let compute = LazyPipeline::new("toon lighting (compute)", |device| {
@@ -332,6 +350,7 @@ impl ToonLighting {
         };
         let mut pass = graph.add_pass("toon lighting", kind);
         let nearest = self.nearest.raw;
+        let shadowed = shadow_map.is_some();
         for (target, binding) in GBUFFER_SAMPLED {
             pass.bind_sampled_with(binding, &gbuffer.targets[target], nearest);
         }
@@ -383,7 +402,7 @@ impl ToonLighting {
                         return Ok(());
                     };
                     ctx.set_scissor(x, y, w, h);
-                    for (pipeline, &(mask, reference)) in self.classes.iter().zip(&CLASS_STENCIL) {
+                    for (pipelines, &(mask, reference)) in self.classes.iter().zip(&CLASS_STENCIL) {
                         // A class no opaque draw writes would only reject every pixel of the
                         // rectangle: not drawn.
                         let present = scene
@@ -393,6 +412,7 @@ impl ToonLighting {
                         if !present {
                             continue;
                         }
+                        let pipeline = &pipelines[usize::from(shadowed)];
                         ctx.bind_pipeline(pipeline.get(ctx.device)?)?;
                         ctx.set_stencil_reference(reference);
                         ctx.draw(3);

@@ -67,6 +67,7 @@ pub fn run(args: &BenchArgs, model: &Path) -> Result<Report> {
     };
     let mut per_pass: Vec<(String, Vec<f64>)> = Vec::new();
     let (mut gpu_total, mut wall, mut pose_ms) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut compile_ms, mut record_ms, mut wait_ms) = (Vec::new(), Vec::new(), Vec::new());
     let mut objects_before = 0;
     for frame in 0..args.warmup + args.frames {
         if frame == args.warmup {
@@ -82,14 +83,17 @@ pub fn run(args: &BenchArgs, model: &Path) -> Result<Report> {
             }
         }
         let start = std::time::Instant::now();
-        let (timings, total) = renderer.render_timed(&request)?;
+        let timed = renderer.render_timed(&request)?;
         let elapsed = start.elapsed();
         if frame < args.warmup {
             continue;
         }
         wall.push(ms(elapsed));
-        gpu_total.push(total);
-        for (name, t) in timings {
+        gpu_total.push(timed.gpu_total_ms);
+        compile_ms.push(ms(timed.cpu.compile));
+        record_ms.push(ms(timed.cpu.record));
+        wait_ms.push(ms(timed.cpu.submit_wait));
+        for (name, t) in timed.passes {
             match per_pass.iter_mut().find(|(n, _)| *n == name) {
                 Some((_, v)) => v.push(t),
                 None => per_pass.push((name, vec![t])),
@@ -104,6 +108,9 @@ pub fn run(args: &BenchArgs, model: &Path) -> Result<Report> {
     if !pose_ms.is_empty() {
         rows.push(Row::new("cpu: pose (evaluate + upload)", pose_ms));
     }
+    rows.push(Row::new("cpu: graph compile", compile_ms));
+    rows.push(Row::new("cpu: acquire + record", record_ms));
+    rows.push(Row::new("cpu: submit + wait", wait_ms));
     let fps: Vec<f64> = wall.iter().map(|ms| 1000.0 / ms.max(1e-6)).collect();
     rows.push(Row::new("wall: frame (build+run+wait)", wall));
     rows.push(Row::new("frames per second (render + readback)", fps));
