@@ -1,14 +1,14 @@
 //! The passes of one frame, as free functions of the crates, chained in a render graph.
 
 use sumi_core::graph::{ImageHandle, RenderGraph};
-use sumi_gbuffer::base_pass::{add_base_passes_with, BasePipelines, GBufferTargets};
+use sumi_gbuffer::base_pass::{add_base_passes_with, BasePipelines, GBufferTargets, GBufferWrites};
 use sumi_gbuffer::deform::add_deform_pass;
 use sumi_gbuffer::id_pass::{add_id_pass, IdPipelines};
 use sumi_gbuffer::upload::GpuScene;
 use sumi_post::{add_post_passes, PostPipelines, PostSettings};
 use sumi_toon::{
-    add_forward_passes, ForwardInputs, ForwardPipelines, ForwardTargets, LightingVariant,
-    ToonLighting,
+    add_forward_opaque_pass, add_forward_passes, ForwardInputs, ForwardOpaqueTargets,
+    ForwardPipelines, ForwardTargets, LightingVariant, ToonLighting,
 };
 
 /// What one frame renders.
@@ -18,7 +18,10 @@ pub struct FrameRequest {
     pub width: u32,
     /// Height in pixels.
     pub height: u32,
-    /// Lighting pass implementation.
+    /// Lighting pass implementation. [`LightingVariant::Forward`] lights the opaque
+    /// surfaces as they are drawn when nothing reads the G-buffer (no AOV, no post pass
+    /// that reads it; [`FrameRequest::lights_forward`]), and is deferred
+    /// ([`LightingVariant::Fullscreen`]) otherwise.
     pub lighting: LightingVariant,
     /// The post passes (outlines, eyebrows through hair, hair shadow, display transform).
     /// The hair shadow follows the rig's main light unless `hair_shadow_light_fixed`.
@@ -47,6 +50,24 @@ pub struct FrameRequest {
 }
 
 impl FrameRequest {
+    /// Whether this request's frame of `scene` lights its opaque surfaces forward: the
+    /// forward variant was asked for and no pass or readback reads the G-buffer.
+    pub fn lights_forward(&self, scene: &GpuScene) -> bool {
+        self.lighting == LightingVariant::Forward
+            && !self.gbuffer
+            && !sumi_post::reads_gbuffer(scene, &self.post, self.height)
+    }
+
+    /// This request with a deferred lighting variant (for what reads the G-buffer of any
+    /// frame, such as the pixel inspector).
+    pub fn deferred(&self) -> FrameRequest {
+        let mut request = *self;
+        if request.lighting == LightingVariant::Forward {
+            request.lighting = LightingVariant::Fullscreen;
+        }
+        request
+    }
+
     /// A frame of `width` x `height` with every feature on and the default lighting.
     pub fn new(width: u32, height: u32) -> FrameRequest {
         FrameRequest {
@@ -67,7 +88,10 @@ impl FrameRequest {
 
 /// The graph images of a frame.
 pub struct FramePasses {
-    /// The G-buffer, depths and stencil.
+    /// The G-buffer, depths and stencil. The colour targets and the stencil are written only
+    /// when the frame is deferred ([`FrameRequest::lights_forward`] false): a host that reads
+    /// them from its own passes sets `gbuffer` or a deferred lighting variant. The depth is
+    /// always written.
     pub gbuffer: GBufferTargets,
     /// The main light's shadow map, when the rig casts one.
     pub shadow_map: Option<ImageHandle>,
@@ -105,11 +129,13 @@ pub fn add_frame_passes<'a>(
     let lighting = pipelines.lighting;
     let geometry = add_deform_pass(graph, scene, pipelines.base.deform());
     let shadow_map = lighting.add_shadow_pass(graph, scene, pipelines.base, &geometry);
+    let forward = request.lights_forward(scene);
     // The colour targets are read outside drawn pixels only when the G-buffer is read back.
-    let cleared = match (request.gbuffer, request.gbuffer_targets) {
-        (false, _) => 0,
-        (true, Some(mask)) => mask,
-        (true, None) => u32::MAX,
+    let writes = match (forward, request.gbuffer, request.gbuffer_targets) {
+        (true, _, _) => GBufferWrites::DepthOnly,
+        (false, false, _) => GBufferWrites::Shaded { cleared: 0 },
+        (false, true, Some(mask)) => GBufferWrites::Shaded { cleared: mask },
+        (false, true, None) => GBufferWrites::Shaded { cleared: u32::MAX },
     };
     let mut gbuffer = add_base_passes_with(
         graph,
@@ -118,7 +144,7 @@ pub fn add_frame_passes<'a>(
         &geometry,
         request.width,
         request.height,
-        cleared,
+        writes,
     );
     let ids = match (request.ids, pipelines.ids) {
         (true, Some(p)) => Some(add_id_pass(
@@ -131,23 +157,33 @@ pub fn add_frame_passes<'a>(
         )),
         _ => None,
     };
-    let mut lit = lighting.add_lighting_pass(
-        graph,
-        scene,
-        &gbuffer,
-        shadow_map.as_ref(),
-        request.lighting,
-    );
+    let inputs = ForwardInputs {
+        geometry: &geometry,
+        shadow_map: shadow_map.as_ref(),
+        hull_outlines: request.hull_outlines,
+    };
+    let mut lit = if forward {
+        let targets = ForwardOpaqueTargets {
+            depth: &gbuffer.depth,
+            width: request.width,
+            height: request.height,
+        };
+        add_forward_opaque_pass(graph, scene, pipelines.forward, lighting, &inputs, targets)
+    } else {
+        lighting.add_lighting_pass(
+            graph,
+            scene,
+            &gbuffer,
+            shadow_map.as_ref(),
+            request.lighting,
+        )
+    };
     add_forward_passes(
         graph,
         scene,
         pipelines.forward,
         lighting,
-        ForwardInputs {
-            geometry: &geometry,
-            shadow_map: shadow_map.as_ref(),
-            hull_outlines: request.hull_outlines,
-        },
+        inputs,
         ForwardTargets {
             lit: &mut lit,
             depth: &mut gbuffer.depth,

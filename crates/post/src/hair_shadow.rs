@@ -27,6 +27,15 @@ pub fn hair_shadow_constants(params: &HairShadowParams) -> HairShadowConstants {
     }
 }
 
+/// Whether the hair-shadow pass runs for `scene`: it is enabled, and the scene has a
+/// material that receives the shadow (a face) and one that casts it (hair).
+pub fn hair_shadow_applies(scene: &GpuScene, params: &HairShadowParams) -> bool {
+    let has = |flag: u8| scene.any_material_has_flag(flag);
+    params.enabled
+        && has(sumi_gbuffer::encoding::FLAG_RECEIVES_HAIR_SHADOW)
+        && has(sumi_gbuffer::encoding::FLAG_CASTS_HAIR_SHADOW)
+}
+
 /// Adds the hair-shadow pass: multiplies `input` in place (multiply blending, only toon
 /// pixels that are not hair, only inside the scene's screen rectangle) and returns it. Returns `input` when `params.enabled` is
 /// false or the scene has no material that receives or none that casts the hair shadow.
@@ -38,12 +47,7 @@ pub fn add_hair_shadow_pass<'a>(
     input: ImageHandle,
     params: &HairShadowParams,
 ) -> ImageHandle {
-    // Nothing to shadow without a receiving (face) material and a casting (hair) material.
-    let has = |flag: u8| scene.any_material_has_flag(flag);
-    if !params.enabled
-        || !has(sumi_gbuffer::encoding::FLAG_RECEIVES_HAIR_SHADOW)
-        || !has(sumi_gbuffer::encoding::FLAG_CASTS_HAIR_SHADOW)
-    {
+    if !hair_shadow_applies(scene, params) {
         return input;
     }
     let constants = hair_shadow_constants(params);

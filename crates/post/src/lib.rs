@@ -54,6 +54,34 @@ pub struct PostImages {
     pub edges: Option<Edges>,
 }
 
+/// The enabled post outlines, the eyebrows-through-hair settings when the scene has
+/// eyebrows, and the line passes' search reach at `height` (0: no line drawn).
+fn line_features<'s>(
+    scene: &GpuScene,
+    settings: &'s PostSettings,
+    height: u32,
+) -> (Option<&'s OutlineParams>, Option<&'s EyebrowParams>, u32) {
+    let outline = Some(&settings.outline).filter(|o| o.enabled);
+    // Eyebrows through hair need eyebrow materials in the scene.
+    let has_eyebrows = scene.any_material_has_flag(sumi_gbuffer::encoding::FLAG_EYEBROW);
+    let eyebrow = Some(&settings.eyebrow).filter(|e| e.enabled && has_eyebrows);
+    let widest = widest_line(
+        &scene.material_params,
+        outline::metres_to_1080(scene),
+        outline,
+        eyebrow,
+    );
+    (outline, eyebrow, line_reach(widest, height))
+}
+
+/// Whether [`add_post_passes`] adds a pass that reads the G-buffer for `scene` at `height`
+/// (the hair shadow, the edge and line passes); the display transform reads only the lit
+/// image. A frame none of whose passes reads the G-buffer can light its surfaces forward.
+pub fn reads_gbuffer(scene: &GpuScene, settings: &PostSettings, height: u32) -> bool {
+    let (_, eyebrow, reach) = line_features(scene, settings, height);
+    hair_shadow::hair_shadow_applies(scene, &settings.hair_shadow) || reach > 0 || eyebrow.is_some()
+}
+
 /// Adds every enabled post pass of `settings` after the lighting pass, in the fewest
 /// passes: the hair shadow (into a new image), then one edge pass (lines, covered eyebrows
 /// and their outline), its line-tile pass and one line pass drawing the eyebrows and lines
@@ -67,10 +95,7 @@ pub fn add_post_passes<'a>(
     hdr: ImageHandle,
     settings: &PostSettings,
 ) -> PostImages {
-    let outline = Some(&settings.outline).filter(|o| o.enabled);
-    // Eyebrows through hair need eyebrow materials in the scene.
-    let has_eyebrows = scene.any_material_has_flag(sumi_gbuffer::encoding::FLAG_EYEBROW);
-    let eyebrow = Some(&settings.eyebrow).filter(|e| e.enabled && has_eyebrows);
+    let (outline, eyebrow, reach) = line_features(scene, settings, gbuffer.height);
     let mut hdr = hair_shadow::add_hair_shadow_pass(
         graph,
         pipelines,
@@ -78,15 +103,6 @@ pub fn add_post_passes<'a>(
         scene,
         hdr,
         &settings.hair_shadow,
-    );
-    let reach = line_reach(
-        widest_line(
-            &scene.material_params,
-            outline::metres_to_1080(scene),
-            outline,
-            eyebrow,
-        ),
-        gbuffer.height,
     );
     let mut edges = None;
     if reach > 0 || eyebrow.is_some() {

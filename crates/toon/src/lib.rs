@@ -21,6 +21,9 @@ pub mod shaders {
 }
 
 pub use error::{Result, ToonError};
-pub use forward::{add_forward_passes, ForwardInputs, ForwardPipelines, ForwardTargets};
+pub use forward::{
+    add_forward_opaque_pass, add_forward_passes, ForwardInputs, ForwardOpaqueTargets,
+    ForwardPipelines, ForwardTargets,
+};
 pub use lighting_pass::{LightingVariant, ToonLighting, HDR_FORMAT};
 pub use lights::{LightRig, RigLight, ShadowSettings};

@@ -29,13 +29,21 @@ pub const HDR_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
 pub enum LightingVariant {
     /// Four full-screen triangles, one per shading-model class, each a pipeline specialised
     /// for its class and admitted by the stencil, background rejected by the depth test (the
-    /// fastest on lavapipe; see docs/performance.md).
-    #[default]
+    /// fastest deferred form on lavapipe; see docs/performance.md).
     Fullscreen,
     /// One full-screen triangle over every pixel, branching on the shading model.
     FullscreenUnified,
     /// A compute dispatch writing a storage image, branching on the shading model.
     Compute,
+    /// The default: when no pass and no readback of the frame reads the G-buffer, no base
+    /// pass and no lighting pass run; the opaque surfaces are lit as they are drawn, after
+    /// the depth prepass (`add_forward_opaque_pass`, the lighting pass's shading functions),
+    /// each pixel once. Otherwise the frame is deferred as with
+    /// [`LightingVariant::Fullscreen`] (which [`ToonLighting::add_lighting_pass`] draws
+    /// for it). The images agree within the G-buffer's 8-bit quantisation
+    /// (`tests/forward_opaque.rs`).
+    #[default]
+    Forward,
 }
 
 /// Stencil compare mask and reference of each model class (body, face, hair, non-toon,
@@ -127,7 +135,7 @@ fn host_buffer(
 }
 
 /// Constant id of `SHADOW_MAP` in `toon_lights.glsl`.
-const SHADOW_MAP_CONSTANT_ID: u32 = 8;
+pub(crate) const SHADOW_MAP_CONSTANT_ID: u32 = 8;
 
 /// The full-screen lighting pipeline of class `class` (`CLASS_STENCIL[class]`: its stencil
 /// test admits only that class's pixels; the shader is specialised to it), with or without
@@ -391,7 +399,7 @@ impl ToonLighting {
         );
         let (width, height) = (gbuffer.width, gbuffer.height);
         match variant {
-            LightingVariant::Fullscreen => {
+            LightingVariant::Fullscreen | LightingVariant::Forward => {
                 pass.color(&mut out, LoadOp::Clear(ClearValue::Color([0.0; 4])));
                 pass.depth_read_only(&gbuffer.depth);
                 // Only the scene's screen rectangle can hold drawn pixels: the rest of the

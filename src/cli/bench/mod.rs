@@ -21,6 +21,9 @@ pub enum LightingArg {
     Unified,
     /// Compute dispatch.
     Compute,
+    /// Opaque surfaces lit as they are drawn when nothing reads the G-buffer, else
+    /// deferred as `fullscreen` (the default).
+    Forward,
 }
 
 /// Arguments of `sumi bench`.
@@ -54,7 +57,7 @@ pub struct BenchArgs {
     #[arg(long)]
     no_post: bool,
     /// Lighting pass implementation.
-    #[arg(long, value_enum, default_value = "fullscreen")]
+    #[arg(long, value_enum, default_value = "forward")]
     lighting: LightingArg,
     /// Also measure capture throughput: a turntable of N frames rendered, then rendered and
     /// written to EXR (needs --model), 1..=100000.

@@ -59,6 +59,7 @@ pub fn run(args: &BenchArgs, model: &Path) -> Result<Report> {
             LightingArg::Fullscreen => LightingVariant::Fullscreen,
             LightingArg::Unified => LightingVariant::FullscreenUnified,
             LightingArg::Compute => LightingVariant::Compute,
+            LightingArg::Forward => LightingVariant::Forward,
         },
     };
     let mut motion = match args.motion.spec(renderer.scene())? {

@@ -123,7 +123,23 @@ pub fn add_base_passes<'a>(
     height: u32,
 ) -> GBufferTargets {
     let geometry = add_deform_pass(graph, scene, pipelines.deform());
-    add_base_passes_with(graph, scene, pipelines, &geometry, width, height, u32::MAX)
+    let writes = GBufferWrites::Shaded { cleared: u32::MAX };
+    add_base_passes_with(graph, scene, pipelines, &geometry, width, height, writes)
+}
+
+/// What [`add_base_passes_with`] writes besides the scene depth.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GBufferWrites {
+    /// The base pass shades the G-buffer; bit i of `cleared` = colour target i is cleared
+    /// first (an uncleared target is undefined where nothing is drawn).
+    Shaded {
+        /// The colour targets to clear.
+        cleared: u32,
+    },
+    /// Only the depth prepass (and the custom depths, for the passes that read them): a
+    /// frame lit forward that no pass and no readback reads the G-buffer of. The colour
+    /// targets are declared and never written.
+    DepthOnly,
 }
 
 /// Declares that the pass reads the frame's posed vertices, if any.
@@ -134,11 +150,11 @@ pub fn read_geometry(pass: &mut sumi_core::graph::PassBuilder<'_, '_>, geometry:
 }
 
 /// [`add_base_passes`] with the frame's geometry (from [`add_deform_pass`], added once per
-/// frame before every drawing pass) and the colour targets to clear (bit i = target i, as
-/// read-backs need). An uncleared target is undefined where nothing is drawn (depth 1): the
-/// lighting and post passes never read it there (the depth test, or the depth checked
-/// first), and a 1080p frame saves six full-screen clears. Depth and stencil are always
-/// cleared.
+/// frame before every drawing pass) and what to write: the G-buffer with the colour targets
+/// to clear (as read-backs need), or the depth alone. An uncleared target is undefined where
+/// nothing is drawn (depth 1): the lighting and post passes never read it there (the depth
+/// test, or the depth checked first), and a 1080p frame saves six full-screen clears. Depth
+/// and stencil are always cleared.
 pub fn add_base_passes_with<'a>(
     graph: &mut RenderGraph<'a>,
     scene: &'a GpuScene,
@@ -146,7 +162,7 @@ pub fn add_base_passes_with<'a>(
     geometry: &SceneGeometry,
     width: u32,
     height: u32,
-    cleared: u32,
+    writes: GBufferWrites,
 ) -> GBufferTargets {
     let posed = geometry.posed.is_some();
     let image = |graph: &mut RenderGraph<'a>, name: &str, format| {
@@ -185,32 +201,17 @@ pub fn add_base_passes_with<'a>(
         )
     });
 
-    let mut pass = graph.add_pass("base pass", PassKind::Raster);
-    for (i, t) in targets.iter_mut().enumerate() {
-        let load = if cleared & (1 << i) != 0 {
-            LoadOp::Clear(ClearValue::Color([0.0; 4]))
-        } else {
-            LoadOp::DontCare
-        };
-        pass.color(t, load);
-    }
-    pass.depth(&mut depth, LoadOp::Load);
-    read_geometry(&mut pass, geometry);
-    pass.execute(move |ctx| {
-        record_draws(
-            ctx,
+    if let GBufferWrites::Shaded { cleared } = writes {
+        add_gbuffer_pass(
+            graph,
             scene,
-            scene.draws.iter().filter(|d| d.opaque()),
-            |d| pipelines.gbuffer(d.key),
-            DrawBinding {
-                posed,
-                slot_bindings: &SLOT_BINDINGS[..TEXTURE_SLOTS.len()],
-                stencil: true,
-                frame_uniforms: scene.frame.raw,
-            },
-        )
-    });
-
+            pipelines,
+            geometry,
+            &mut targets,
+            &mut depth,
+            cleared,
+        );
+    }
     let custom_depth = add_depth_pass(
         graph,
         scene,
@@ -245,6 +246,45 @@ pub fn add_base_passes_with<'a>(
         width,
         height,
     }
+}
+
+/// The base pass: the opaque draws' materials into `targets` (`cleared` bit i: target i is
+/// cleared first) and the stencil, depth tested against the prepass's.
+fn add_gbuffer_pass<'a>(
+    graph: &mut RenderGraph<'a>,
+    scene: &'a GpuScene,
+    pipelines: &'a BasePipelines,
+    geometry: &SceneGeometry,
+    targets: &mut [ImageHandle],
+    depth: &mut ImageHandle,
+    cleared: u32,
+) {
+    let posed = geometry.posed.is_some();
+    let mut pass = graph.add_pass("base pass", PassKind::Raster);
+    for (i, t) in targets.iter_mut().enumerate() {
+        let load = if cleared & (1 << i) != 0 {
+            LoadOp::Clear(ClearValue::Color([0.0; 4]))
+        } else {
+            LoadOp::DontCare
+        };
+        pass.color(t, load);
+    }
+    pass.depth(depth, LoadOp::Load);
+    read_geometry(&mut pass, geometry);
+    pass.execute(move |ctx| {
+        record_draws(
+            ctx,
+            scene,
+            scene.draws.iter().filter(|d| d.opaque()),
+            |d| pipelines.gbuffer(d.key),
+            DrawBinding {
+                posed,
+                slot_bindings: &SLOT_BINDINGS[..TEXTURE_SLOTS.len()],
+                stencil: true,
+                frame_uniforms: scene.frame.raw,
+            },
+        )
+    });
 }
 
 /// What a depth-only pass renders: its name, the frame uniforms it uses (a camera's, or a

@@ -8,5 +8,8 @@
 mod passes;
 mod pipelines;
 
-pub use passes::{add_forward_passes, ForwardInputs, ForwardTargets};
+pub use passes::{
+    add_forward_opaque_pass, add_forward_passes, ForwardInputs, ForwardOpaqueTargets,
+    ForwardTargets,
+};
 pub use pipelines::{ForwardKey, ForwardPipelines};

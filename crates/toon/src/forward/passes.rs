@@ -2,8 +2,11 @@
 
 use super::pipelines::{ForwardKey, ForwardPipelines, SLOT_BINDINGS};
 use crate::lighting_pass::ToonLighting;
+use crate::lighting_pass::HDR_FORMAT;
 use crate::shaders::forward_frag as f;
-use sumi_core::graph::{ImageHandle, LoadOp, PassBuilder, PassKind, RenderGraph};
+use sumi_core::graph::{
+    ClearValue, ImageHandle, LoadOp, PassBuilder, PassKind, RenderGraph, TransientImage,
+};
 use sumi_core::{vk, DescriptorKind};
 use sumi_gbuffer::base_pass::{read_geometry, record_draws, DrawBinding};
 use sumi_gbuffer::deform::SceneGeometry;
@@ -145,4 +148,61 @@ pub fn add_forward_passes<'a>(
         }
         Ok(())
     });
+}
+
+/// What the forward opaque pass draws over: the prepass's depth (tested, not written) and
+/// the size of the lit image it creates.
+pub struct ForwardOpaqueTargets<'h> {
+    /// The scene depth the depth prepass wrote.
+    pub depth: &'h ImageHandle,
+    /// Width of the lit image.
+    pub width: u32,
+    /// Height of the lit image.
+    pub height: u32,
+}
+
+/// Adds the forward opaque pass ([`LightingVariant::Forward`]): every opaque draw's surface
+/// lit as it is drawn (the lighting pass's functions, `forward.frag`) into a new HDR image
+/// cleared to 0, each pixel shaded once against the prepass's depth; returns the image (the
+/// lighting pass's output in the deferred frame).
+///
+/// [`LightingVariant::Forward`]: crate::LightingVariant::Forward
+pub fn add_forward_opaque_pass<'a>(
+    graph: &mut RenderGraph<'a>,
+    scene: &'a GpuScene,
+    pipelines: &'a ForwardPipelines,
+    lighting: &'a ToonLighting,
+    inputs: &ForwardInputs<'_>,
+    targets: ForwardOpaqueTargets<'_>,
+) -> ImageHandle {
+    let mut lit = graph.create_image(
+        "scene colour (HDR)",
+        TransientImage {
+            format: HDR_FORMAT,
+            width: targets.width,
+            height: targets.height,
+        },
+    );
+    let posed = inputs.geometry.posed.is_some();
+    let mut pass = graph.add_pass("forward opaque", PassKind::Raster);
+    pass.color(&mut lit, LoadOp::Clear(ClearValue::Color([0.0; 4])));
+    pass.depth_read_only(targets.depth);
+    read_geometry(&mut pass, inputs.geometry);
+    bind_lighting(&mut pass, scene, lighting, inputs.shadow_map);
+    let shadowed = inputs.shadow_map.is_some();
+    pass.execute(move |ctx| {
+        let device = ctx.device;
+        let opaque = || scene.draws.iter().filter(|d| d.opaque());
+        for draw in opaque() {
+            pipelines.opaque(device, draw, shadowed)?;
+        }
+        record_draws(
+            ctx,
+            scene,
+            opaque(),
+            |d| pipelines.opaque(device, d, shadowed).ok().flatten(),
+            binding(scene, posed),
+        )
+    });
+    lit
 }

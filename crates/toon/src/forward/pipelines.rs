@@ -2,12 +2,14 @@
 //! need (surface or outline x blended x depth write x cull state), created once.
 
 use crate::error::Result;
-use crate::lighting_pass::HDR_FORMAT;
+use crate::lighting_pass::{HDR_FORMAT, SHADOW_MAP_CONSTANT_ID};
 use crate::shaders::{self, forward_frag as f};
 use std::collections::btree_map::{BTreeMap, Entry};
 use sumi_core::pipeline::DepthState;
 use sumi_core::vk;
-use sumi_core::{BindingDecl, BlendMode, DescriptorKind, Device, GraphicsPipelineDesc, Pipeline};
+use sumi_core::{
+    BindingDecl, BlendMode, DescriptorKind, Device, GraphicsPipelineDesc, LazyPipeline, Pipeline,
+};
 use sumi_gbuffer::base_pass::{material_specialization, raster_state, vertex_input, DEPTH_FORMAT};
 use sumi_gbuffer::upload::{Draw, GpuScene, PipelineKey};
 
@@ -72,7 +74,12 @@ fn decls() -> Vec<BindingDecl> {
     d
 }
 
-fn pipeline(device: &Device, key: ForwardKey) -> Result<Pipeline> {
+fn pipeline(device: &Device, key: ForwardKey) -> sumi_core::Result<Pipeline> {
+    pipeline_with(device, key, true)
+}
+
+/// The pipeline of `key`; `shadowed` false specialises the shadow lookup away.
+fn pipeline_with(device: &Device, key: ForwardKey, shadowed: bool) -> sumi_core::Result<Pipeline> {
     let (bindings, attributes) = vertex_input();
     let decls = decls();
     let (cull, front) = raster_state(key.base);
@@ -116,15 +123,36 @@ fn pipeline(device: &Device, key: ForwardKey) -> Result<Pipeline> {
     let alpha_test = key.base.alpha_test && !key.blend;
     let spec = material_specialization(
         key.base,
-        &[(0, u32::from(alpha_test)), (1, u32::from(key.outline))],
+        &[
+            (0, u32::from(alpha_test)),
+            (1, u32::from(key.outline)),
+            (SHADOW_MAP_CONSTANT_ID, u32::from(shadowed)),
+        ],
     );
     desc.specialization = &spec;
-    Ok(Pipeline::graphics(device, &desc)?)
+    Pipeline::graphics(device, &desc)
 }
 
 /// The forward pipelines a scene's draws use.
 pub struct ForwardPipelines {
     pipelines: BTreeMap<ForwardKey, Pipeline>,
+    /// The surfaces of the opaque draws, lit as they are drawn (the forward lighting
+    /// variant), made the first time a frame draws them: without the shadow lookup, then
+    /// with it.
+    opaque: BTreeMap<ForwardKey, [LazyPipeline; 2]>,
+}
+
+impl ForwardKey {
+    /// The key of an opaque draw's surface in the forward opaque pass: not blended, depth
+    /// tested against the prepass's depth and not written.
+    pub fn opaque(draw: &Draw) -> ForwardKey {
+        ForwardKey {
+            base: draw.key,
+            outline: false,
+            blend: false,
+            z_write: false,
+        }
+    }
 }
 
 impl ForwardPipelines {
@@ -143,12 +171,40 @@ impl ForwardPipelines {
                 }
             }
         }
-        Ok(ForwardPipelines { pipelines })
+        let opaque = scene
+            .draws
+            .iter()
+            .filter(|d| d.opaque())
+            .map(|d| {
+                let key = ForwardKey::opaque(d);
+                let lazies = [false, true].map(|shadowed| {
+                    LazyPipeline::new("forward opaque surface", move |device| {
+                        pipeline_with(device, key, shadowed)
+                    })
+                });
+                (key, lazies)
+            })
+            .collect();
+        Ok(ForwardPipelines { pipelines, opaque })
     }
 
     /// The pipeline of `key`.
     pub fn get(&self, key: ForwardKey) -> Option<&Pipeline> {
         self.pipelines.get(&key)
+    }
+
+    /// The forward opaque pipeline of `draw` (an opaque draw) for a frame with or without a
+    /// shadow map, made now if it was not yet.
+    pub fn opaque(
+        &self,
+        device: &Device,
+        draw: &Draw,
+        shadowed: bool,
+    ) -> sumi_core::Result<Option<&Pipeline>> {
+        match self.opaque.get(&ForwardKey::opaque(draw)) {
+            Some(lazies) => lazies[usize::from(shadowed)].get(device).map(Some),
+            None => Ok(None),
+        }
     }
 
     /// Number of pipelines created.

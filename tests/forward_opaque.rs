@@ -1,0 +1,165 @@
+//! The forward lighting variant on lavapipe: a frame that no pass and no readback reads the
+//! G-buffer of lights its opaque surfaces as they are drawn (`forward opaque`, no base pass,
+//! no lighting pass), and its image is the deferred frame's within the G-buffer's 8-bit
+//! quantisation (the deferred frame shades decoded G-buffer values, the forward one the
+//! exact ones). A frame that reads the G-buffer (an AOV, a post outline) stays deferred.
+//! Models: the built-in demo bust (toon body, face and hair, post passes off) and the
+//! shared MToon files (skipped with a message when `../shared/assets` is absent).
+
+mod common;
+
+use common::gbuffer::shared_assets;
+use glam::Vec3;
+use std::path::Path;
+use sumi::{FrameRequest, Renderer};
+use sumi_gbuffer::camera::View;
+use sumi_gbuffer::scene::{self, Limits, Scene};
+use sumi_post::PostSettings;
+use sumi_toon::{LightRig, LightingVariant, RigLight, ShadowSettings};
+
+const SIZE: u32 = 256;
+
+/// A front view of the scene's bounds (the avatar's front is `scene.front`).
+fn front_view(scene: &Scene) -> View {
+    let c = scene.bounds.center();
+    let eye = c + scene.front * scene.bounds.radius() * 3.2;
+    View::look_at(eye, c, 35f32.to_radians(), SIZE, SIZE)
+}
+
+/// A key light with shadows, a second light and a hemisphere ambient.
+fn rig(scene: &Scene) -> LightRig {
+    let f = scene.front;
+    let side = Vec3::Y.cross(f);
+    let mut rig = LightRig::single(-(f * 0.6 + Vec3::Y * 0.8 - side * 0.5));
+    rig.lights.push(RigLight::directional(
+        f * 0.3 - side,
+        Vec3::new(0.6, 0.7, 1.0),
+        0.5,
+    ));
+    rig.ambient = Vec3::splat(0.3);
+    rig.ambient_ground = Some(Vec3::splat(0.1));
+    rig.shadows = Some(ShadowSettings::default());
+    rig
+}
+
+/// The beauty of `request` and the names of the passes that ran.
+fn render(renderer: &mut Renderer, request: &FrameRequest) -> (Vec<[f32; 4]>, Vec<String>) {
+    let passes = renderer
+        .render_timed(request)
+        .unwrap()
+        .passes
+        .into_iter()
+        .map(|(name, _)| name)
+        .collect();
+    (renderer.render(request).unwrap().beauty(), passes)
+}
+
+fn has(passes: &[String], name: &str) -> bool {
+    passes.iter().any(|p| p == name)
+}
+
+/// Renders `scene` deferred and forward and compares the two images.
+fn check(name: &str, scene: Scene, min_pixels: usize) {
+    let device = common::validated_device();
+    let view = front_view(&scene);
+    let lights = rig(&scene);
+    let mut renderer = Renderer::new(&device, scene).unwrap();
+    renderer.set_view(&view).unwrap();
+    renderer.set_lights(&lights).unwrap();
+    let request = |lighting| FrameRequest {
+        lighting,
+        post: PostSettings::none(),
+        ..FrameRequest::new(SIZE, SIZE)
+    };
+    let (deferred, deferred_passes) = render(&mut renderer, &request(LightingVariant::Fullscreen));
+    let (forward, forward_passes) = render(&mut renderer, &request(LightingVariant::Forward));
+    assert!(
+        has(&deferred_passes, "toon lighting"),
+        "{deferred_passes:?}"
+    );
+    assert!(has(&forward_passes, "forward opaque"), "{forward_passes:?}");
+    for absent in ["base pass", "toon lighting"] {
+        assert!(!has(&forward_passes, absent), "{name}: {forward_passes:?}");
+    }
+
+    let (mut count, mut sum, mut errors) = (0usize, 0.0f32, Vec::new());
+    for (d, f) in deferred.iter().zip(&forward) {
+        // The same depth, so the same coverage: drawn pixels are opaque in both.
+        assert_eq!(d[3], f[3], "{name}: alpha differs");
+        if d[3] == 0.0 {
+            continue;
+        }
+        let e = (0..3)
+            .map(|c| (d[c] - f[c]).abs() / d[c].abs().max(1.0))
+            .fold(0.0, f32::max);
+        count += 1;
+        sum += e;
+        errors.push(e);
+    }
+    assert!(count >= min_pixels, "{name}: {count} drawn pixels");
+    errors.sort_by(f32::total_cmp);
+    let mean = sum / count as f32;
+    let p99 = errors[count * 99 / 100];
+    println!("{name}: {count} pixels, mean {mean:.5}, p99 {p99:.5}");
+    // 8-bit channels are steps of 1/255 (0.4 %), the sRGB base colour and the
+    // square-root-encoded MToon shade and rim finer where dark: most pixels differ by well
+    // under one step, a few (a steep ramp or shade step, a normal quantised across it) by more.
+    assert!(mean < 2e-3, "{name}: mean relative difference {mean}");
+    assert!(p99 < 1.5e-2, "{name}: 99th percentile {p99}");
+    common::assert_clean(&device);
+}
+
+fn shared(relative: &str) -> Option<Scene> {
+    let path = shared_assets()?.join(relative);
+    Some(scene::load(&path, None, &Limits::default()).expect("the shared file loads"))
+}
+
+#[test]
+fn the_demo_bust_lit_forward_matches_the_deferred_frame() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/demo.glb");
+    let scene = scene::load(&path, None, &Limits::default()).unwrap();
+    check("demo bust", scene, 5000);
+}
+
+#[test]
+fn godette_lit_forward_matches_the_deferred_frame() {
+    if let Some(scene) = shared("vrm0/Godette_vrm_v4.vrm") {
+        check("Godette", scene, 3000);
+    }
+}
+
+#[test]
+fn the_mtoon_uv_animation_test_lit_forward_matches_the_deferred_frame() {
+    if let Some(scene) = shared("vrm1/VRMC_materials_mtoon_UV_Animation_Test.vrm") {
+        check("UV animation test", scene, 1000);
+    }
+}
+
+#[test]
+fn a_frame_that_reads_the_gbuffer_stays_deferred() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/demo.glb");
+    let scene = scene::load(&path, None, &Limits::default()).unwrap();
+    let device = common::validated_device();
+    let view = front_view(&scene);
+    let mut renderer = Renderer::new(&device, scene).unwrap();
+    renderer.set_view(&view).unwrap();
+    renderer.set_lights(&LightRig::key_fill_rim()).unwrap();
+    let forward = FrameRequest {
+        lighting: LightingVariant::Forward,
+        ..FrameRequest::new(SIZE, SIZE)
+    };
+    // The demo's toon materials have post outlines: the edge pass reads the G-buffer.
+    let with_post = renderer.render_timed(&forward).unwrap().passes;
+    assert!(with_post.iter().any(|(n, _)| n == "toon lighting"));
+    // AOVs read the G-buffer back.
+    let aovs = FrameRequest {
+        post: PostSettings::none(),
+        gbuffer: true,
+        ..forward
+    };
+    let frame = renderer.render(&aovs).unwrap();
+    assert!(frame.gbuffer.is_some(), "the G-buffer was read back");
+    let timed = renderer.render_timed(&aovs).unwrap().passes;
+    assert!(timed.iter().any(|(n, _)| n == "base pass"), "{timed:?}");
+    common::assert_clean(&device);
+}
