@@ -51,10 +51,12 @@ pub struct FrameRequest {
 
 impl FrameRequest {
     /// Whether this request's frame of `scene` lights its opaque surfaces forward: the
-    /// forward variant was asked for and no pass or readback reads the G-buffer.
+    /// forward variant was asked for, no pass or readback reads the G-buffer, and no ID
+    /// pass tests against the scene depth (whose format has no stencil in a forward frame).
     pub fn lights_forward(&self, scene: &GpuScene) -> bool {
         self.lighting == LightingVariant::Forward
             && !self.gbuffer
+            && !self.ids
             && !sumi_post::reads_gbuffer(scene, &self.post, self.height)
     }
 
@@ -161,6 +163,7 @@ pub fn add_frame_passes<'a>(
         geometry: &geometry,
         shadow_map: shadow_map.as_ref(),
         hull_outlines: request.hull_outlines,
+        forward,
     };
     let mut lit = if forward {
         let targets = ForwardOpaqueTargets {

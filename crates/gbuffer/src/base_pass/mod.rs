@@ -9,6 +9,7 @@ pub use passes::{
     read_geometry, record_draws, DepthPass, DrawBinding, GBufferTargets, GBufferWrites,
 };
 pub use pipelines::{
-    material_specialization, raster_state, vertex_input, BasePipelines, CUSTOM_DEPTH_FORMAT,
-    DEPTH_FORMAT, MATERIAL_FEATURES_CONSTANT_ID, SLOT_BINDINGS, TABLE_BINDINGS,
+    material_specialization, raster_state, scene_depth_format, vertex_input, BasePipelines,
+    CUSTOM_DEPTH_FORMAT, DEPTH_FORMAT, FORWARD_DEPTH_FORMAT, MATERIAL_FEATURES_CONSTANT_ID,
+    SLOT_BINDINGS, TABLE_BINDINGS,
 };

@@ -2,7 +2,7 @@
 //! depth, hair depth), added to a render graph.
 
 use super::pipelines::{
-    BasePipelines, CUSTOM_DEPTH_FORMAT, DEPTH_FORMAT, SLOT_BINDINGS, TABLE_BINDINGS,
+    scene_depth_format, BasePipelines, CUSTOM_DEPTH_FORMAT, SLOT_BINDINGS, TABLE_BINDINGS,
 };
 use crate::deform::{add_deform_pass, SceneGeometry};
 use crate::gpu_types::TEXTURE_SLOTS;
@@ -138,7 +138,8 @@ pub enum GBufferWrites {
     },
     /// Only the depth prepass (and the custom depths, for the passes that read them): a
     /// frame lit forward that no pass and no readback reads the G-buffer of. The colour
-    /// targets are declared and never written.
+    /// targets are declared and never written; the scene depth is
+    /// [`FORWARD_DEPTH_FORMAT`](super::FORWARD_DEPTH_FORMAT), without stencil.
     DepthOnly,
 }
 
@@ -180,7 +181,8 @@ pub fn add_base_passes_with<'a>(
         .enumerate()
         .map(|(i, t)| image(graph, &format!("gbuffer {}", t.name), target_format(i)))
         .collect();
-    let mut depth = image(graph, "scene depth", DEPTH_FORMAT);
+    let forward = writes == GBufferWrites::DepthOnly;
+    let mut depth = image(graph, "scene depth", scene_depth_format(forward));
 
     // Depth first, so the base pass shades each pixel once whatever the draw order.
     let mut prepass = graph.add_pass("depth prepass", PassKind::Raster);
@@ -191,7 +193,7 @@ pub fn add_base_passes_with<'a>(
             ctx,
             scene,
             scene.draws.iter().filter(|d| d.opaque()),
-            |d| pipelines.prepass(d.key),
+            |d| pipelines.prepass(d.key, forward),
             DrawBinding {
                 posed,
                 slot_bindings: &[depth_only_frag::T_BASE_COLOR],

@@ -19,6 +19,23 @@ use sumi_core::{BindingDecl, DescriptorKind, Device, GraphicsPipelineDesc, Pipel
 pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT_S8_UINT;
 /// Format of the eyebrow custom depth and the hair depth.
 pub const CUSTOM_DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
+/// Format of the scene depth of a frame lit forward ([`GBufferWrites::DepthOnly`]): no
+/// stencil, which only the deferred lighting classes and the post passes read. On a CPU
+/// rasteriser a depth test without stencil touches half the bytes (lavapipe keeps
+/// `D32_SFLOAT_S8_UINT` as 8 bytes a pixel). The depth-only pipelines of the custom depths
+/// draw its prepass.
+///
+/// [`GBufferWrites::DepthOnly`]: super::GBufferWrites::DepthOnly
+pub const FORWARD_DEPTH_FORMAT: vk::Format = CUSTOM_DEPTH_FORMAT;
+
+/// The scene depth's format in a frame lit forward (`forward`) or deferred.
+pub fn scene_depth_format(forward: bool) -> vk::Format {
+    if forward {
+        FORWARD_DEPTH_FORMAT
+    } else {
+        DEPTH_FORMAT
+    }
+}
 
 /// Binding of each texture slot in the base fragment shader, in slot order.
 pub const SLOT_BINDINGS: [u32; TEXTURE_SLOTS.len()] = [
@@ -259,9 +276,14 @@ impl BasePipelines {
         self.depth.get(&key.depth_only())
     }
 
-    /// The scene-depth prepass pipeline of `key` (opaque draws).
-    pub fn prepass(&self, key: PipelineKey) -> Option<&Pipeline> {
-        self.prepass.get(&key.depth_only())
+    /// The scene-depth prepass pipeline of `key` (opaque draws) in a frame lit forward
+    /// (into [`FORWARD_DEPTH_FORMAT`]: the custom depths' pipeline) or deferred.
+    pub fn prepass(&self, key: PipelineKey, forward: bool) -> Option<&Pipeline> {
+        if forward {
+            self.depth(key)
+        } else {
+            self.prepass.get(&key.depth_only())
+        }
     }
 
     /// Number of pipelines created.

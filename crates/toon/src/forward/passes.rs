@@ -32,6 +32,8 @@ pub struct ForwardInputs<'h> {
     /// Draw the materials' hull outlines (off: no outline pass, and transparent materials'
     /// outlines are skipped).
     pub hull_outlines: bool,
+    /// The frame is lit forward: its scene depth is `FORWARD_DEPTH_FORMAT` (no stencil).
+    pub forward: bool,
 }
 
 /// Binds what every forward pipeline reads besides the draws' tables and textures: the
@@ -90,6 +92,7 @@ pub fn add_forward_passes<'a>(
         geometry,
         shadow_map,
         hull_outlines,
+        forward,
     } = inputs;
     let posed = geometry.posed.is_some();
     let outlined = |d: &&Draw| d.hull && d.opaque();
@@ -100,11 +103,16 @@ pub fn add_forward_passes<'a>(
         read_geometry(&mut pass, geometry);
         bind_lighting(&mut pass, scene, lighting, shadow_map);
         pass.execute(move |ctx| {
+            let device = ctx.device;
+            let pick = |d: &Draw| pipelines.get(device, ForwardKey::of(d, true), forward);
+            for draw in scene.draws.iter().filter(outlined) {
+                pick(draw)?;
+            }
             record_draws(
                 ctx,
                 scene,
                 scene.draws.iter().filter(outlined),
-                |d| pipelines.get(ForwardKey::of(d, true)),
+                |d| pick(d).ok().flatten(),
                 binding(scene, posed),
             )
         });
@@ -127,6 +135,7 @@ pub fn add_forward_passes<'a>(
     read_geometry(&mut pass, geometry);
     bind_lighting(&mut pass, scene, lighting, shadow_map);
     pass.execute(move |ctx| {
+        let device = ctx.device;
         for draw in scene
             .transparent_order
             .iter()
@@ -137,11 +146,12 @@ pub fn add_forward_passes<'a>(
                 if outline && !(draw.hull && hull_outlines) {
                     continue;
                 }
+                let pipeline = pipelines.get(device, ForwardKey::of(draw, outline), forward)?;
                 record_draws(
                     ctx,
                     scene,
                     std::iter::once(draw),
-                    |d| pipelines.get(ForwardKey::of(d, outline)),
+                    |_| pipeline,
                     binding(scene, posed),
                 )?;
             }

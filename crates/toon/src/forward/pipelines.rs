@@ -10,7 +10,9 @@ use sumi_core::vk;
 use sumi_core::{
     BindingDecl, BlendMode, DescriptorKind, Device, GraphicsPipelineDesc, LazyPipeline, Pipeline,
 };
-use sumi_gbuffer::base_pass::{material_specialization, raster_state, vertex_input, DEPTH_FORMAT};
+use sumi_gbuffer::base_pass::{
+    material_specialization, raster_state, scene_depth_format, vertex_input,
+};
 use sumi_gbuffer::upload::{Draw, GpuScene, PipelineKey};
 
 /// Which forward pipeline a draw needs.
@@ -74,12 +76,15 @@ fn decls() -> Vec<BindingDecl> {
     d
 }
 
-fn pipeline(device: &Device, key: ForwardKey) -> sumi_core::Result<Pipeline> {
-    pipeline_with(device, key, true)
+/// How a forward pipeline is specialised besides its key: with or without the shadow
+/// lookup, for a frame lit forward (its scene depth without stencil) or deferred.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct FrameKind {
+    shadowed: bool,
+    forward: bool,
 }
 
-/// The pipeline of `key`; `shadowed` false specialises the shadow lookup away.
-fn pipeline_with(device: &Device, key: ForwardKey, shadowed: bool) -> sumi_core::Result<Pipeline> {
+fn pipeline(device: &Device, key: ForwardKey, frame: FrameKind) -> sumi_core::Result<Pipeline> {
     let (bindings, attributes) = vertex_input();
     let decls = decls();
     let (cull, front) = raster_state(key.base);
@@ -112,7 +117,7 @@ fn pipeline_with(device: &Device, key: ForwardKey, shadowed: bool) -> sumi_core:
     desc.color_formats = &[HDR_FORMAT];
     desc.blend = if key.blend { &[true] } else { &[false] };
     desc.blend_mode = BlendMode::Premultiplied;
-    desc.depth_format = Some(DEPTH_FORMAT);
+    desc.depth_format = Some(scene_depth_format(frame.forward));
     desc.depth = Some(DepthState {
         test: true,
         write: key.z_write,
@@ -126,7 +131,7 @@ fn pipeline_with(device: &Device, key: ForwardKey, shadowed: bool) -> sumi_core:
         &[
             (0, u32::from(alpha_test)),
             (1, u32::from(key.outline)),
-            (SHADOW_MAP_CONSTANT_ID, u32::from(shadowed)),
+            (SHADOW_MAP_CONSTANT_ID, u32::from(frame.shadowed)),
         ],
     );
     desc.specialization = &spec;
@@ -135,7 +140,10 @@ fn pipeline_with(device: &Device, key: ForwardKey, shadowed: bool) -> sumi_core:
 
 /// The forward pipelines a scene's draws use.
 pub struct ForwardPipelines {
+    /// Transparent surfaces and hull outlines in a deferred frame (made at setup).
     pipelines: BTreeMap<ForwardKey, Pipeline>,
+    /// The same in a frame lit forward, made the first time a frame draws them.
+    in_forward_frame: BTreeMap<ForwardKey, LazyPipeline>,
     /// The surfaces of the opaque draws, lit as they are drawn (the forward lighting
     /// variant), made the first time a frame draws them: without the shadow lookup, then
     /// with it.
@@ -167,10 +175,27 @@ impl ForwardPipelines {
             ];
             for key in keys.into_iter().flatten() {
                 if let Entry::Vacant(slot) = pipelines.entry(key) {
-                    slot.insert(pipeline(device, key)?);
+                    let deferred = FrameKind {
+                        shadowed: true,
+                        forward: false,
+                    };
+                    slot.insert(pipeline(device, key, deferred)?);
                 }
             }
         }
+        let in_forward_frame = pipelines
+            .keys()
+            .map(|&key| {
+                let forward = FrameKind {
+                    shadowed: true,
+                    forward: true,
+                };
+                let lazy = LazyPipeline::new("forward (forward frame)", move |device| {
+                    pipeline(device, key, forward)
+                });
+                (key, lazy)
+            })
+            .collect();
         let opaque = scene
             .draws
             .iter()
@@ -178,19 +203,39 @@ impl ForwardPipelines {
             .map(|d| {
                 let key = ForwardKey::opaque(d);
                 let lazies = [false, true].map(|shadowed| {
+                    let frame = FrameKind {
+                        shadowed,
+                        forward: true,
+                    };
                     LazyPipeline::new("forward opaque surface", move |device| {
-                        pipeline_with(device, key, shadowed)
+                        pipeline(device, key, frame)
                     })
                 });
                 (key, lazies)
             })
             .collect();
-        Ok(ForwardPipelines { pipelines, opaque })
+        Ok(ForwardPipelines {
+            pipelines,
+            in_forward_frame,
+            opaque,
+        })
     }
 
-    /// The pipeline of `key`.
-    pub fn get(&self, key: ForwardKey) -> Option<&Pipeline> {
-        self.pipelines.get(&key)
+    /// The pipeline of `key` (a transparent surface or a hull outline) in a frame lit
+    /// forward (`forward`, made now if it was not yet) or deferred.
+    pub fn get(
+        &self,
+        device: &Device,
+        key: ForwardKey,
+        forward: bool,
+    ) -> sumi_core::Result<Option<&Pipeline>> {
+        if !forward {
+            return Ok(self.pipelines.get(&key));
+        }
+        match self.in_forward_frame.get(&key) {
+            Some(lazy) => lazy.get(device).map(Some),
+            None => Ok(None),
+        }
     }
 
     /// The forward opaque pipeline of `draw` (an opaque draw) for a frame with or without a
