@@ -606,6 +606,12 @@ impl Renderer {
         Ok(())
     }
 
+    /// Whether a frame of `request` lights this scene's opaque surfaces forward
+    /// ([`FrameRequest::lights_forward`]) rather than deferred.
+    pub fn lights_forward(&self, request: &FrameRequest) -> bool {
+        request.lights_forward(&self.state.gpu)
+    }
+
     /// The material names, by material index.
     pub fn material_names(&self) -> &[String] {
         &self.state.gpu.material_names

@@ -124,11 +124,15 @@ pub fn run(args: &BenchArgs, model: &Path) -> Result<Report> {
     Ok(Report {
         device: device.name.clone(),
         subject: format!(
-            "{} ({triangles} triangles, {} lights{}, {:?} lighting)",
+            "{} ({triangles} triangles, {} lights{}, {:?} lighting{})",
             model.display(),
             args.lights,
             if args.shadows { ", shadows" } else { "" },
-            request.lighting
+            request.lighting,
+            match (request.lighting, renderer.lights_forward(&request)) {
+                (LightingVariant::Forward, false) => ": deferred, the G-buffer is read",
+                _ => "",
+            },
         ),
         size: [width, height],
         frames: args.frames,
