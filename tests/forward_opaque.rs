@@ -8,39 +8,15 @@
 
 mod common;
 
+use common::avatar::{front_view, key_and_fill};
 use common::gbuffer::shared_assets;
-use glam::Vec3;
 use std::path::Path;
 use sumi::{FrameRequest, Renderer};
-use sumi_gbuffer::camera::View;
 use sumi_gbuffer::scene::{self, Limits, Scene};
 use sumi_post::PostSettings;
-use sumi_toon::{LightRig, LightingVariant, RigLight, ShadowSettings};
+use sumi_toon::{LightRig, LightingVariant};
 
 const SIZE: u32 = 256;
-
-/// A front view of the scene's bounds (the avatar's front is `scene.front`).
-fn front_view(scene: &Scene) -> View {
-    let c = scene.bounds.center();
-    let eye = c + scene.front * scene.bounds.radius() * 3.2;
-    View::look_at(eye, c, 35f32.to_radians(), SIZE, SIZE)
-}
-
-/// A key light with shadows, a second light and a hemisphere ambient.
-fn rig(scene: &Scene) -> LightRig {
-    let f = scene.front;
-    let side = Vec3::Y.cross(f);
-    let mut rig = LightRig::single(-(f * 0.6 + Vec3::Y * 0.8 - side * 0.5));
-    rig.lights.push(RigLight::directional(
-        f * 0.3 - side,
-        Vec3::new(0.6, 0.7, 1.0),
-        0.5,
-    ));
-    rig.ambient = Vec3::splat(0.3);
-    rig.ambient_ground = Some(Vec3::splat(0.1));
-    rig.shadows = Some(ShadowSettings::default());
-    rig
-}
 
 /// The beauty of `request` and the names of the passes that ran.
 fn render(renderer: &mut Renderer, request: &FrameRequest) -> (Vec<[f32; 4]>, Vec<String>) {
@@ -61,8 +37,8 @@ fn has(passes: &[String], name: &str) -> bool {
 /// Renders `scene` deferred and forward and compares the two images.
 fn check(name: &str, scene: Scene, min_pixels: usize) {
     let device = common::validated_device();
-    let view = front_view(&scene);
-    let lights = rig(&scene);
+    let view = front_view(&scene, SIZE, SIZE);
+    let lights = key_and_fill(&scene);
     let mut renderer = Renderer::new(&device, scene).unwrap();
     renderer.set_view(&view).unwrap();
     renderer.set_lights(&lights).unwrap();
@@ -140,7 +116,7 @@ fn a_frame_that_reads_the_gbuffer_stays_deferred() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/demo.glb");
     let scene = scene::load(&path, None, &Limits::default()).unwrap();
     let device = common::validated_device();
-    let view = front_view(&scene);
+    let view = front_view(&scene, SIZE, SIZE);
     let mut renderer = Renderer::new(&device, scene).unwrap();
     renderer.set_view(&view).unwrap();
     renderer.set_lights(&LightRig::key_fill_rim()).unwrap();

@@ -5,13 +5,12 @@
 
 mod common;
 
+use common::avatar::{front_view, key_and_fill};
 use common::gbuffer::shared_assets;
 use common::lit::render_lit;
-use glam::Vec3;
-use sumi_gbuffer::camera::View;
 use sumi_gbuffer::scene::{self, Limits, Scene};
 use sumi_gbuffer::ShadingModel;
-use sumi_toon::{LightRig, LightingVariant, RigLight, ShadowSettings};
+use sumi_toon::LightingVariant;
 
 /// See `tests/mtoon_shading.rs`: llvmpipe's sRGB decode of the base colour is about 0.15 %
 /// below the exact curve.
@@ -20,30 +19,6 @@ const BOUND: f32 = 3e-3;
 fn load(relative: &str) -> Option<Scene> {
     let path = shared_assets()?.join(relative);
     Some(scene::load(&path, None, &Limits::default()).expect("the shared file loads"))
-}
-
-/// A front view of the scene's bounds (the avatar's front is `scene.front`).
-fn front_view(scene: &Scene, width: u32, height: u32) -> View {
-    let c = scene.bounds.center();
-    let eye = c + scene.front * scene.bounds.radius() * 3.2;
-    View::look_at(eye, c, 35f32.to_radians(), width, height)
-}
-
-/// The peer's key light (from the avatar's upper front left), a weaker second light and a
-/// hemisphere ambient, with shadows.
-fn rig(scene: &Scene) -> LightRig {
-    let f = scene.front;
-    let side = Vec3::Y.cross(f);
-    let mut rig = LightRig::single(-(f * 0.6 + Vec3::Y * 0.8 - side * 0.5));
-    rig.lights.push(RigLight::directional(
-        f * 0.3 - side,
-        Vec3::new(0.6, 0.7, 1.0),
-        0.5,
-    ));
-    rig.ambient = Vec3::splat(0.3);
-    rig.ambient_ground = Some(Vec3::splat(0.1));
-    rig.shadows = Some(ShadowSettings::default());
-    rig
 }
 
 fn check(relative: &str, min_pixels: usize) {
@@ -58,7 +33,7 @@ fn check(relative: &str, min_pixels: usize) {
         &device,
         &scene,
         &view,
-        &rig(&scene),
+        &key_and_fill(&scene),
         LightingVariant::Fullscreen,
     );
     let (mut over, mut count) = (0, 0);

@@ -1,6 +1,7 @@
 //! Helpers shared by the lavapipe integration tests.
 #![allow(dead_code)]
 
+pub mod avatar;
 pub mod cli;
 pub mod forward;
 pub mod gbuffer;
