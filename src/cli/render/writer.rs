@@ -4,7 +4,7 @@
 use anyhow::{anyhow, Context, Result};
 use std::path::PathBuf;
 use std::sync::mpsc::{sync_channel, SyncSender};
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 use std::thread::JoinHandle;
 use sumi::capture::cryptomatte::{cryptomatte_layers, CryptoNames};
 use sumi::capture::{
@@ -43,17 +43,11 @@ pub struct Encoding {
     pub output: OutputParams,
 }
 
-/// The writer threads and the queue feeding them (one frame deep).
+/// A writer thread and the queue feeding it (two frames deep).
 pub struct Writer {
     sender: Option<SyncSender<WriteJob>>,
-    threads: Vec<JoinHandle<Result<()>>>,
+    thread: Option<JoinHandle<Result<()>>>,
 }
-
-/// Writer threads. Each file ends with an `fsync` (`write_atomically`), wall time on a
-/// shared disk (10-25 ms for a 1080p frame here) in which one thread would encode nothing;
-/// a second thread encodes the next frame meanwhile. Frames in flight stay at three (two
-/// being written, one queued), as with one thread and two queued.
-const WRITER_THREADS: usize = 2;
 
 fn beauty_pixels(layer: &Layer) -> Vec<[f32; 4]> {
     let get = |name: &str| {
@@ -129,39 +123,26 @@ pub fn write_job(job: &WriteJob, encoding: Encoding) -> Result<()> {
 }
 
 impl Writer {
-    /// Starts the writer threads (`sumi-writer`, at a lower priority than the renderer's).
+    /// Starts the writer thread (`sumi-writer`, at a lower priority than the renderer's).
     pub fn start(encoding: Encoding) -> Result<Writer> {
-        let (sender, receiver) = sync_channel::<WriteJob>(1);
-        let receiver = Arc::new(Mutex::new(receiver));
-        let mut threads = Vec::with_capacity(WRITER_THREADS);
-        for _ in 0..WRITER_THREADS {
-            let receiver = Arc::clone(&receiver);
-            let thread = std::thread::Builder::new()
-                .name("sumi-writer".into())
-                .spawn(move || -> Result<()> {
-                    super::priority::yield_to_renderer();
-                    loop {
-                        // The lock is held only to take a job, not while writing it.
-                        let job = match receiver.lock() {
-                            Ok(receiver) => receiver.recv(),
-                            Err(_) => return Err(anyhow!("another writer thread panicked")),
-                        };
-                        let Ok(job) = job else {
-                            return Ok(());
-                        };
-                        write_job(&job, encoding)?;
-                    }
-                })
-                .context("cannot start the writer thread")?;
-            threads.push(thread);
-        }
+        let (sender, receiver) = sync_channel::<WriteJob>(2);
+        let thread = std::thread::Builder::new()
+            .name("sumi-writer".into())
+            .spawn(move || -> Result<()> {
+                super::priority::yield_to_renderer();
+                for job in receiver {
+                    write_job(&job, encoding)?;
+                }
+                Ok(())
+            })
+            .context("cannot start the writer thread")?;
         Ok(Writer {
             sender: Some(sender),
-            threads,
+            thread: Some(thread),
         })
     }
 
-    /// Queues a frame (blocks while one frame is waiting and both threads are writing).
+    /// Queues a frame (blocks while two frames are already waiting).
     pub fn push(&mut self, job: WriteJob) -> Result<()> {
         let sender = self
             .sender
@@ -176,17 +157,11 @@ impl Writer {
     /// Waits for every queued frame to be written; returns the first write error.
     pub fn finish(&mut self) -> Result<()> {
         self.sender = None;
-        let mut first = Ok(());
-        for thread in self.threads.drain(..) {
-            let result = match thread.join() {
-                Ok(result) => result,
-                Err(_) => Err(anyhow!("the writer thread panicked")),
-            };
-            if first.is_ok() {
-                first = result;
-            }
+        match self.thread.take().map(JoinHandle::join) {
+            Some(Ok(result)) => result,
+            Some(Err(_)) => Err(anyhow!("the writer thread panicked")),
+            None => Ok(()),
         }
-        first
     }
 }
 
