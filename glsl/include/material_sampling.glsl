@@ -24,9 +24,10 @@ vec2 material_uv(uint material, uvec4 ids, uint slot, vec2 uv0, vec2 uv1) {
 
 #ifndef SUMI_NO_DERIVATIVES // defined by vertex shaders, which have no dFdx
 // Screen-space UV gradients of both sets, taken once in uniform control flow: texture reads
-// inside the material's branches use them (textureGrad), because implicit derivatives in
-// non-uniform control flow are undefined and give wrong mip levels along triangle edges on
-// CPU rasterisers.
+// that may follow a masking branch or a discard use them (textureGrad), because implicit
+// derivatives in non-uniform control flow are undefined and give wrong mip levels along
+// triangle edges on CPU rasterisers (material_surface.glsl: alpha-tested variants, and the
+// shaders whose material row is not specialised).
 struct UvGradients {
     vec2 dx0;
     vec2 dy0;
@@ -49,6 +50,15 @@ void material_gradients(uint material, uvec4 ids, uint slot, UvGradients g, out 
         dx = vec2(dot(r0, dx), dot(r1, dx));
         dy = vec2(dot(r0, dy), dot(r1, dy));
     }
+}
+
+// Samples `slot` of material `material` at its coordinate with implicit derivatives. Only
+// where no lane of the quad can have been masked off before the call (no branch that depends
+// on the fragment, no discard): a CPU rasteriser leaves a masked lane's coordinate stale, and
+// the derivative across the quad is wrong then. Cheaper than `material_sample` on llvmpipe,
+// which selects the mip level once per quad for implicit derivatives.
+vec4 material_sample_implicit(sampler2D tex, uint material, uvec4 ids, uint slot, vec2 uv0, vec2 uv1) {
+    return texture(tex, material_uv(material, ids, slot, uv0, uv1));
 }
 
 // Samples `slot` of material `material` at its coordinate with explicit gradients.

@@ -1,8 +1,9 @@
 // A material's surface at the current fragment: its textures and constants sampled into
 // a G-buffer pixel (before encoding) and its alpha. Shared by the base pass (which encodes
 // it) and the forward passes (which light it at once), so both read a material one way.
-// The including shader declares `draw` (push constants), `frame` and `materials[]`, and the
-// vertex outputs of base.vert at the locations below.
+// The including shader declares `draw` (push constants), `frame`, `materials[]` and the
+// `ALPHA_TEST` specialisation constant, and the vertex outputs of base.vert at the locations
+// below.
 #ifndef SUMI_MATERIAL_SURFACE
 #define SUMI_MATERIAL_SURFACE
 #include "gbuffer.glsl"
@@ -40,8 +41,19 @@ UvGradients grads;
 vec2 uv0;
 vec2 uv1;
 
+// The texel of `slot` here. The material's slot tests are specialisation constants, so the
+// samples run in uniform control flow and take implicit derivatives, except in alpha-tested
+// variants, whose discard masks lanes off before most samples: they use the gradients taken
+// at the start.
+vec4 slot_texel(sampler2D tex, uvec4 ids, uint slot) {
+    if (ALPHA_TEST) {
+        return material_sample(tex, draw.material, ids, slot, uv0, uv1, grads);
+    }
+    return material_sample_implicit(tex, draw.material, ids, slot, uv0, uv1);
+}
+
 vec4 sample_slot(uvec4 ids, uint slot, sampler2D tex, vec4 fallback) {
-    return material_has(ids, slot) ? material_sample(tex, draw.material, ids, slot, uv0, uv1, grads) : fallback;
+    return material_has(ids, slot) ? slot_texel(tex, ids, slot) : fallback;
 }
 
 // The MToon channels of pixel `g` (normal already set): shade colour, shift sample and the
@@ -118,7 +130,7 @@ void material_surface(bool front_facing, bool alpha_test, out GBuffer g, out flo
     if (material_has(ids, SLOT_NORMAL)) {
         t = normalize(t - n * dot(n, t));
         vec3 b = cross(n, t) * (handedness < 0.0 ? -1.0 : 1.0);
-        vec3 tn = material_sample(t_normal, mi, ids, SLOT_NORMAL, uv0, uv1, grads).xyz * 2.0 - 1.0;
+        vec3 tn = slot_texel(t_normal, ids, SLOT_NORMAL).xyz * 2.0 - 1.0;
         tn.xy *= pbr.z;
         n = normalize(t * tn.x + b * tn.y + n * tn.z);
     }
