@@ -2,8 +2,7 @@
 //! `glsl/include/mtoon_lighting.glsl` (MToon lighting), following UniVRM's MToon10 shader:
 //! the main light as its ForwardBase pass, every other light as its ForwardAdd pass.
 
-use super::lights::{light_direction_attenuation, shadow_visibility};
-use super::shade::LightingInputs;
+use super::shade::{arriving_lights, LightingInputs};
 use crate::gpu_types::OPTION_DIRECT_OVER_PI;
 use glam::{Mat2, Vec2, Vec3};
 use sumi_gbuffer::encoding::mtoon_rim_bound;
@@ -100,36 +99,23 @@ pub fn shade_mtoon(g: &GBuffer, m: &MaterialParams, p: Vec3, inputs: &LightingIn
     } else {
         1.0
     };
-    let count = (params.counts[0] as usize).min(inputs.lights.len());
-    let main_light = params.counts[1] as usize;
     let receives = m.rim_params[1];
     let mut total = Vec3::ZERO;
     let mut main_radiance = Vec3::ZERO;
     let mut additional_rim = Vec3::ZERO;
-    // The main light first, then the others in order (the GLSL's order of summation).
-    if let Some(light) = inputs.lights[..count].get(main_light) {
-        let (l, att) = light_direction_attenuation(light, p);
-        let radiance = v3(&light.color) * att * scale;
-        let shadow = shadow_visibility(inputs.shadow_map.as_ref(), params, p, g.normal);
-        let visibility = 1.0 + (shadow - 1.0) * receives;
-        let s = shade_main(g.normal.dot(l), shift, toony, visibility);
-        total += shade.lerp(lit, s) * radiance;
-        main_radiance = radiance;
-    }
-    for (i, light) in inputs.lights[..count].iter().enumerate() {
-        if inputs.main_only || i == main_light {
-            continue;
+    for light in arriving_lights(inputs, p, g.normal, receives) {
+        let radiance = light.color * light.attenuation * scale;
+        let ndotl = g.normal.dot(light.l);
+        if light.main {
+            let s = shade_main(ndotl, shift, toony, light.visibility);
+            total += shade.lerp(lit, s) * radiance;
+            main_radiance = radiance;
+        } else {
+            let s = shade_additional(ndotl, shift, toony);
+            let shadow = additional_shadow(ndotl, 1.0);
+            total += shade.lerp(lit, s) * radiance * shadow;
+            additional_rim += radiance * shadow;
         }
-        let (l, att) = light_direction_attenuation(light, p);
-        if att <= 0.0 {
-            continue;
-        }
-        let radiance = v3(&light.color) * att * scale;
-        let ndotl = g.normal.dot(l);
-        let s = shade_additional(ndotl, shift, toony);
-        let shadow = additional_shadow(ndotl, 1.0);
-        total += shade.lerp(lit, s) * radiance * shadow;
-        additional_rim += radiance * shadow;
     }
     let sky = v3(&params.ambient);
     let ground = v3(&params.ambient_ground);

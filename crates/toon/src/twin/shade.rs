@@ -28,6 +28,62 @@ pub struct LightingInputs<'a> {
     pub main_only: bool,
 }
 
+/// One light as it reaches a pixel: the direction towards it, its attenuation there, the
+/// received-shadow visibility (1 but for the main light) and whether it is the main light.
+#[derive(Debug, Clone, Copy)]
+pub struct ArrivingLight {
+    /// Unit direction towards the light.
+    pub l: Vec3,
+    /// Attenuation at the pixel (1 for a directional light).
+    pub attenuation: f32,
+    /// Received-shadow visibility: the shadow map's, weighted by the material's `receives`,
+    /// for the main light; 1 for the others.
+    pub visibility: f32,
+    /// The light's colour times intensity (`LightData::color`).
+    pub color: Vec3,
+    /// The main light.
+    pub main: bool,
+}
+
+/// The lights reaching `p` (normal `n`) in the GLSL's order of summation: the main light
+/// first (always, with its shadow), then every other light whose attenuation is above 0,
+/// unless `inputs.main_only`. `receives` weights the main light's received shadow.
+pub fn arriving_lights<'i>(
+    inputs: &'i LightingInputs<'_>,
+    p: Vec3,
+    n: Vec3,
+    receives: f32,
+) -> impl Iterator<Item = ArrivingLight> + 'i {
+    let params = inputs.params;
+    let count = (params.counts[0] as usize).min(inputs.lights.len());
+    let main_light = params.counts[1] as usize;
+    let main = inputs.lights[..count].get(main_light).map(|light| {
+        let (l, attenuation) = light_direction_attenuation(light, p);
+        let shadow = shadow_visibility(inputs.shadow_map.as_ref(), params, p, n);
+        ArrivingLight {
+            l,
+            attenuation,
+            visibility: 1.0 + (shadow - 1.0) * receives,
+            color: v3(&light.color),
+            main: true,
+        }
+    });
+    let others = inputs.lights[..count]
+        .iter()
+        .enumerate()
+        .filter(move |&(i, _)| !inputs.main_only && i != main_light)
+        .map(move |(_, light)| (light_direction_attenuation(light, p), light))
+        .filter(|&((_, attenuation), _)| attenuation > 0.0)
+        .map(|((l, attenuation), light)| ArrivingLight {
+            l,
+            attenuation,
+            visibility: 1.0,
+            color: v3(&light.color),
+            main: false,
+        });
+    main.into_iter().chain(others)
+}
+
 /// The toon shading value of the pixel's model for one light.
 pub fn toon_value(g: &GBuffer, m: &MaterialParams, l: Vec3, visibility: f32) -> f32 {
     if g.shading_model == ShadingModel::ToonFace as u8 {
@@ -70,8 +126,6 @@ pub fn shade_pixel(
         return super::mtoon::shade_mtoon(g, m, p, inputs) + emission;
     }
     let params = inputs.params;
-    let count = (params.counts[0] as usize).min(inputs.lights.len());
-    let main_light = params.counts[1] as usize;
     let mut total = v3(&params.ambient) * base * g.ao;
     let receives = m.rim_params[1];
     let rows = inputs.ramp.rows;
@@ -101,23 +155,16 @@ pub fn shade_pixel(
         };
         base * band * radiance
     };
-    // The main light first, then the others in order (the GLSL's order of summation).
-    if let Some(light) = inputs.lights[..count].get(main_light) {
-        let (l, att) = light_direction_attenuation(light, p);
-        main_l = l;
-        let shadow = shadow_visibility(inputs.shadow_map.as_ref(), params, p, g.normal);
-        let visibility = 1.0 + (shadow - 1.0) * receives;
-        total += term(l, v3(&light.color) * att, visibility, true);
-    }
-    for (i, light) in inputs.lights[..count].iter().enumerate() {
-        if inputs.main_only || i == main_light {
-            continue;
+    for light in arriving_lights(inputs, p, g.normal, receives) {
+        if light.main {
+            main_l = light.l;
         }
-        let (l, att) = light_direction_attenuation(light, p);
-        if att <= 0.0 {
-            continue;
-        }
-        total += term(l, v3(&light.color) * att, 1.0, false);
+        total += term(
+            light.l,
+            light.color * light.attenuation,
+            light.visibility,
+            light.main,
+        );
     }
     if model >= ShadingModel::ToonBody as u8 {
         let mut rim = rim_light(g.normal, v, v3(&m.rim), m.rim[3], m.rim_params[0]);
