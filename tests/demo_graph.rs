@@ -83,11 +83,43 @@ fn an_executor_that_keeps_no_images_frees_them_after_each_frame() {
     for _ in 0..2 {
         let freed = render(&mut executor, &demo, w, h);
         assert_eq!(freed, kept, "the readback survives the images");
-        assert_eq!(executor.pooled_images(), 0, "no image is kept");
+        assert_eq!(
+            executor.pooled_images(),
+            executor.in_place_readbacks(),
+            "no image is kept but those read back in place"
+        );
     }
     executor.keep_images(true);
     assert_eq!(render(&mut executor, &demo, w, h), kept);
     assert!(executor.pooled_images() > 0);
+    common::assert_clean(&device);
+    drop(executor);
+    drop(demo);
+    common::drop_and_assert_clean(device);
+}
+
+/// On a CPU device a read-back colour image is rendered into mapped linear memory and read
+/// there; the bytes equal those of the copy to a readback buffer, also for a width whose
+/// rows the driver pads.
+#[test]
+fn in_place_readbacks_equal_copied_ones() {
+    let device = common::validated_device();
+    let demo = DemoGraph::new(&device).unwrap();
+    let mut executor = GraphExecutor::new(&device).unwrap();
+    for (w, h) in [(96, 64), (104, 56)] {
+        executor.read_back_in_place(false);
+        let copied = render(&mut executor, &demo, w, h);
+        assert_eq!(executor.in_place_readbacks(), 0);
+        executor.read_back_in_place(true);
+        let in_place = render(&mut executor, &demo, w, h);
+        if device.properties.device_type == sumi_core::vk::PhysicalDeviceType::CPU {
+            assert!(
+                executor.in_place_readbacks() > 0,
+                "read in place on a CPU device"
+            );
+        }
+        assert_eq!(in_place, copied, "{w}x{h}");
+    }
     common::assert_clean(&device);
     drop(executor);
     drop(demo);

@@ -21,6 +21,9 @@ pub struct ImageDesc {
     pub mip_levels: u32,
     /// Usage flags.
     pub usage: vk::ImageUsageFlags,
+    /// Linear tiling in mapped host-visible memory, so the host reads the texels in place
+    /// after a frame (a CPU device's in-place readback); else optimal tiling in device memory.
+    pub host_readable: bool,
 }
 
 impl ImageDesc {
@@ -32,6 +35,7 @@ impl ImageDesc {
             height,
             mip_levels: 1,
             usage,
+            host_readable: false,
         }
     }
 
@@ -59,6 +63,8 @@ pub struct Image {
     /// A view of the whole image (all aspects the shader may sample: depth for depth formats).
     pub view: vk::ImageView,
     allocation: Option<Allocation>,
+    /// Where mip 0 lies in the mapped memory of a host-readable image.
+    host_layout: Option<vk::SubresourceLayout>,
     /// How it was created.
     pub desc: ImageDesc,
 }
@@ -93,7 +99,11 @@ impl Image {
             .mip_levels(desc.mip_levels.max(1))
             .array_layers(1)
             .samples(vk::SampleCountFlags::TYPE_1)
-            .tiling(vk::ImageTiling::OPTIMAL)
+            .tiling(if desc.host_readable {
+                vk::ImageTiling::LINEAR
+            } else {
+                vk::ImageTiling::OPTIMAL
+            })
             .usage(desc.usage)
             .sharing_mode(vk::SharingMode::EXCLUSIVE)
             .initial_layout(vk::ImageLayout::UNDEFINED);
@@ -106,6 +116,7 @@ impl Image {
             raw,
             view: vk::ImageView::null(),
             allocation: None,
+            host_layout: None,
             desc,
         };
         // SAFETY: `raw` was just created on this device.
@@ -126,8 +137,12 @@ impl Image {
             .allocate(&AllocationCreateDesc {
                 name,
                 requirements,
-                location: MemoryLocation::GpuOnly,
-                linear: false,
+                location: if desc.host_readable {
+                    MemoryLocation::GpuToCpu
+                } else {
+                    MemoryLocation::GpuOnly
+                },
+                linear: desc.host_readable,
                 allocation_scheme: AllocationScheme::GpuAllocatorManaged,
             })
             .map_err(|e| CoreError::Allocation {
@@ -140,6 +155,16 @@ impl Image {
         image.allocation = Some(allocation);
         // SAFETY: memory made for these requirements.
         unsafe { device.raw.bind_image_memory(raw, memory, offset) }.vk("vkBindImageMemory")?;
+        if desc.host_readable {
+            let subresource = vk::ImageSubresource {
+                aspect_mask: format::primary_aspect(desc.format),
+                mip_level: 0,
+                array_layer: 0,
+            };
+            // SAFETY: a linear image with bound memory.
+            image.host_layout =
+                Some(unsafe { device.raw.get_image_subresource_layout(raw, subresource) });
+        }
         let view_info = vk::ImageViewCreateInfo::default()
             .image(raw)
             .view_type(vk::ImageViewType::TYPE_2D)
@@ -258,6 +283,20 @@ impl Image {
         let dep = vk::DependencyInfo::default().image_memory_barriers(std::slice::from_ref(&b));
         // SAFETY: `cmd` is recording and the image belongs to this device.
         unsafe { self.device.raw.cmd_pipeline_barrier2(cmd, &dep) };
+    }
+
+    /// The mapped bytes of mip 0 of a host-readable image and their row pitch; `None` for an
+    /// optimally tiled image. Read them only after the GPU finished writing and a barrier
+    /// made the writes visible to the host in the `GENERAL` layout.
+    pub fn host_texels(&self) -> Option<(&[u8], usize)> {
+        let layout = self.host_layout?;
+        let mapped = self.allocation.as_ref()?.mapped_slice()?;
+        let start = usize::try_from(layout.offset).ok()?;
+        let end = start.checked_add(usize::try_from(layout.size).ok()?)?;
+        Some((
+            mapped.get(start..end)?,
+            usize::try_from(layout.row_pitch).ok()?,
+        ))
     }
 
     /// Bytes of device memory bound to the image.

@@ -44,6 +44,8 @@ pub enum Access {
     TransferSrc,
     /// Copy destination.
     TransferDst,
+    /// Read by the host after the frame, in place (a linear image in host-visible memory).
+    HostRead,
 }
 
 /// What an [`Access`] means to Vulkan.
@@ -249,6 +251,15 @@ impl Access {
                 B::TRANSFER_DST,
                 false,
                 true,
+            ),
+            Access::HostRead => (
+                S::HOST,
+                A::HOST_READ,
+                L::GENERAL,
+                U::empty(),
+                B::empty(),
+                true,
+                false,
             ),
         };
         AccessInfo {

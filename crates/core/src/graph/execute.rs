@@ -4,6 +4,7 @@ use super::builder::{PassKind, ReadbackRegion, RenderGraph, ResourceKind};
 use super::compile::{compile, Barrier, CompiledGraph};
 use super::context::PassContext;
 use super::handle::ReadbackId;
+use super::host_readback::{self, InPlace};
 use super::pool::{Slot, TransientPool};
 use super::GraphError;
 use crate::buffer::BufferDesc;
@@ -13,6 +14,7 @@ use crate::format;
 use crate::image::{copy_region, full_range, ImageDesc};
 use crate::sync::Fence;
 use ash::vk;
+use std::collections::HashMap;
 
 /// The GPU time of one pass.
 #[derive(Debug, Clone, PartialEq)]
@@ -39,6 +41,18 @@ pub(crate) enum Physical {
     Unused,
 }
 
+/// Where the bytes of one readback are after the frame.
+enum ReadbackSlot {
+    /// Copied into a pooled host-visible buffer.
+    Buffer(Slot<BufferDesc>),
+    /// In the mapped memory of a host-readable image; `packed` holds tightly packed rows
+    /// when the image's rows are padded.
+    InPlace {
+        image: Slot<ImageDesc>,
+        packed: Option<Vec<u8>>,
+    },
+}
+
 /// CPU time spent on the phases of one frame.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct FrameCpuTimes {
@@ -61,8 +75,10 @@ pub struct GraphExecutor {
     query_capacity: u32,
     pool: TransientPool,
     physical: Vec<Physical>,
-    readbacks: Vec<Slot<BufferDesc>>,
+    readbacks: Vec<ReadbackSlot>,
     readback_regions: Vec<Option<ReadbackRegion>>,
+    linear_support: HashMap<(vk::Format, vk::ImageUsageFlags), bool>,
+    allow_in_place: bool,
     timings: Vec<PassTiming>,
     cpu_times: FrameCpuTimes,
     skip_barriers: bool,
@@ -92,8 +108,25 @@ impl FrameOutput<'_> {
 
     /// The bytes of a readback (tightly packed rows of mip 0).
     pub fn readback(&self, id: ReadbackId) -> &[u8] {
-        let slot = self.executor.readbacks[id.0];
-        self.executor.pool.buffer(slot).mapped().unwrap_or(&[])
+        let pool = &self.executor.pool;
+        match &self.executor.readbacks[id.0] {
+            ReadbackSlot::Buffer(slot) => pool.buffer(*slot).mapped().unwrap_or(&[]),
+            ReadbackSlot::InPlace {
+                packed: Some(bytes),
+                ..
+            } => bytes,
+            ReadbackSlot::InPlace {
+                image,
+                packed: None,
+            } => {
+                let image = pool.image(*image);
+                let size = image.desc.byte_size().unwrap_or(0) as usize;
+                image
+                    .host_texels()
+                    .and_then(|(texels, _)| texels.get(..size))
+                    .unwrap_or(&[])
+            }
+        }
     }
 }
 
@@ -137,6 +170,8 @@ impl GraphExecutor {
             physical: Vec::new(),
             readbacks: Vec::new(),
             readback_regions: Vec::new(),
+            linear_support: HashMap::new(),
+            allow_in_place: true,
             timings: Vec::new(),
             cpu_times: FrameCpuTimes::default(),
             skip_barriers: false,
@@ -157,6 +192,20 @@ impl GraphExecutor {
     /// this lowers by the images' size.
     pub fn keep_images(&mut self, keep: bool) {
         self.keep_images = keep;
+    }
+
+    /// Whether readbacks may be served in place on a CPU device (the default; see
+    /// `host_readback`), or always copied to a readback buffer.
+    pub fn read_back_in_place(&mut self, allow: bool) {
+        self.allow_in_place = allow;
+    }
+
+    /// How many readbacks of the last frame were read in place, with no copy.
+    pub fn in_place_readbacks(&self) -> usize {
+        self.readbacks
+            .iter()
+            .filter(|r| matches!(r, ReadbackSlot::InPlace { .. }))
+            .count()
     }
 
     /// Number of transient images currently pooled.
@@ -204,12 +253,12 @@ impl GraphExecutor {
     /// they come from; those of the submission and the wait name the frame's passes.
     pub fn run(&mut self, mut graph: RenderGraph<'_>) -> Result<FrameOutput<'_>> {
         let start = std::time::Instant::now();
-        let compiled = compile(&graph)?;
+        let (compiled, in_place) = self.compile_placing_readbacks(&mut graph)?;
         let compiled_at = std::time::Instant::now();
         self.ensure_queries(compiled.passes.len() as u32)
             .map_err(|e| e.within("the frame's timestamp queries"))?;
         self.pool.begin_frame();
-        self.acquire_resources(&graph, &compiled)?;
+        self.acquire_resources(&graph, &compiled, &in_place)?;
         self.record(&mut graph, &compiled)?;
         let recorded_at = std::time::Instant::now();
         let frame = || frame_description(&graph, &compiled);
@@ -229,24 +278,85 @@ impl GraphExecutor {
         };
         self.read_timings(&graph, &compiled)
             .map_err(|e| e.within(format!("reading the timestamps of {}", frame())))?;
+        self.pack_padded_readbacks();
         if !self.keep_images {
             self.pool.release_images();
         }
         Ok(FrameOutput { executor: self })
     }
 
+    /// Compiles `graph` with its readbacks in place where the device allows it
+    /// (`host_readback`); a readback whose linear image would not support its derived usage
+    /// falls back to a copy.
+    fn compile_placing_readbacks(
+        &mut self,
+        graph: &mut RenderGraph<'_>,
+    ) -> Result<(CompiledGraph, InPlace)> {
+        let mut in_place = host_readback::plan(&self.device, graph, self.allow_in_place);
+        let compiled = compile(graph)?;
+        let mut fallback = false;
+        for (r, node) in graph.resources.iter().enumerate() {
+            let ResourceKind::TransientImage(t) = &node.kind else {
+                continue;
+            };
+            if in_place[r]
+                && !host_readback::linear_supported(
+                    &self.device,
+                    &mut self.linear_support,
+                    t.format,
+                    compiled.image_usage[r],
+                )
+            {
+                in_place[r] = false;
+                fallback = true;
+            }
+        }
+        if !fallback {
+            return Ok((compiled, in_place));
+        }
+        host_readback::set_accesses(graph, &in_place);
+        Ok((compile(graph)?, in_place))
+    }
+
+    /// Copies the rows of in-place readbacks whose image rows are padded into packed bytes.
+    fn pack_padded_readbacks(&mut self) {
+        for slot in &mut self.readbacks {
+            let ReadbackSlot::InPlace { image, packed } = slot else {
+                continue;
+            };
+            let image = self.pool.image(*image);
+            let desc = image.desc;
+            let row_bytes = desc.byte_size().unwrap_or(0) as usize / desc.height.max(1) as usize;
+            *packed = match image.host_texels() {
+                Some((texels, pitch)) if pitch != row_bytes => Some(host_readback::pack_rows(
+                    texels,
+                    pitch,
+                    row_bytes,
+                    desc.height as usize,
+                )),
+                _ => None,
+            };
+        }
+    }
+
     fn acquire_resources(
         &mut self,
         graph: &RenderGraph<'_>,
         compiled: &CompiledGraph,
+        in_place: &InPlace,
     ) -> Result<()> {
         self.physical.clear();
+        let mut image_slots = vec![None; graph.resources.len()];
         for (r, node) in graph.resources.iter().enumerate() {
             let physical = match &node.kind {
                 _ if !compiled.used[r] => Physical::Unused,
                 ResourceKind::TransientImage(t) => {
-                    let desc = ImageDesc::new(t.format, t.width, t.height, compiled.image_usage[r]);
+                    let desc = ImageDesc {
+                        host_readable: in_place[r],
+                        ..ImageDesc::new(t.format, t.width, t.height, compiled.image_usage[r])
+                    };
                     let slot = self.pool.acquire_image(&self.device, &node.name, desc)?;
+                    image_slots[r] = Some(slot);
                     let image = self.pool.image(slot);
                     Physical::Image(PhysicalImage {
                         raw: image.raw,
@@ -281,6 +391,16 @@ impl GraphExecutor {
         self.readbacks.clear();
         self.readback_regions.clear();
         for &(resource, region) in &graph.readbacks {
+            if let Some(image) =
+                image_slots[resource.0 as usize].filter(|_| in_place[resource.0 as usize])
+            {
+                self.readbacks.push(ReadbackSlot::InPlace {
+                    image,
+                    packed: None,
+                });
+                self.readback_regions.push(region);
+                continue;
+            }
             let size = match (self.physical[resource.0 as usize], region) {
                 (Physical::Image(img), None) => img.desc.byte_size()?,
                 (Physical::Image(img), Some(r)) => {
@@ -299,7 +419,7 @@ impl GraphExecutor {
                 .map_err(|e| {
                     e.within(format!("readback of {:?}", graph.resource_name(resource)))
                 })?;
-            self.readbacks.push(slot);
+            self.readbacks.push(ReadbackSlot::Buffer(slot));
             self.readback_regions.push(region);
         }
         Ok(())
@@ -529,7 +649,10 @@ impl GraphExecutor {
         let Physical::Image(img) = self.physical[resource] else {
             return;
         };
-        let buffer = self.pool.buffer(self.readbacks[id.0]);
+        let ReadbackSlot::Buffer(slot) = self.readbacks[id.0] else {
+            return;
+        };
+        let buffer = self.pool.buffer(slot);
         let region = match self.readback_regions[id.0] {
             None => copy_region(&img.desc, format::primary_aspect(img.desc.format)),
             Some(r) => vk::BufferImageCopy::default()

@@ -8,6 +8,7 @@ mod context;
 mod estimate;
 mod execute;
 mod handle;
+mod host_readback;
 mod pool;
 
 pub use access::{Access, AccessInfo, ExternalState};

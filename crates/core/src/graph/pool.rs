@@ -107,10 +107,11 @@ impl TransientPool {
         images + buffers
     }
 
-    /// Destroys every pooled image (the buffers stay). Call only when the GPU has finished
+    /// Destroys every pooled image but the host-readable ones, whose texels the frame's
+    /// readbacks still point at (the buffers stay). Call only when the GPU has finished
     /// with them.
     pub(crate) fn release_images(&mut self) {
-        self.images.clear();
+        self.images.retain(|desc, _| desc.host_readable);
     }
 
     /// Number of images the pool holds.
