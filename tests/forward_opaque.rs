@@ -111,6 +111,86 @@ fn the_mtoon_uv_animation_test_lit_forward_matches_the_deferred_frame() {
     }
 }
 
+/// The depth and normal AOVs (what data-set batches read) of a frame lit forward: its
+/// forward pass writes the normal target as the base pass encodes it, so the depth, the
+/// normal target's bytes, the decoded normals and the AOV layers equal the deferred
+/// frame's (its image is compared in `check`).
+fn check_depth_and_normal_aovs(name: &str, scene: Scene) {
+    let device = common::validated_device();
+    let view = front_view(&scene, SIZE, SIZE);
+    let lights = key_and_fill(&scene);
+    let mut renderer = Renderer::new(&device, scene).unwrap();
+    renderer.set_view(&view).unwrap();
+    renderer.set_lights(&lights).unwrap();
+    let aovs = [sumi::capture::Aov::Depth, sumi::capture::Aov::Normal];
+    let request = |lighting| FrameRequest {
+        lighting,
+        post: PostSettings::none(),
+        gbuffer: true,
+        gbuffer_targets: Some(sumi::capture::gbuffer_targets(&aovs)),
+        ..FrameRequest::new(SIZE, SIZE)
+    };
+    let forward = request(LightingVariant::Forward);
+    let deferred = request(LightingVariant::Fullscreen);
+    assert!(renderer.lights_forward(&forward), "{name}: lit forward");
+    assert!(!renderer.lights_forward(&deferred));
+    let passes = renderer.render_timed(&forward).unwrap().passes;
+    assert!(
+        passes
+            .iter()
+            .all(|(n, _)| n != "base pass" && n != "toon lighting"),
+        "{name}: {passes:?}"
+    );
+    let f = renderer.render(&forward).unwrap();
+    let d = renderer.render(&deferred).unwrap();
+    let (fg, dg) = (f.gbuffer.as_ref().unwrap(), d.gbuffer.as_ref().unwrap());
+    assert_eq!(fg.depth, dg.depth, "{name}: depth");
+    let normal = sumi_toon::NORMAL_TARGET;
+    assert!(
+        !fg.targets[normal].is_empty(),
+        "{name}: the normal target was read back"
+    );
+    assert_eq!(
+        fg.targets[normal], dg.targets[normal],
+        "{name}: normal target"
+    );
+    let covered = dg.depth.iter().filter(|&&z| z < 1.0).count();
+    assert!(covered > 1000, "{name}: {covered} covered pixels");
+    for i in (0..dg.depth.len()).filter(|&i| dg.depth[i] < 1.0) {
+        assert_eq!(
+            fg.decode(i).normal,
+            dg.decode(i).normal,
+            "{name}: pixel {i}"
+        );
+    }
+    let layers = |frame| sumi::capture::aov_layers(frame, &aovs);
+    let (fl, dl) = (layers(&f), layers(&d));
+    for (a, b) in fl.iter().zip(&dl) {
+        assert_eq!(a.name, b.name);
+        for ((ca, va), (cb, vb)) in a.channels.iter().zip(&b.channels) {
+            assert_eq!(ca, cb);
+            assert!(
+                va.iter()
+                    .zip(vb)
+                    .all(|(x, y)| x == y || x.is_nan() && y.is_nan()),
+                "{name}: layer {:?} channel {ca}",
+                a.name
+            );
+        }
+    }
+    common::assert_clean(&device);
+}
+
+#[test]
+fn the_depth_and_normal_aovs_of_a_frame_lit_forward_equal_the_deferred_ones() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/demo.glb");
+    let scene = scene::load(&path, None, &Limits::default()).unwrap();
+    check_depth_and_normal_aovs("demo bust", scene);
+    if let Some(scene) = shared("vrm0/Godette_vrm_v4.vrm") {
+        check_depth_and_normal_aovs("Godette", scene);
+    }
+}
+
 #[test]
 fn a_frame_that_reads_the_gbuffer_stays_deferred() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/demo.glb");

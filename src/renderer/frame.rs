@@ -19,9 +19,10 @@ pub struct FrameRequest {
     /// Height in pixels.
     pub height: u32,
     /// Lighting pass implementation. [`LightingVariant::Forward`] lights the opaque
-    /// surfaces as they are drawn when nothing reads the G-buffer (no AOV, no post pass
-    /// that reads it; [`FrameRequest::lights_forward`]), and is deferred
-    /// ([`LightingVariant::Fullscreen`]) otherwise.
+    /// surfaces as they are drawn when nothing reads the G-buffer beyond the depth and the
+    /// normal target (no AOV but depth and normal, no post pass that reads it;
+    /// [`FrameRequest::lights_forward`]), and is deferred ([`LightingVariant::Fullscreen`])
+    /// otherwise.
     pub lighting: LightingVariant,
     /// The post passes (outlines, eyebrows through hair, hair shadow, display transform).
     /// The hair shadow follows the rig's main light unless `hair_shadow_light_fixed`.
@@ -51,13 +52,29 @@ pub struct FrameRequest {
 
 impl FrameRequest {
     /// Whether this request's frame of `scene` lights its opaque surfaces forward: the
-    /// forward variant was asked for, no pass or readback reads the G-buffer, and no ID
-    /// pass tests against the scene depth (whose format has no stencil in a forward frame).
+    /// forward variant was asked for, no pass reads the G-buffer, no readback reads more
+    /// of it than the depth and the normal target (which the forward pass then writes too:
+    /// the depth and normal AOVs), and no ID pass tests against the scene depth (whose
+    /// format has no stencil in a forward frame).
     pub fn lights_forward(&self, scene: &GpuScene) -> bool {
         self.lighting == LightingVariant::Forward
-            && !self.gbuffer
+            && (!self.gbuffer || self.forward_gbuffer_targets().is_some())
             && !self.ids
             && !sumi_post::reads_gbuffer(scene, &self.post, self.height)
+    }
+
+    /// Whether a frame lit forward writes the normal target: `Some(true)` when the
+    /// G-buffer is read back and its targets are exactly the normal one, `Some(false)`
+    /// when none is read back (or only the depth), `None` when the readback needs other
+    /// targets or the stencil, which only the deferred frame writes.
+    fn forward_gbuffer_targets(&self) -> Option<bool> {
+        let normal = 1u32 << sumi_toon::NORMAL_TARGET;
+        match (self.gbuffer, self.gbuffer_targets) {
+            (false, _) => Some(false),
+            (true, Some(0)) => Some(false),
+            (true, Some(mask)) if mask == normal => Some(true),
+            _ => None,
+        }
     }
 
     /// This request with a deferred lighting variant (for what reads the G-buffer of any
@@ -166,8 +183,13 @@ pub fn add_frame_passes<'a>(
         forward,
     };
     let mut lit = if forward {
+        let normal = match request.forward_gbuffer_targets() {
+            Some(true) => gbuffer.targets.get_mut(sumi_toon::NORMAL_TARGET),
+            _ => None,
+        };
         let targets = ForwardOpaqueTargets {
             depth: &gbuffer.depth,
+            normal,
             width: request.width,
             height: request.height,
         };

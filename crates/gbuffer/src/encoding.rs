@@ -80,11 +80,43 @@ pub struct GBuffer {
     pub emission: Vec3,
 }
 
-fn index(name: &str) -> usize {
-    FIELDS
-        .iter()
-        .position(|f| f.name == name)
-        .unwrap_or(usize::MAX)
+/// Index of the field `name` in [`FIELDS`] (`usize::MAX` when there is none), evaluated at
+/// compile time where it is used (`field!`), so decoding a pixel looks no name up.
+const fn index(name: &str) -> usize {
+    let mut i = 0;
+    while i < FIELDS.len() {
+        if same_name(FIELDS[i].name, name) {
+            return i;
+        }
+        i += 1;
+    }
+    usize::MAX
+}
+
+const fn same_name(a: &str, b: &str) -> bool {
+    let (a, b) = (a.as_bytes(), b.as_bytes());
+    if a.len() != b.len() {
+        return false;
+    }
+    let mut i = 0;
+    while i < a.len() {
+        if a[i] != b[i] {
+            return false;
+        }
+        i += 1;
+    }
+    true
+}
+
+/// The compile-time index of a field by name (a name not in [`FIELDS`] does not compile).
+macro_rules! field {
+    ($name:literal) => {
+        const {
+            let i = index($name);
+            assert!(i != usize::MAX, "not a G-buffer field");
+            i
+        }
+    };
 }
 
 /// The largest rim term an MToon material can produce, per channel: the matcap factor (when
@@ -104,59 +136,74 @@ impl GBuffer {
     pub fn to_fields(&self) -> FieldValues {
         let mut v = [0.0; FIELDS.len()];
         let oct = oct_encode(self.normal);
-        let set = |v: &mut FieldValues, name: &str, x: f32| {
-            if let Some(slot) = v.get_mut(index(name)) {
+        let set = |v: &mut FieldValues, index: usize, x: f32| {
+            if let Some(slot) = v.get_mut(index) {
                 *slot = x;
             }
         };
-        set(&mut v, "base_color_r", self.base_color.x);
-        set(&mut v, "base_color_g", self.base_color.y);
-        set(&mut v, "base_color_b", self.base_color.z);
-        set(&mut v, "ao", self.ao);
-        set(&mut v, "normal_oct_x", oct.x);
-        set(&mut v, "normal_oct_y", oct.y);
-        set(&mut v, "shading_model", f32::from(self.shading_model));
-        set(&mut v, "flags", f32::from(self.flags));
-        set(&mut v, "roughness", self.roughness);
-        set(&mut v, "metallic", self.metallic);
-        set(&mut v, "material_index", f32::from(self.material_index));
-        set(&mut v, "shadow_mask", self.shadow_mask);
-        set(&mut v, "face_sdf", self.face_sdf);
-        set(&mut v, "face_sdf_mirrored", self.face_sdf_mirrored);
-        set(&mut v, "highlight_mask", self.highlight_mask);
-        set(&mut v, "outline_id", f32::from(self.outline_id));
-        set(&mut v, "lines_mask", self.lines_mask);
-        set(&mut v, "hair_mask", self.hair_mask);
-        set(&mut v, "emission_r", self.emission.x);
-        set(&mut v, "emission_g", self.emission.y);
-        set(&mut v, "emission_b", self.emission.z);
+        set(&mut v, field!("base_color_r"), self.base_color.x);
+        set(&mut v, field!("base_color_g"), self.base_color.y);
+        set(&mut v, field!("base_color_b"), self.base_color.z);
+        set(&mut v, field!("ao"), self.ao);
+        set(&mut v, field!("normal_oct_x"), oct.x);
+        set(&mut v, field!("normal_oct_y"), oct.y);
+        set(
+            &mut v,
+            field!("shading_model"),
+            f32::from(self.shading_model),
+        );
+        set(&mut v, field!("flags"), f32::from(self.flags));
+        set(&mut v, field!("roughness"), self.roughness);
+        set(&mut v, field!("metallic"), self.metallic);
+        set(
+            &mut v,
+            field!("material_index"),
+            f32::from(self.material_index),
+        );
+        set(&mut v, field!("shadow_mask"), self.shadow_mask);
+        set(&mut v, field!("face_sdf"), self.face_sdf);
+        set(&mut v, field!("face_sdf_mirrored"), self.face_sdf_mirrored);
+        set(&mut v, field!("highlight_mask"), self.highlight_mask);
+        set(&mut v, field!("outline_id"), f32::from(self.outline_id));
+        set(&mut v, field!("lines_mask"), self.lines_mask);
+        set(&mut v, field!("hair_mask"), self.hair_mask);
+        set(&mut v, field!("emission_r"), self.emission.x);
+        set(&mut v, field!("emission_g"), self.emission.y);
+        set(&mut v, field!("emission_b"), self.emission.z);
         v
     }
 
     /// Rebuilds a pixel from field values in table order.
     pub fn from_fields(v: &FieldValues) -> GBuffer {
-        let get = |name: &str| v.get(index(name)).copied().unwrap_or(0.0);
+        let get = |index: usize| v.get(index).copied().unwrap_or(0.0);
         GBuffer {
             base_color: Vec3::new(
-                get("base_color_r"),
-                get("base_color_g"),
-                get("base_color_b"),
+                get(field!("base_color_r")),
+                get(field!("base_color_g")),
+                get(field!("base_color_b")),
             ),
-            ao: get("ao"),
-            normal: oct_decode(Vec2::new(get("normal_oct_x"), get("normal_oct_y"))),
-            shading_model: get("shading_model") as u8,
-            flags: get("flags") as u8,
-            roughness: get("roughness"),
-            metallic: get("metallic"),
-            material_index: get("material_index") as u16,
-            shadow_mask: get("shadow_mask"),
-            face_sdf: get("face_sdf"),
-            face_sdf_mirrored: get("face_sdf_mirrored"),
-            highlight_mask: get("highlight_mask"),
-            outline_id: get("outline_id") as u8,
-            lines_mask: get("lines_mask"),
-            hair_mask: get("hair_mask"),
-            emission: Vec3::new(get("emission_r"), get("emission_g"), get("emission_b")),
+            ao: get(field!("ao")),
+            normal: oct_decode(Vec2::new(
+                get(field!("normal_oct_x")),
+                get(field!("normal_oct_y")),
+            )),
+            shading_model: get(field!("shading_model")) as u8,
+            flags: get(field!("flags")) as u8,
+            roughness: get(field!("roughness")),
+            metallic: get(field!("metallic")),
+            material_index: get(field!("material_index")) as u16,
+            shadow_mask: get(field!("shadow_mask")),
+            face_sdf: get(field!("face_sdf")),
+            face_sdf_mirrored: get(field!("face_sdf_mirrored")),
+            highlight_mask: get(field!("highlight_mask")),
+            outline_id: get(field!("outline_id")) as u8,
+            lines_mask: get(field!("lines_mask")),
+            hair_mask: get(field!("hair_mask")),
+            emission: Vec3::new(
+                get(field!("emission_r")),
+                get(field!("emission_g")),
+                get(field!("emission_b")),
+            ),
         }
     }
 

@@ -23,7 +23,7 @@ pub mod shaders {
 pub use error::{Result, ToonError};
 pub use forward::{
     add_forward_opaque_pass, add_forward_passes, ForwardInputs, ForwardOpaqueTargets,
-    ForwardPipelines, ForwardTargets,
+    ForwardPipelines, ForwardTargets, NORMAL_TARGET,
 };
 pub use lighting_pass::{LightingVariant, ToonLighting, HDR_FORMAT};
 pub use lights::{LightRig, RigLight, ShadowSettings};

@@ -12,4 +12,4 @@ pub use passes::{
     add_forward_opaque_pass, add_forward_passes, ForwardInputs, ForwardOpaqueTargets,
     ForwardTargets,
 };
-pub use pipelines::{ForwardKey, ForwardPipelines};
+pub use pipelines::{ForwardKey, ForwardPipelines, NORMAL_TARGET};

@@ -161,10 +161,14 @@ pub fn add_forward_passes<'a>(
 }
 
 /// What the forward opaque pass draws over: the prepass's depth (tested, not written) and
-/// the size of the lit image it creates.
+/// the size of the lit image it creates, and the G-buffer's normal target when the frame
+/// reads back the normal AOV.
 pub struct ForwardOpaqueTargets<'h> {
     /// The scene depth the depth prepass wrote.
     pub depth: &'h ImageHandle,
+    /// The G-buffer's normal target ([`super::NORMAL_TARGET`]), cleared to 0 and written as the
+    /// base pass encodes it.
+    pub normal: Option<&'h mut ImageHandle>,
     /// Width of the lit image.
     pub width: u32,
     /// Height of the lit image.
@@ -173,8 +177,9 @@ pub struct ForwardOpaqueTargets<'h> {
 
 /// Adds the forward opaque pass ([`LightingVariant::Forward`]): every opaque draw's surface
 /// lit as it is drawn (the lighting pass's functions, `forward.frag`) into a new HDR image
-/// cleared to 0, each pixel shaded once against the prepass's depth; returns the image (the
-/// lighting pass's output in the deferred frame).
+/// cleared to 0, each pixel shaded once against the prepass's depth, and the normal target
+/// when `targets.normal` is given; returns the image (the lighting pass's output in the
+/// deferred frame).
 ///
 /// [`LightingVariant::Forward`]: crate::LightingVariant::Forward
 pub fn add_forward_opaque_pass<'a>(
@@ -196,6 +201,10 @@ pub fn add_forward_opaque_pass<'a>(
     let posed = inputs.geometry.posed.is_some();
     let mut pass = graph.add_pass("forward opaque", PassKind::Raster);
     pass.color(&mut lit, LoadOp::Clear(ClearValue::Color([0.0; 4])));
+    let normal_target = targets.normal.is_some();
+    if let Some(normal) = targets.normal {
+        pass.color(normal, LoadOp::Clear(ClearValue::Color([0.0; 4])));
+    }
     pass.depth_read_only(targets.depth);
     read_geometry(&mut pass, inputs.geometry);
     bind_lighting(&mut pass, scene, lighting, inputs.shadow_map);
@@ -203,14 +212,15 @@ pub fn add_forward_opaque_pass<'a>(
     pass.execute(move |ctx| {
         let device = ctx.device;
         let opaque = || scene.draws.iter().filter(|d| d.opaque());
+        let pick = |d: &Draw| pipelines.opaque(device, d, shadowed, normal_target);
         for draw in opaque() {
-            pipelines.opaque(device, draw, shadowed)?;
+            pick(draw)?;
         }
         record_draws(
             ctx,
             scene,
             opaque(),
-            |d| pipelines.opaque(device, d, shadowed).ok().flatten(),
+            |d| pick(d).ok().flatten(),
             binding(scene, posed),
         )
     });

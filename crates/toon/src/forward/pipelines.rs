@@ -15,6 +15,11 @@ use sumi_gbuffer::base_pass::{
 };
 use sumi_gbuffer::upload::{Draw, GpuScene, PipelineKey};
 
+const _: () = assert!(matches!(
+    sumi_gbuffer::layout::TARGETS[NORMAL_TARGET].name.as_bytes(),
+    b"normal"
+));
+
 /// Which forward pipeline a draw needs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub struct ForwardKey {
@@ -77,11 +82,23 @@ fn decls() -> Vec<BindingDecl> {
 }
 
 /// How a forward pipeline is specialised besides its key: with or without the shadow
-/// lookup, for a frame lit forward (its scene depth without stencil) or deferred.
+/// lookup, for a frame lit forward (its scene depth without stencil) or deferred, and
+/// whether it also writes the G-buffer's normal target (an opaque surface of a frame lit
+/// forward that reads back the normal AOV).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 struct FrameKind {
     shadowed: bool,
     forward: bool,
+    normal_target: bool,
+}
+
+/// Index of the G-buffer's normal target (octahedral normal, shading model, flags) in
+/// `sumi_gbuffer::layout::TARGETS`, which `forward_normal.frag` writes at location 1.
+pub const NORMAL_TARGET: usize = 1;
+
+/// Format of the G-buffer's normal target.
+fn normal_target_format() -> vk::Format {
+    sumi_gbuffer::target_format(NORMAL_TARGET)
 }
 
 fn pipeline(device: &Device, key: ForwardKey, frame: FrameKind) -> sumi_core::Result<Pipeline> {
@@ -110,12 +127,26 @@ fn pipeline(device: &Device, key: ForwardKey, frame: FrameKind) -> sumi_core::Re
     } else {
         &sumi_gbuffer::shaders::BASE_VERT
     };
-    let mut desc = GraphicsPipelineDesc::new(&name, vertex, Some(&shaders::FORWARD_FRAG));
+    let fragment = if frame.normal_target {
+        &shaders::FORWARD_NORMAL_FRAG
+    } else {
+        &shaders::FORWARD_FRAG
+    };
+    let mut desc = GraphicsPipelineDesc::new(&name, vertex, Some(fragment));
     desc.bindings = &decls;
     desc.vertex_bindings = &bindings;
     desc.vertex_attributes = &attributes;
-    desc.color_formats = &[HDR_FORMAT];
-    desc.blend = if key.blend { &[true] } else { &[false] };
+    let formats = [HDR_FORMAT, normal_target_format()];
+    desc.color_formats = if frame.normal_target {
+        &formats
+    } else {
+        &formats[..1]
+    };
+    desc.blend = match (key.blend, frame.normal_target) {
+        (true, _) => &[true],
+        (false, false) => &[false],
+        (false, true) => &[false, false],
+    };
     desc.blend_mode = BlendMode::Premultiplied;
     desc.depth_format = Some(scene_depth_format(frame.forward));
     desc.depth = Some(DepthState {
@@ -145,9 +176,9 @@ pub struct ForwardPipelines {
     /// The same in a frame lit forward, made the first time a frame draws them.
     in_forward_frame: BTreeMap<ForwardKey, LazyPipeline>,
     /// The surfaces of the opaque draws, lit as they are drawn (the forward lighting
-    /// variant), made the first time a frame draws them: without the shadow lookup, then
-    /// with it.
-    opaque: BTreeMap<ForwardKey, [LazyPipeline; 2]>,
+    /// variant), made the first time a frame draws them: indexed by whether they also write
+    /// the normal target, then by whether they have the shadow lookup.
+    opaque: BTreeMap<ForwardKey, [[LazyPipeline; 2]; 2]>,
 }
 
 impl ForwardKey {
@@ -178,6 +209,7 @@ impl ForwardPipelines {
                     let deferred = FrameKind {
                         shadowed: true,
                         forward: false,
+                        normal_target: false,
                     };
                     slot.insert(pipeline(device, key, deferred)?);
                 }
@@ -189,6 +221,7 @@ impl ForwardPipelines {
                 let forward = FrameKind {
                     shadowed: true,
                     forward: true,
+                    normal_target: false,
                 };
                 let lazy = LazyPipeline::new("forward (forward frame)", move |device| {
                     pipeline(device, key, forward)
@@ -202,13 +235,16 @@ impl ForwardPipelines {
             .filter(|d| d.opaque())
             .map(|d| {
                 let key = ForwardKey::opaque(d);
-                let lazies = [false, true].map(|shadowed| {
-                    let frame = FrameKind {
-                        shadowed,
-                        forward: true,
-                    };
-                    LazyPipeline::new("forward opaque surface", move |device| {
-                        pipeline(device, key, frame)
+                let lazies = [false, true].map(|normal_target| {
+                    [false, true].map(|shadowed| {
+                        let frame = FrameKind {
+                            shadowed,
+                            forward: true,
+                            normal_target,
+                        };
+                        LazyPipeline::new("forward opaque surface", move |device| {
+                            pipeline(device, key, frame)
+                        })
                     })
                 });
                 (key, lazies)
@@ -239,15 +275,19 @@ impl ForwardPipelines {
     }
 
     /// The forward opaque pipeline of `draw` (an opaque draw) for a frame with or without a
-    /// shadow map, made now if it was not yet.
+    /// shadow map, writing the normal target too when `normal_target`, made now if it was
+    /// not yet.
     pub fn opaque(
         &self,
         device: &Device,
         draw: &Draw,
         shadowed: bool,
+        normal_target: bool,
     ) -> sumi_core::Result<Option<&Pipeline>> {
         match self.opaque.get(&ForwardKey::opaque(draw)) {
-            Some(lazies) => lazies[usize::from(shadowed)].get(device).map(Some),
+            Some(lazies) => lazies[usize::from(normal_target)][usize::from(shadowed)]
+                .get(device)
+                .map(Some),
             None => Ok(None),
         }
     }
