@@ -272,6 +272,35 @@ fn a_batch_killed_at_random_moments_resumes_to_the_uninterrupted_result() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// The job's `compression` is the EXR files' compression; the pixels are the same.
+#[test]
+fn the_job_compression_is_the_files_compression() {
+    let dir = fresh_dir("compression");
+    std::fs::create_dir_all(dir.join("models")).unwrap();
+    let rle = job(&dir, "rle", "");
+    ok(&run(&[rle.to_str().unwrap()]));
+    let none = job(&dir, "none", "compression = \"none\"");
+    ok(&run(&[none.to_str().unwrap()]));
+    let exr = |out: &str| dir.join(out).join("m0000_a/p00_rest/v0000.exr");
+    let compression = |path: &Path| {
+        let meta = exr::meta::MetaData::read_from_file(path, false).unwrap();
+        meta.headers[0].compression
+    };
+    assert_eq!(compression(&exr("rle")), exr::compression::Compression::RLE);
+    assert_eq!(
+        compression(&exr("none")),
+        exr::compression::Compression::Uncompressed
+    );
+    for name in ["R", "A", "Z", "N.X"] {
+        let (a, b) = (channel(&exr("rle"), name), channel(&exr("none"), name));
+        assert!(
+            a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()),
+            "{name}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn bad_job_files_are_one_line_errors_naming_the_key_before_any_rendering() {
     let dir = fresh_dir("bad");
@@ -295,6 +324,10 @@ fn bad_job_files_are_one_line_errors_naming_the_key_before_any_rendering() {
             "cryptic",
         ),
         (good.replace("version = 1", "version = 7"), "version = 7"),
+        (
+            good.replace("normalize", "compression = \"lzma\"\nnormalize"),
+            "compression",
+        ),
         (good.replace("size = [48, 48]", "size = [0, 48]"), "size"),
         (
             good.replace(

@@ -11,7 +11,8 @@ use half::slice::HalfFloatSliceExt;
 use std::path::Path;
 
 /// How the EXR samples are stored.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum ExrCompression {
     /// No compression (fastest to write).
     None,

@@ -270,15 +270,17 @@ impl GBufferData {
         factor.map_or(Vec3::ZERO, |f| *f * g.emission)
     }
 
-    /// The decoded G-buffer of pixel index `i`.
+    /// The decoded G-buffer of pixel index `i` (the fields of targets not read back are 0).
     pub fn decode(&self, i: usize) -> sumi_gbuffer::GBuffer {
         let mut texels: sumi_gbuffer::Texels = Default::default();
-        for (t, target) in texels.iter_mut().zip(&self.targets) {
+        let mut present = 0u32;
+        for (t, (texel, target)) in texels.iter_mut().zip(&self.targets).enumerate() {
             if let Some(b) = target.get(i * 4..i * 4 + 4) {
-                t.copy_from_slice(b);
+                texel.copy_from_slice(b);
+                present |= 1 << t;
             }
         }
-        sumi_gbuffer::GBuffer::decode(&texels)
+        sumi_gbuffer::GBuffer::decode_targets(&texels, present)
     }
 }
 

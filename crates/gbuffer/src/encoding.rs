@@ -3,7 +3,7 @@
 
 use crate::layout::FIELDS;
 use crate::normal::{oct_decode, oct_encode};
-use crate::pack::{pack, unpack, FieldValues, Texels};
+use crate::pack::{pack, unpack, unpack_targets, FieldValues, Texels};
 use glam::{Vec2, Vec3};
 
 /// The shading models (4-bit IDs written in the G-buffer).
@@ -252,5 +252,11 @@ impl GBuffer {
     /// Decodes target texels (what the lighting and post passes read).
     pub fn decode(texels: &Texels) -> GBuffer {
         GBuffer::from_fields(&unpack(texels))
+    }
+
+    /// [`GBuffer::decode`] of the targets in `targets` (bit i = target i) alone, the others
+    /// taken as zero texels: for a readback that holds only some targets.
+    pub fn decode_targets(texels: &Texels, targets: u32) -> GBuffer {
+        GBuffer::from_fields(&unpack_targets(texels, targets))
     }
 }

@@ -76,8 +76,17 @@ pub fn pack(values: &FieldValues) -> Texels {
 /// Unpacks texels the way `gbuffer_unpack` in GLSL does (sRGB channels decoded to linear,
 /// as sampling an `_SRGB` image does).
 pub fn unpack(texels: &Texels) -> FieldValues {
+    unpack_targets(texels, u32::MAX)
+}
+
+/// [`unpack`] of the targets in `targets` (bit i = target i) alone; the fields of the others
+/// are 0, as zero texels unpack to.
+pub fn unpack_targets(texels: &Texels, targets: u32) -> FieldValues {
     let mut values = [0.0; FIELDS.len()];
     for (f, v) in FIELDS.iter().zip(values.iter_mut()) {
+        if targets & (1 << f.target) == 0 {
+            continue;
+        }
         let m = mask(f.bits);
         *v = match TARGETS[f.target].kind {
             TargetKind::Srgb8 => {

@@ -31,6 +31,10 @@ pub struct JobFile {
     /// Also write a display-transformed PNG per view.
     #[serde(default)]
     pub png: bool,
+    /// The EXR compression: `"rle"` (the default), `"zip"`, `"piz"` or `"none"` (as
+    /// `sumi render --compression`).
+    #[serde(default)]
+    pub compression: sumi::capture::ExrCompression,
     /// `"unit-box"`: each model is scaled and moved so its bind-pose box fits the unit cube
     /// centred at the origin (recorded in the sidecar); `"none"`.
     #[serde(default)]
@@ -49,6 +53,19 @@ pub struct JobFile {
     /// Poses, in order (default: the rest pose).
     #[serde(default)]
     pub poses: Vec<PoseEntry>,
+}
+
+/// The trimmed line of `text` holding byte `at` (what a parse error points at, so the
+/// message shows the key).
+fn source_line(text: &str, at: usize) -> &str {
+    let at = at.min(text.len());
+    let at = (0..=at)
+        .rev()
+        .find(|&i| text.is_char_boundary(i))
+        .unwrap_or(0);
+    let start = text[..at].rfind('\n').map_or(0, |i| i + 1);
+    let end = text[at..].find('\n').map_or(text.len(), |i| at + i);
+    text[start..end].trim()
 }
 
 fn one() -> u32 {
@@ -305,8 +322,13 @@ impl Job {
     pub fn load(path: &Path) -> Result<Job> {
         let text = std::fs::read_to_string(path)
             .with_context(|| format!("cannot read the job file {}", path.display()))?;
-        let file: JobFile = toml::from_str(&text)
-            .map_err(|e| anyhow::anyhow!("{}: {}", path.display(), e.message().trim()))?;
+        let file: JobFile = toml::from_str(&text).map_err(|e| {
+            let line = e.span().map(|span| source_line(&text, span.start));
+            match line.filter(|l| !l.is_empty()) {
+                Some(line) => anyhow::anyhow!("{}: {line}: {}", path.display(), e.message().trim()),
+                None => anyhow::anyhow!("{}: {}", path.display(), e.message().trim()),
+            }
+        })?;
         Job::check(path, file).with_context(|| path.display().to_string())
     }
 

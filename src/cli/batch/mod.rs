@@ -155,7 +155,7 @@ pub fn run(args: &BatchArgs) -> Result<()> {
         .collect();
     let device = Device::new(&DeviceOptions::default()).context("creating the Vulkan device")?;
     let mut appender = manifest::Appender::open(&manifest_file)?;
-    let mut writer = ItemWriter::start(model::encoding())?;
+    let mut writer = ItemWriter::start(model::encoding(job.file.compression))?;
     let mut fresh: Vec<Entry> = Vec::new();
     let mut failed = 0;
     let mut done = |e: Entry| -> Result<()> {

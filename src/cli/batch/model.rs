@@ -312,9 +312,12 @@ pub fn run_model(
 }
 
 /// How the job's files are encoded.
-pub fn encoding() -> Encoding {
+pub fn encoding(compression: sumi::capture::ExrCompression) -> Encoding {
     Encoding {
-        exr: ExrFormat::default(),
+        exr: ExrFormat {
+            compression,
+            ..ExrFormat::default()
+        },
         output: sumi_post::PostSettings::default().output,
     }
 }
