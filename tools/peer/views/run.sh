@@ -6,6 +6,7 @@
 # Run from the project root after `cargo build --release` and the peer's first run
 # (`bash ../shared/peer/run.sh --shots=godette:full --backends=vulkan --frames=1 --warm=0`).
 # Usage: bash tools/peer/views/run.sh [runs] [views]
+# sumi's second figure is the rate once started: (3 x views - views) / (t(3 x views) - t(views)).
 set -euo pipefail
 RUNS=${1:-3}
 VIEWS=${2:-8}
@@ -28,13 +29,22 @@ path = "$(pwd)/../shared/assets/vrm0/Godette_vrm_v4.vrm"
 [[views]]
 orbit = { count = $VIEWS, elevation = 15.0, fov = 30.0 }
 JOB
-for r in $(seq "$RUNS"); do
+# The same job with three times the views: the difference of the two runs is the rate once
+# the device, pipelines and model are up (three-vrm's figure excludes its browser start too).
+sed "s/count = $VIEWS,/count = $((3 * VIEWS)),/" "$tmp/job.toml" > "$tmp/job3.toml"
+seconds() {
   rm -rf "$tmp/out"
+  local start end
   start=$(date +%s.%N)
-  SUMI_VALIDATION=0 target/release/sumi batch "$tmp/job.toml" 2>/dev/null
+  SUMI_VALIDATION=0 target/release/sumi batch "$1" >/dev/null 2>&1
   end=$(date +%s.%N)
-  awk -v r="$r" -v n="$VIEWS" -v s="$start" -v e="$end" \
-    'BEGIN { printf "sumi run %s: %.2f views/s (whole process, %.2f s)\n", r, n / (e - s), e - s }'
+  echo "$end - $start" | bc
+}
+for r in $(seq "$RUNS"); do
+  one=$(seconds "$tmp/job.toml")
+  three=$(seconds "$tmp/job3.toml")
+  awk -v r="$r" -v n="$VIEWS" -v a="$one" -v b="$three" \
+    'BEGIN { printf "sumi run %s: %.2f views/s (whole process, %.2f s); %.2f views/s once started (%d more views in %.2f s more)\n", r, n / a, a, 2 * n / (b - a), 2 * n, b - a }'
   echo "three-vrm run $r, no AA: $(node tools/peer/views/run.mjs 768 "$VIEWS" 3 0)"
   echo "three-vrm run $r, MSAA 4x: $(node tools/peer/views/run.mjs 768 "$VIEWS" 3 1)"
 done
