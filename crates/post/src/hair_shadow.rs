@@ -12,6 +12,7 @@ use sumi_core::graph::{ImageHandle, LoadOp, PassKind, RenderGraph};
 use sumi_core::vk;
 use sumi_core::DescriptorKind;
 use sumi_gbuffer::base_pass::GBufferTargets;
+use sumi_gbuffer::encoding::{FLAG_CASTS_HAIR_SHADOW, FLAG_RECEIVES_HAIR_SHADOW};
 use sumi_gbuffer::upload::GpuScene;
 
 /// Name of the hair-shadow pass.
@@ -31,13 +32,12 @@ pub fn hair_shadow_constants(params: &HairShadowParams) -> HairShadowConstants {
 /// material that receives the shadow (a face) and one that casts it (hair).
 pub fn hair_shadow_applies(scene: &GpuScene, params: &HairShadowParams) -> bool {
     let has = |flag: u8| scene.any_material_has_flag(flag);
-    params.enabled
-        && has(sumi_gbuffer::encoding::FLAG_RECEIVES_HAIR_SHADOW)
-        && has(sumi_gbuffer::encoding::FLAG_CASTS_HAIR_SHADOW)
+    params.enabled && has(FLAG_RECEIVES_HAIR_SHADOW) && has(FLAG_CASTS_HAIR_SHADOW)
 }
 
 /// Adds the hair-shadow pass: multiplies `input` in place (multiply blending, only toon
-/// pixels that are not hair, only inside the scene's screen rectangle) and returns it. Returns `input` when `params.enabled` is
+/// pixels that are not hair, only inside the receiving draws' screen rectangle) and
+/// returns it. Returns `input` when `params.enabled` is
 /// false or the scene has no material that receives or none that casts the hair shadow.
 pub fn add_hair_shadow_pass<'a>(
     graph: &mut RenderGraph<'a>,
@@ -68,7 +68,12 @@ pub fn add_hair_shadow_pass<'a>(
         .color(&mut out, LoadOp::Load)
         .depth_read_only(&gbuffer.depth);
     let pipeline = &pipelines.hair_shadow;
-    let rect = scene.view.screen_rect(&scene.bounds, 2.0);
+    // Only receiving pixels change: the screen rectangle of the opaque draws whose
+    // material receives the hair shadow.
+    let receivers = scene.bounds_of(|d| {
+        d.opaque() && scene.material_has_flag(d.material, FLAG_RECEIVES_HAIR_SHADOW)
+    });
+    let rect = scene.view.screen_rect(&receivers, 2.0);
     pass.execute(move |ctx| {
         let Some((x, y, w, h)) = rect else {
             return Ok(());

@@ -402,24 +402,26 @@ impl ToonLighting {
             LightingVariant::Fullscreen | LightingVariant::Forward => {
                 pass.color(&mut out, LoadOp::Clear(ClearValue::Color([0.0; 4])));
                 pass.depth_read_only(&gbuffer.depth);
-                // Only the scene's screen rectangle can hold drawn pixels: the rest of the
-                // image is never rasterised (it keeps the clear).
-                let rect = scene.view.screen_rect(&scene.bounds, 2.0);
+                // A class's pixels are those of the opaque draws that write its stencil, so
+                // each class is drawn over the screen rectangle of those draws' posed bounds
+                // alone (llvmpipe runs the shader on every block of the rectangle, the
+                // stencil test rejecting pixels inside it); the rest of the image keeps the
+                // clear, and a class no draw writes is not drawn.
+                let rects: Vec<_> = CLASS_STENCIL
+                    .iter()
+                    .map(|&(mask, reference)| {
+                        let bounds =
+                            scene.bounds_of(|d| d.opaque() && d.stencil & mask == reference);
+                        scene.view.screen_rect(&bounds, 2.0)
+                    })
+                    .collect();
                 pass.execute(move |ctx| {
-                    let Some((x, y, w, h)) = rect else {
-                        return Ok(());
-                    };
-                    ctx.set_scissor(x, y, w, h);
-                    for (pipelines, &(mask, reference)) in self.classes.iter().zip(&CLASS_STENCIL) {
-                        // A class no opaque draw writes would only reject every pixel of the
-                        // rectangle: not drawn.
-                        let present = scene
-                            .draws
-                            .iter()
-                            .any(|d| d.opaque() && d.stencil & mask == reference);
-                        if !present {
+                    let classes = self.classes.iter().zip(&CLASS_STENCIL).zip(&rects);
+                    for ((pipelines, &(_, reference)), rect) in classes {
+                        let Some((x, y, w, h)) = *rect else {
                             continue;
-                        }
+                        };
+                        ctx.set_scissor(x, y, w, h);
                         let pipeline = &pipelines[usize::from(shadowed)];
                         ctx.bind_pipeline(pipeline.get(ctx.device)?)?;
                         ctx.set_stencil_reference(reference);

@@ -144,6 +144,8 @@ pub struct GpuScene {
     /// Per draw, the world-space centre of its instance's posed bounds (the transparent
     /// sort key).
     pub draw_centres: Vec<glam::Vec3>,
+    /// Per draw, its instance's posed world-space bounds (empty when unknown).
+    pub draw_bounds: Vec<crate::scene::Aabb>,
     /// Indices into `draws` of the transparent draws, in drawing order
     /// ([`sort_transparent`]), kept current by [`GpuScene::set_view`] and
     /// [`GpuScene::set_pose`].
@@ -432,6 +434,7 @@ impl GpuScene {
             eyebrow_bounds: crate::scene::Aabb::EMPTY,
             posed_bounds: crate::scene::motion::PosedBounds::new(scene),
             draw_centres: Vec::new(),
+            draw_bounds: Vec::new(),
             transparent_order: Vec::new(),
             bound_materials: Vec::new(),
             pose_fingerprint: 0,
@@ -440,6 +443,23 @@ impl GpuScene {
         gpu.set_view(&View::default())?;
         gpu.set_pose(scene, &crate::scene::Pose::rest(scene))?;
         Ok(gpu)
+    }
+
+    /// The posed world-space bounds of the draws `keep` selects (empty when it selects none):
+    /// where a pass that only matters for those draws' pixels can scissor to.
+    pub fn bounds_of(&self, keep: impl Fn(&Draw) -> bool) -> crate::scene::Aabb {
+        self.draws
+            .iter()
+            .zip(&self.draw_bounds)
+            .filter(|(d, _)| keep(d))
+            .fold(crate::scene::Aabb::EMPTY, |a, (_, b)| a.union(b))
+    }
+
+    /// Whether material `material` writes the G-buffer flag `flag` (`encoding::FLAG_*`).
+    pub fn material_has_flag(&self, material: u32, flag: u8) -> bool {
+        self.material_params
+            .get(material as usize)
+            .is_some_and(|m| (m.ids[0] >> 4) & u32::from(flag) != 0)
     }
 
     /// Whether any material of the scene writes the G-buffer flag `flag`
@@ -520,12 +540,20 @@ impl GpuScene {
         self.bounds = union(&|_| true);
         self.eyebrow_bounds = union(&|i| is_eyebrow(scene, i));
         let rows = &self.instance_rows;
-        self.draw_centres.clear();
-        self.draw_centres.extend(self.draws.iter().map(|d| {
+        self.draw_bounds.clear();
+        self.draw_bounds.extend(self.draws.iter().map(|d| {
             rows.get(d.instance as usize)
                 .and_then(|&i| boxes.get(i))
-                .filter(|b| !b.is_empty())
-                .map_or(glam::Vec3::ZERO, |b| b.center())
+                .copied()
+                .unwrap_or(crate::scene::Aabb::EMPTY)
+        }));
+        self.draw_centres.clear();
+        self.draw_centres.extend(self.draw_bounds.iter().map(|b| {
+            if b.is_empty() {
+                glam::Vec3::ZERO
+            } else {
+                b.center()
+            }
         }));
         sort_transparent(
             &self.draws,
