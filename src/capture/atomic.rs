@@ -1,5 +1,6 @@
 //! Atomic file writes: a temporary file next to the target, flushed, synced and renamed
-//! over it, and the probe that an output folder takes new files.
+//! over it (now, or later by the caller, in order), and the probe that an output folder takes
+//! new files.
 
 use anyhow::{Context, Result};
 use std::fs::{self, File, OpenOptions};
@@ -47,33 +48,107 @@ fn create_unique(path: &Path) -> Result<(PathBuf, File)> {
     }
 }
 
+/// A finished temporary file that is not in place yet: [`PendingFile::commit`] syncs it and
+/// renames it onto its target; dropped uncommitted, it is removed.
+pub struct PendingFile {
+    tmp: PathBuf,
+    path: PathBuf,
+    file: Option<File>,
+}
+
+impl PendingFile {
+    /// Syncs the file and renames it onto its target (replacing what was there); on failure
+    /// the temporary file is removed and the target is left as it was.
+    pub fn commit(mut self) -> Result<()> {
+        let io = |e: std::io::Error| anyhow::Error::new(e).context(self.path.display().to_string());
+        if let Some(file) = self.file.take() {
+            file.sync_all().map_err(io)?;
+        }
+        fs::rename(&self.tmp, &self.path).with_context(|| {
+            format!(
+                "{}: cannot move the finished file into place",
+                self.path.display()
+            )
+        })?;
+        self.tmp = PathBuf::new();
+        Ok(())
+    }
+}
+
+impl Drop for PendingFile {
+    fn drop(&mut self) {
+        if !self.tmp.as_os_str().is_empty() {
+            let _ = fs::remove_file(&self.tmp);
+        }
+    }
+}
+
+/// Fills a new temporary file in `path`'s folder with `write` and flushes it, without
+/// syncing or renaming it; on failure the temporary file is removed.
+pub fn write_pending(
+    path: &Path,
+    write: impl FnOnce(&mut BufWriter<File>) -> Result<()>,
+) -> Result<PendingFile> {
+    let (tmp, file) = create_unique(path)?;
+    let mut pending = PendingFile {
+        tmp,
+        path: path.to_path_buf(),
+        file: None,
+    };
+    let mut out = BufWriter::new(file);
+    write(&mut out)?;
+    let io = |e: std::io::Error| anyhow::Error::new(e).context(path.display().to_string());
+    out.flush().map_err(io)?;
+    pending.file = Some(out.into_inner().map_err(|e| io(e.into_error()))?);
+    Ok(pending)
+}
+
+thread_local! {
+    /// Where [`write_atomically`] leaves its files on this thread inside [`deferring_commits`].
+    static DEFERRED: std::cell::RefCell<Option<Vec<PendingFile>>> =
+        const { std::cell::RefCell::new(None) };
+}
+
+/// Runs `f` with every [`write_atomically`] on this thread written but not committed, and
+/// returns `f`'s result with those files in the order they were written, for the caller to
+/// commit in that order (on another thread, so the syncs overlap the next encoding). When `f`
+/// fails its files are removed and none is returned.
+pub fn deferring_commits<T>(f: impl FnOnce() -> Result<T>) -> Result<(T, Vec<PendingFile>)> {
+    /// Ends the deferral however `f` ends (a panic included), removing what it left.
+    struct Deferral;
+    impl Drop for Deferral {
+        fn drop(&mut self) {
+            DEFERRED.with(|d| d.borrow_mut().take());
+        }
+    }
+    DEFERRED.with(|d| *d.borrow_mut() = Some(Vec::new()));
+    let deferral = Deferral;
+    let result = f();
+    let pending = DEFERRED.with(|d| d.borrow_mut().take()).unwrap_or_default();
+    drop(deferral);
+    result.map(|value| (value, pending))
+}
+
 /// Writes `path` atomically: `write` fills a new temporary file in the same folder, which
 /// is flushed, synced and renamed onto `path`. On failure the temporary file is removed and
-/// `path` is left as it was; readers only ever see the old or the new complete file.
+/// `path` is left as it was; readers only ever see the old or the new complete file. Inside
+/// [`deferring_commits`] the sync and the rename are left to the caller.
 pub fn write_atomically(
     path: &Path,
     write: impl FnOnce(&mut BufWriter<File>) -> Result<()>,
 ) -> Result<()> {
-    let (tmp, file) = create_unique(path)?;
-    let result = (|| {
-        let mut out = BufWriter::new(file);
-        write(&mut out)?;
-        let io = |e: std::io::Error| anyhow::Error::new(e).context(path.display().to_string());
-        out.flush().map_err(io)?;
-        let file = out.into_inner().map_err(|e| io(e.into_error()))?;
-        file.sync_all().map_err(io)?;
-        drop(file);
-        fs::rename(&tmp, path).with_context(|| {
-            format!(
-                "{}: cannot move the finished file into place",
-                path.display()
-            )
-        })
-    })();
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
+    let pending = write_pending(path, write)?;
+    let pending = DEFERRED.with(|d| match d.borrow_mut().as_mut() {
+        Some(list) => {
+            list.push(pending);
+            None
+        }
+        None => Some(pending),
+    });
+    match pending {
+        Some(p) => p.commit(),
+        None => Ok(()),
     }
-    result
 }
 
 /// Checks that new files can be made in `folder` (it exists, is a folder, and a probe file
@@ -171,6 +246,44 @@ mod tests {
         });
         assert!(contents.contains(&fs::read(&target).unwrap()));
         assert_eq!(fs::read_dir(&dir).unwrap().count(), 1, "no temporary file");
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn deferred_writes_appear_only_when_committed_and_vanish_when_dropped() {
+        let dir = std::env::temp_dir().join(format!("sumi-atomic-defer-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        fs::create_dir_all(&dir).unwrap();
+        let (a, b) = (dir.join("a.bin"), dir.join("b.bin"));
+        let ((), mut pending) = deferring_commits(|| {
+            write_atomically(&a, |out| Ok(out.write_all(b"a")?))?;
+            write_atomically(&b, |out| Ok(out.write_all(b"b")?))
+        })
+        .unwrap();
+        assert_eq!(pending.len(), 2);
+        assert!(
+            !a.exists() && !b.exists(),
+            "nothing in place before the commit"
+        );
+        let second = pending.pop().unwrap();
+        pending.pop().unwrap().commit().unwrap();
+        assert_eq!(fs::read(&a).unwrap(), b"a");
+        drop(second);
+        assert!(!b.exists());
+        assert_eq!(
+            fs::read_dir(&dir).unwrap().count(),
+            1,
+            "the dropped file is removed"
+        );
+        // A failed body leaves nothing, and later writes commit at once again.
+        let failed = deferring_commits(|| -> Result<()> {
+            write_atomically(&b, |out| Ok(out.write_all(b"b")?))?;
+            anyhow::bail!("stopped")
+        });
+        assert!(failed.is_err());
+        assert_eq!(fs::read_dir(&dir).unwrap().count(), 1);
+        write_atomically(&b, |out| Ok(out.write_all(b"now")?)).unwrap();
+        assert_eq!(fs::read(&b).unwrap(), b"now");
         fs::remove_dir_all(&dir).unwrap();
     }
 

@@ -17,7 +17,9 @@ pub use aov::{
     aov_layers, beauty_halves, bone_legend, downsample, gbuffer_targets, layers, linear_depth, Aov,
     Layer,
 };
-pub use atomic::{check_writable_folder, write_atomically};
+pub use atomic::{
+    check_writable_folder, deferring_commits, write_atomically, write_pending, PendingFile,
+};
 pub use data_window::{DataWindow, Rect};
 pub use exr_layers::{
     write_exr_layers, write_exr_with_halves, ExrCompression, ExrFormat, ExrHeader,

@@ -1,5 +1,6 @@
-//! Writing frames on a background thread, so turning frame N into layers and encoding it
-//! overlaps rendering frame N+1.
+//! Writing frames on background threads, so turning frame N into layers and encoding it
+//! overlaps rendering frame N+1, and syncing frame N's files to the disk and moving them into
+//! place (in frame order, on a second thread) overlaps encoding frame N+1.
 
 use anyhow::{anyhow, Context, Result};
 use std::path::PathBuf;
@@ -8,8 +9,8 @@ use std::sync::Arc;
 use std::thread::JoinHandle;
 use sumi::capture::cryptomatte::{cryptomatte_layers, CryptoNames};
 use sumi::capture::{
-    downsample, layers, write_exr_layers, write_exr_streamed, write_png, Aov, ExrFormat, ExrHeader,
-    Layer, StreamedExr,
+    deferring_commits, downsample, layers, write_exr_layers, write_exr_streamed, write_png, Aov,
+    ExrFormat, ExrHeader, Layer, PendingFile, StreamedExr,
 };
 use sumi::Frame;
 use sumi_post::output::display_bytes;
@@ -43,10 +44,12 @@ pub struct Encoding {
     pub output: OutputParams,
 }
 
-/// A writer thread and the queue feeding it (two frames deep).
+/// A writer thread and the queue feeding it (two frames deep), and the thread that commits
+/// the written files in order (two frames deep).
 pub struct Writer {
     sender: Option<SyncSender<WriteJob>>,
     thread: Option<JoinHandle<Result<()>>>,
+    committer: Option<JoinHandle<Result<()>>>,
 }
 
 fn beauty_pixels(layer: &Layer) -> Vec<[f32; 4]> {
@@ -123,15 +126,34 @@ pub fn write_job(job: &WriteJob, encoding: Encoding) -> Result<()> {
 }
 
 impl Writer {
-    /// Starts the writer thread (`sumi-writer`, at a lower priority than the renderer's).
+    /// Starts the writer thread (`sumi-writer`, at a lower priority than the renderer's) and
+    /// the committer (`sumi-commit`), which syncs and renames each frame's files in frame
+    /// order. A frame is in place only when every earlier one is: after the first failure
+    /// (written or committed) no later frame's file appears.
     pub fn start(encoding: Encoding) -> Result<Writer> {
         let (sender, receiver) = sync_channel::<WriteJob>(2);
+        let (commits, written) = sync_channel::<Vec<PendingFile>>(2);
+        let committer = std::thread::Builder::new()
+            .name("sumi-commit".into())
+            .spawn(move || -> Result<()> {
+                for files in written {
+                    for file in files {
+                        file.commit()?;
+                    }
+                }
+                Ok(())
+            })
+            .context("cannot start the writer's commit thread")?;
         let thread = std::thread::Builder::new()
             .name("sumi-writer".into())
             .spawn(move || -> Result<()> {
                 super::priority::yield_to_renderer();
                 for job in receiver {
-                    write_job(&job, encoding)?;
+                    let ((), files) = deferring_commits(|| write_job(&job, encoding))?;
+                    if commits.send(files).is_err() {
+                        // The committer failed: its error is the one to report.
+                        break;
+                    }
                 }
                 Ok(())
             })
@@ -139,6 +161,7 @@ impl Writer {
         Ok(Writer {
             sender: Some(sender),
             thread: Some(thread),
+            committer: Some(committer),
         })
     }
 
@@ -154,14 +177,20 @@ impl Writer {
         Ok(())
     }
 
-    /// Waits for every queued frame to be written; returns the first write error.
+    /// Waits for every queued frame to be written and in place; returns the first error
+    /// (the committer's first: it concerns an earlier frame than the writer's).
     pub fn finish(&mut self) -> Result<()> {
         self.sender = None;
-        match self.thread.take().map(JoinHandle::join) {
+        let join = |thread: Option<JoinHandle<Result<()>>>, what: &str| match thread
+            .map(JoinHandle::join)
+        {
             Some(Ok(result)) => result,
-            Some(Err(_)) => Err(anyhow!("the writer thread panicked")),
+            Some(Err(_)) => Err(anyhow!("the {what} thread panicked")),
             None => Ok(()),
-        }
+        };
+        let written = join(self.thread.take(), "writer");
+        let committed = join(self.committer.take(), "writer's commit");
+        committed.and(written)
     }
 }
 
