@@ -295,3 +295,31 @@ fn debug_views_match_their_rust_twin() {
     }
     common::assert_clean(&device);
 }
+
+/// Without the depth prepass (what a deferred frame of a dense mesh skips, `prepass_pays`)
+/// the base pass writes the depth itself, nearest fragment last: its colour targets, depth
+/// and stencil equal those drawn after the prepass, for the demo bust (43k triangles) and
+/// Godette (layered hair, alpha-tested and double-sided materials).
+#[test]
+fn the_gbuffer_is_the_same_with_and_without_the_depth_prepass() {
+    let device = common::validated_device();
+    let demo = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/demo.glb");
+    let mut models = vec![demo];
+    if let Some(shared) = common::gbuffer::shared_assets() {
+        models.push(shared.join("vrm0/Godette_vrm_v4.vrm"));
+    }
+    for path in models {
+        let scene = sumi_gbuffer::scene::load(&path, None, &Default::default()).unwrap();
+        let view = common::avatar::front_view(&scene, 320, 240);
+        let with = common::gbuffer::render_gbuffer_with(&device, &scene, &view, Some(true));
+        let without = common::gbuffer::render_gbuffer_with(&device, &scene, &view, Some(false));
+        let name = path.display();
+        assert!(with.covered() > 2000, "{name}: {} pixels", with.covered());
+        assert_eq!(with.depth, without.depth, "{name}: depth");
+        assert_eq!(with.stencil, without.stencil, "{name}: stencil");
+        for (t, (a, b)) in with.targets.iter().zip(&without.targets).enumerate() {
+            assert!(a == b, "{name}: target {t}");
+        }
+    }
+    common::assert_clean(&device);
+}

@@ -152,9 +152,18 @@ pub fn add_frame_passes<'a>(
     // The colour targets are read outside drawn pixels only when the G-buffer is read back.
     let writes = match (forward, request.gbuffer, request.gbuffer_targets) {
         (true, _, _) => GBufferWrites::DepthOnly,
-        (false, false, _) => GBufferWrites::Shaded { cleared: 0 },
-        (false, true, Some(mask)) => GBufferWrites::Shaded { cleared: mask },
-        (false, true, None) => GBufferWrites::Shaded { cleared: u32::MAX },
+        (false, false, _) => GBufferWrites::Shaded {
+            cleared: 0,
+            prepass: None,
+        },
+        (false, true, Some(mask)) => GBufferWrites::Shaded {
+            cleared: mask,
+            prepass: None,
+        },
+        (false, true, None) => GBufferWrites::Shaded {
+            cleared: u32::MAX,
+            prepass: None,
+        },
     };
     let mut gbuffer = add_base_passes_with(
         graph,

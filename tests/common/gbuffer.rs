@@ -4,8 +4,9 @@
 use std::path::PathBuf;
 use sumi_core::graph::{GraphExecutor, ReadbackRegion, RenderGraph};
 use sumi_core::{vk, Device};
-use sumi_gbuffer::base_pass::{add_base_passes, BasePipelines};
+use sumi_gbuffer::base_pass::{add_base_passes_with, BasePipelines, GBufferWrites};
 use sumi_gbuffer::camera::View;
+use sumi_gbuffer::deform::add_deform_pass;
 use sumi_gbuffer::scene::Scene;
 use sumi_gbuffer::upload::GpuScene;
 use sumi_gbuffer::GBuffer;
@@ -78,13 +79,29 @@ impl GBufferImages {
 
 /// Uploads `scene`, renders its base passes from `view` and reads everything back.
 pub fn render_gbuffer(device: &Device, scene: &Scene, view: &View) -> GBufferImages {
+    render_gbuffer_with(device, scene, view, None)
+}
+
+/// [`render_gbuffer`] with the depth prepass drawn (`Some(true)`), not drawn
+/// (`Some(false)`) or as the base pass decides (`None`, `prepass_pays`).
+pub fn render_gbuffer_with(
+    device: &Device,
+    scene: &Scene,
+    view: &View,
+    prepass: Option<bool>,
+) -> GBufferImages {
     let (w, h) = (view.width, view.height);
     let mut gpu = GpuScene::upload(device, scene).expect("upload");
     gpu.set_view(view).expect("view");
     let pipelines = BasePipelines::new(device, &gpu).expect("pipelines");
     let mut executor = GraphExecutor::new(device).expect("executor");
     let mut graph = RenderGraph::new();
-    let targets = add_base_passes(&mut graph, &gpu, &pipelines, w, h);
+    let geometry = add_deform_pass(&mut graph, &gpu, pipelines.deform());
+    let writes = GBufferWrites::Shaded {
+        cleared: u32::MAX,
+        prepass,
+    };
+    let targets = add_base_passes_with(&mut graph, &gpu, &pipelines, &geometry, w, h, writes);
     let ids: Vec<_> = targets.targets.iter().map(|t| graph.readback(t)).collect();
     let full = |aspect| ReadbackRegion {
         aspect,

@@ -123,7 +123,10 @@ pub fn add_base_passes<'a>(
     height: u32,
 ) -> GBufferTargets {
     let geometry = add_deform_pass(graph, scene, pipelines.deform());
-    let writes = GBufferWrites::Shaded { cleared: u32::MAX };
+    let writes = GBufferWrites::Shaded {
+        cleared: u32::MAX,
+        prepass: None,
+    };
     add_base_passes_with(graph, scene, pipelines, &geometry, width, height, writes)
 }
 
@@ -135,6 +138,9 @@ pub enum GBufferWrites {
     Shaded {
         /// The colour targets to clear.
         cleared: u32,
+        /// Whether a depth prepass is drawn first; `None`: when it pays ([`prepass_pays`]).
+        /// The targets, depth and stencil are the same either way.
+        prepass: Option<bool>,
     },
     /// Only the depth prepass (and the custom depths, for the passes that read them): a
     /// frame lit forward that no pass and no readback reads the G-buffer of. The colour
@@ -184,34 +190,47 @@ pub fn add_base_passes_with<'a>(
     let forward = writes == GBufferWrites::DepthOnly;
     let mut depth = image(graph, "scene depth", scene_depth_format(forward));
 
-    // Depth first, so the base pass shades each pixel once whatever the draw order.
-    let mut prepass = graph.add_pass("depth prepass", PassKind::Raster);
-    prepass.depth(&mut depth, LoadOp::Clear(ClearValue::DepthStencil(1.0, 0)));
-    read_geometry(&mut prepass, geometry);
-    prepass.execute(move |ctx| {
-        record_draws(
-            ctx,
-            scene,
-            scene.draws.iter().filter(|d| d.opaque()),
-            |d| pipelines.prepass(d.key, forward),
-            DrawBinding {
-                posed,
-                slot_bindings: &[depth_only_frag::T_BASE_COLOR],
-                stencil: false,
-                frame_uniforms: scene.frame.raw,
-            },
-        )
-    });
+    // Depth first, so the base pass shades each pixel once whatever the draw order, unless
+    // the scene's triangles are so dense on screen that drawing them twice costs more than
+    // the overdraw (the forward frame, whose fragments are lit, always takes it).
+    let prepass = match writes {
+        GBufferWrites::DepthOnly => true,
+        GBufferWrites::Shaded { prepass, .. } => {
+            prepass.unwrap_or_else(|| prepass_pays(scene, width, height))
+        }
+    };
+    if prepass {
+        let mut pass = graph.add_pass("depth prepass", PassKind::Raster);
+        pass.depth(&mut depth, LoadOp::Clear(ClearValue::DepthStencil(1.0, 0)));
+        read_geometry(&mut pass, geometry);
+        pass.execute(move |ctx| {
+            record_draws(
+                ctx,
+                scene,
+                scene.draws.iter().filter(|d| d.opaque()),
+                |d| pipelines.prepass(d.key, forward),
+                DrawBinding {
+                    posed,
+                    slot_bindings: &[depth_only_frag::T_BASE_COLOR],
+                    stencil: false,
+                    frame_uniforms: scene.frame.raw,
+                },
+            )
+        });
+    }
 
-    if let GBufferWrites::Shaded { cleared } = writes {
+    if let GBufferWrites::Shaded { cleared, .. } = writes {
         add_gbuffer_pass(
             graph,
             scene,
             pipelines,
             geometry,
-            &mut targets,
-            &mut depth,
-            cleared,
+            GBufferPassTargets {
+                targets: &mut targets,
+                depth: &mut depth,
+                cleared,
+                depth_cleared: !prepass,
+            },
         );
     }
     let custom_depth = add_depth_pass(
@@ -250,28 +269,64 @@ pub fn add_base_passes_with<'a>(
     }
 }
 
-/// The base pass: the opaque draws' materials into `targets` (`cleared` bit i: target i is
-/// cleared first) and the stencil, depth tested against the prepass's.
+/// Screen pixels per opaque triangle below which the deferred frame skips its depth
+/// prepass. On llvmpipe a triangle's setup and binning cost about as much as shading a few
+/// dozen G-buffer pixels: the demo bust (43k triangles, 10 pixels of its screen rectangle
+/// each at 1080p) draws its frame 12 ms faster without the prepass, Godette (3.4k
+/// triangles, 150-230 pixels each, layered hair) 4 ms slower (`docs/performance.md`).
+pub const PREPASS_MIN_PIXELS_PER_TRIANGLE: u64 = 64;
+
+/// Whether a deferred frame of `width` x `height` draws the depth prepass: unless the opaque
+/// draws have more than one triangle per [`PREPASS_MIN_PIXELS_PER_TRIANGLE`] pixels of the
+/// scene's screen rectangle. Either way the G-buffer, depth and stencil come out the same.
+pub fn prepass_pays(scene: &GpuScene, width: u32, height: u32) -> bool {
+    let triangles: u64 = scene
+        .draws
+        .iter()
+        .filter(|d| d.opaque())
+        .map(|d| u64::from(d.index_count / 3))
+        .sum();
+    let pixels = match scene.view.screen_rect(&scene.bounds, 2.0) {
+        Some((_, _, w, h)) => u64::from(w.min(width)) * u64::from(h.min(height)),
+        None => return true,
+    };
+    triangles * PREPASS_MIN_PIXELS_PER_TRIANGLE <= pixels
+}
+
+/// What the base pass writes: the G-buffer targets (`cleared` bit i: target i is cleared
+/// first) and the scene depth and stencil (cleared first without a prepass).
+struct GBufferPassTargets<'h> {
+    targets: &'h mut [ImageHandle],
+    depth: &'h mut ImageHandle,
+    cleared: u32,
+    depth_cleared: bool,
+}
+
+/// The base pass: the opaque draws' materials into the G-buffer targets and the stencil,
+/// depth tested against the prepass's depth (or, without one, drawing the depth itself).
 fn add_gbuffer_pass<'a>(
     graph: &mut RenderGraph<'a>,
     scene: &'a GpuScene,
     pipelines: &'a BasePipelines,
     geometry: &SceneGeometry,
-    targets: &mut [ImageHandle],
-    depth: &mut ImageHandle,
-    cleared: u32,
+    out: GBufferPassTargets<'_>,
 ) {
     let posed = geometry.posed.is_some();
     let mut pass = graph.add_pass("base pass", PassKind::Raster);
-    for (i, t) in targets.iter_mut().enumerate() {
-        let load = if cleared & (1 << i) != 0 {
+    for (i, t) in out.targets.iter_mut().enumerate() {
+        let load = if out.cleared & (1 << i) != 0 {
             LoadOp::Clear(ClearValue::Color([0.0; 4]))
         } else {
             LoadOp::DontCare
         };
         pass.color(t, load);
     }
-    pass.depth(depth, LoadOp::Load);
+    let depth_load = if out.depth_cleared {
+        LoadOp::Clear(ClearValue::DepthStencil(1.0, 0))
+    } else {
+        LoadOp::Load
+    };
+    pass.depth(out.depth, depth_load);
     read_geometry(&mut pass, geometry);
     pass.execute(move |ctx| {
         record_draws(

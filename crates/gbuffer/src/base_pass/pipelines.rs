@@ -163,11 +163,12 @@ fn gbuffer_pipeline(device: &Device, key: PipelineKey) -> Result<Pipeline> {
     desc.color_formats = &formats;
     desc.blend = &blend;
     desc.depth_format = Some(DEPTH_FORMAT);
-    // The depth prepass has written the depth: the base pass shades only the visible
-    // fragment of each pixel (equal depth), and writes stencil only.
+    // After a depth prepass only each pixel's visible fragment passes (equal depth) and
+    // writes back the depth it found; without one (`prepass_pays`), the nearest so far does,
+    // leaving the same depth, stencil and targets.
     desc.depth = Some(DepthState {
         test: true,
-        write: false,
+        write: true,
         compare: vk::CompareOp::LESS_OR_EQUAL,
     });
     desc.stencil = Some(stencil);
