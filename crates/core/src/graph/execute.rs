@@ -79,6 +79,9 @@ pub struct GraphExecutor {
     readback_regions: Vec<Option<ReadbackRegion>>,
     linear_support: HashMap<(vk::Format, vk::ImageUsageFlags), bool>,
     allow_in_place: bool,
+    /// Per resource: a transient image created for this frame, on a CPU device, whose
+    /// `DontCare` attachment loads are recorded as clears (`begin_rendering`).
+    fresh: Vec<bool>,
     timings: Vec<PassTiming>,
     cpu_times: FrameCpuTimes,
     skip_barriers: bool,
@@ -172,6 +175,7 @@ impl GraphExecutor {
             readback_regions: Vec::new(),
             linear_support: HashMap::new(),
             allow_in_place: true,
+            fresh: Vec::new(),
             timings: Vec::new(),
             cpu_times: FrameCpuTimes::default(),
             skip_barriers: false,
@@ -346,6 +350,9 @@ impl GraphExecutor {
         in_place: &InPlace,
     ) -> Result<()> {
         self.physical.clear();
+        self.fresh.clear();
+        self.fresh.resize(graph.resources.len(), false);
+        let cpu = self.device.properties.device_type == vk::PhysicalDeviceType::CPU;
         let mut image_slots = vec![None; graph.resources.len()];
         for (r, node) in graph.resources.iter().enumerate() {
             let physical = match &node.kind {
@@ -355,7 +362,9 @@ impl GraphExecutor {
                         host_readable: in_place[r],
                         ..ImageDesc::new(t.format, t.width, t.height, compiled.image_usage[r])
                     };
-                    let slot = self.pool.acquire_image(&self.device, &node.name, desc)?;
+                    let (slot, created) =
+                        self.pool.acquire_image(&self.device, &node.name, desc)?;
+                    self.fresh[r] = created && cpu;
                     image_slots[r] = Some(slot);
                     let image = self.pool.image(slot);
                     Physical::Image(PhysicalImage {
@@ -566,6 +575,13 @@ impl GraphExecutor {
                 super::builder::LoadOp::Clear(c) => (vk::AttachmentLoadOp::CLEAR, c.vk()),
                 super::builder::LoadOp::Load => {
                     (vk::AttachmentLoadOp::LOAD, vk::ClearValue::default())
+                }
+                // On a CPU device a new image's pages are still unmapped; llvmpipe reads a
+                // block before a partial write, mapping the shared zero page, and the write
+                // that follows takes a copy-on-write fault with a TLB shoot-down of the other
+                // cores. Clearing first (a valid `DontCare`) maps each page by a write.
+                super::builder::LoadOp::DontCare if self.fresh[a.resource.0 as usize] => {
+                    (vk::AttachmentLoadOp::CLEAR, vk::ClearValue::default())
                 }
                 super::builder::LoadOp::DontCare => {
                     (vk::AttachmentLoadOp::DONT_CARE, vk::ClearValue::default())

@@ -44,13 +44,14 @@ impl TransientPool {
         }
     }
 
-    /// A free image of exactly `desc`, created if none is free.
+    /// A free image of exactly `desc`, created if none is free (then `true`: its memory
+    /// was never written).
     pub(crate) fn acquire_image(
         &mut self,
         device: &Device,
         name: &str,
         desc: ImageDesc,
-    ) -> Result<Slot<ImageDesc>> {
+    ) -> Result<(Slot<ImageDesc>, bool)> {
         acquire(&mut self.images, self.frame, desc, || {
             Image::new(device, &format!("transient {name}"), desc)
         })
@@ -80,6 +81,7 @@ impl TransientPool {
         acquire(&mut self.buffers, self.frame, desc, || {
             Buffer::new(device, &format!("transient {name}"), desc)
         })
+        .map(|(slot, _)| slot)
     }
 
     pub(crate) fn image(&self, slot: Slot<ImageDesc>) -> &Image {
@@ -120,26 +122,26 @@ impl TransientPool {
     }
 }
 
-/// Marks a free entry of `key` used in `frame`, or creates one with `create`.
+/// Marks a free entry of `key` used in `frame`, or creates one with `create` (then `true`).
 fn acquire<K: Copy + Eq + std::hash::Hash, T>(
     map: &mut HashMap<K, Vec<Pooled<T>>>,
     frame: u64,
     key: K,
     create: impl FnOnce() -> Result<T>,
-) -> Result<Slot<K>> {
+) -> Result<(Slot<K>, bool)> {
     let list = map.entry(key).or_default();
-    let index = match list.iter().position(|p| p.last_frame != frame) {
+    let (index, created) = match list.iter().position(|p| p.last_frame != frame) {
         Some(index) => {
             list[index].last_frame = frame;
-            index
+            (index, false)
         }
         None => {
             list.push(Pooled {
                 item: create()?,
                 last_frame: frame,
             });
-            list.len() - 1
+            (list.len() - 1, true)
         }
     };
-    Ok(Slot { key, index })
+    Ok((Slot { key, index }, created))
 }
