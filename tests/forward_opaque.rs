@@ -34,14 +34,20 @@ fn has(passes: &[String], name: &str) -> bool {
     passes.iter().any(|p| p == name)
 }
 
+/// A renderer of `scene` seen from the front at `SIZE`, under a key and a fill light.
+fn front_lit_renderer(device: &sumi_core::Device, scene: Scene) -> Renderer {
+    let view = front_view(&scene, SIZE, SIZE);
+    let lights = key_and_fill(&scene);
+    let mut renderer = Renderer::new(device, scene).unwrap();
+    renderer.set_view(&view).unwrap();
+    renderer.set_lights(&lights).unwrap();
+    renderer
+}
+
 /// Renders `scene` deferred and forward and compares the two images.
 fn check(name: &str, scene: Scene, min_pixels: usize) {
     let device = common::validated_device();
-    let view = front_view(&scene, SIZE, SIZE);
-    let lights = key_and_fill(&scene);
-    let mut renderer = Renderer::new(&device, scene).unwrap();
-    renderer.set_view(&view).unwrap();
-    renderer.set_lights(&lights).unwrap();
+    let mut renderer = front_lit_renderer(&device, scene);
     let request = |lighting| FrameRequest {
         lighting,
         post: PostSettings::none(),
@@ -117,11 +123,7 @@ fn the_mtoon_uv_animation_test_lit_forward_matches_the_deferred_frame() {
 /// frame's (its image is compared in `check`).
 fn check_depth_and_normal_aovs(name: &str, scene: Scene) {
     let device = common::validated_device();
-    let view = front_view(&scene, SIZE, SIZE);
-    let lights = key_and_fill(&scene);
-    let mut renderer = Renderer::new(&device, scene).unwrap();
-    renderer.set_view(&view).unwrap();
-    renderer.set_lights(&lights).unwrap();
+    let mut renderer = front_lit_renderer(&device, scene);
     let aovs = [sumi::capture::Aov::Depth, sumi::capture::Aov::Normal];
     let request = |lighting| FrameRequest {
         lighting,
