@@ -2,14 +2,14 @@
 //! the scene's draws use, for the G-buffer pass and for the depth-only passes (eyebrow
 //! custom depth, hair depth).
 
-use crate::error::Result;
+use crate::error::{GBufferError, Result};
 use crate::gpu_types::TEXTURE_SLOTS;
 use crate::layout::TARGETS;
 use crate::pack::target_format;
 use crate::scene::Vertex;
 use crate::shaders::{self, base_frag, base_vert, depth_only_frag};
 use crate::upload::{GpuScene, PipelineKey};
-use std::collections::btree_map::{BTreeMap, Entry};
+use std::collections::{BTreeMap, BTreeSet};
 use std::mem::offset_of;
 use sumi_core::pipeline::DepthState;
 use sumi_core::vk;
@@ -235,21 +235,40 @@ impl BasePipelines {
     /// Creates the variants `scene` uses: every G-buffer and depth-only variant of its draws
     /// (depth-only passes: eyebrow custom depth, hair depth, shadow maps).
     pub fn new(device: &Device, scene: &GpuScene) -> Result<BasePipelines> {
-        let mut gbuffer = BTreeMap::new();
-        let mut depth = BTreeMap::new();
-        let mut prepass = BTreeMap::new();
-        for d in &scene.draws {
-            let depth_key = d.key.depth_only();
-            if let (true, Entry::Vacant(slot)) = (d.opaque(), prepass.entry(depth_key)) {
-                slot.insert(depth_pipeline(device, depth_key, DEPTH_FORMAT)?);
-            }
-            if let Entry::Vacant(slot) = gbuffer.entry(d.key) {
-                slot.insert(gbuffer_pipeline(device, d.key)?);
-            }
-            if let Entry::Vacant(slot) = depth.entry(depth_key) {
-                slot.insert(depth_pipeline(device, depth_key, CUSTOM_DEPTH_FORMAT)?);
-            }
-        }
+        let gbuffer_keys: BTreeSet<PipelineKey> = scene.draws.iter().map(|d| d.key).collect();
+        let depth_keys: BTreeSet<PipelineKey> =
+            scene.draws.iter().map(|d| d.key.depth_only()).collect();
+        let prepass_keys: BTreeSet<PipelineKey> = scene
+            .draws
+            .iter()
+            .filter(|d| d.opaque())
+            .map(|d| d.key.depth_only())
+            .collect();
+        // The G-buffer variants are the costly ones (several ms each on lavapipe): made on
+        // two threads while this one makes the depth-only variants.
+        let keys: Vec<PipelineKey> = gbuffer_keys.into_iter().collect();
+        let (first, second) = keys.split_at(keys.len() / 2);
+        let make = |keys: &[PipelineKey]| -> Result<Vec<(PipelineKey, Pipeline)>> {
+            keys.iter()
+                .map(|&k| Ok((k, gbuffer_pipeline(device, k)?)))
+                .collect()
+        };
+        let (gbuffer, (depth, prepass)) = std::thread::scope(|threads| {
+            let helper = threads.spawn(|| make(second));
+            let depth_only = |keys: &BTreeSet<PipelineKey>, format| -> Result<BTreeMap<_, _>> {
+                keys.iter()
+                    .map(|&k| Ok((k, depth_pipeline(device, k, format)?)))
+                    .collect()
+            };
+            let depth = depth_only(&depth_keys, CUSTOM_DEPTH_FORMAT);
+            let prepass = depth_only(&prepass_keys, DEPTH_FORMAT);
+            let mut gbuffer: BTreeMap<PipelineKey, Pipeline> = make(first)?.into_iter().collect();
+            let rest = helper.join().map_err(|_| {
+                GBufferError::Invalid("the pipeline-creating thread panicked".into())
+            })??;
+            gbuffer.extend(rest);
+            Ok::<_, GBufferError>((gbuffer, (depth?, prepass?)))
+        })?;
         let deform = match scene.deform {
             Some(_) => Some(crate::deform::DeformPipeline::new(device)?),
             None => None,
