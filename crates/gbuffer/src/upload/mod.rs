@@ -93,6 +93,12 @@ impl Draw {
     }
 }
 
+/// Whether material row `m` writes the G-buffer flag `flag` (the flags sit above the model
+/// nibble of `ids.x`).
+fn writes_flag(m: &MaterialParams, flag: u8) -> bool {
+    (m.ids[0] >> 4) & u32::from(flag) != 0
+}
+
 /// A scene uploaded to the GPU.
 pub struct GpuScene {
     /// All vertices (72-byte [`Vertex`]).
@@ -141,10 +147,8 @@ pub struct GpuScene {
     pub eyebrow_bounds: crate::scene::Aabb,
     /// What the bounds are recomputed from when the pose changes.
     pub posed_bounds: crate::scene::motion::PosedBounds,
-    /// Per draw, the world-space centre of its instance's posed bounds (the transparent
-    /// sort key).
-    pub draw_centres: Vec<glam::Vec3>,
-    /// Per draw, its instance's posed world-space bounds (empty when unknown).
+    /// Per draw, its instance's posed world-space bounds (empty when unknown); their
+    /// centres are the transparent sort key.
     pub draw_bounds: Vec<crate::scene::Aabb>,
     /// Indices into `draws` of the transparent draws, in drawing order
     /// ([`sort_transparent`]), kept current by [`GpuScene::set_view`] and
@@ -433,7 +437,6 @@ impl GpuScene {
             bounds: crate::scene::Aabb::EMPTY,
             eyebrow_bounds: crate::scene::Aabb::EMPTY,
             posed_bounds: crate::scene::motion::PosedBounds::new(scene),
-            draw_centres: Vec::new(),
             draw_bounds: Vec::new(),
             transparent_order: Vec::new(),
             bound_materials: Vec::new(),
@@ -459,15 +462,13 @@ impl GpuScene {
     pub fn material_has_flag(&self, material: u32, flag: u8) -> bool {
         self.material_params
             .get(material as usize)
-            .is_some_and(|m| (m.ids[0] >> 4) & u32::from(flag) != 0)
+            .is_some_and(|m| writes_flag(m, flag))
     }
 
     /// Whether any material of the scene writes the G-buffer flag `flag`
     /// (`encoding::FLAG_*`): passes that only matter for such materials skip otherwise.
     pub fn any_material_has_flag(&self, flag: u8) -> bool {
-        self.material_params
-            .iter()
-            .any(|m| (m.ids[0] >> 4) & u32::from(flag) != 0)
+        self.material_params.iter().any(|m| writes_flag(m, flag))
     }
 
     /// Writes the frame uniforms for `view`. Call between frames (sumi keeps one frame in
@@ -477,7 +478,7 @@ impl GpuScene {
         self.frame.write(0, view.uniforms().as_bytes())?;
         sort_transparent(
             &self.draws,
-            &self.draw_centres,
+            &self.draw_bounds,
             &self.view,
             &mut self.transparent_order,
         );
@@ -547,17 +548,9 @@ impl GpuScene {
                 .copied()
                 .unwrap_or(crate::scene::Aabb::EMPTY)
         }));
-        self.draw_centres.clear();
-        self.draw_centres.extend(self.draw_bounds.iter().map(|b| {
-            if b.is_empty() {
-                glam::Vec3::ZERO
-            } else {
-                b.center()
-            }
-        }));
         sort_transparent(
             &self.draws,
-            &self.draw_centres,
+            &self.draw_bounds,
             &self.view,
             &mut self.transparent_order,
         );

@@ -4,6 +4,7 @@
 
 use super::Draw;
 use crate::camera::View;
+use crate::scene::Aabb;
 use glam::Vec3;
 
 /// How a transparent (BLEND) draw is drawn by the forward pass.
@@ -16,9 +17,10 @@ pub struct TransparentDraw {
 }
 
 /// Writes into `order` the indices of the transparent draws of `draws`, in drawing order:
-/// queue ascending, then view depth of `centres[i]` (draw `i`'s world-space centre)
-/// descending; ties keep draw order, so the order is deterministic.
-pub fn sort_transparent(draws: &[Draw], centres: &[Vec3], view: &View, order: &mut Vec<usize>) {
+/// queue ascending, then view depth of the centre of `bounds[i]` (draw `i`'s world-space
+/// posed bounds; the origin when empty) descending; ties keep draw order, so the order is
+/// deterministic.
+pub fn sort_transparent(draws: &[Draw], bounds: &[Aabb], view: &View, order: &mut Vec<usize>) {
     order.clear();
     order.extend(
         draws
@@ -28,7 +30,10 @@ pub fn sort_transparent(draws: &[Draw], centres: &[Vec3], view: &View, order: &m
             .map(|(i, _)| i),
     );
     let depth = |i: usize| {
-        let c = centres.get(i).copied().unwrap_or(Vec3::ZERO);
+        let c = bounds
+            .get(i)
+            .filter(|b| !b.is_empty())
+            .map_or(Vec3::ZERO, Aabb::center);
         -(view.view.transform_point3(c)).z
     };
     order.sort_by(|&a, &b| {
