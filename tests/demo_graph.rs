@@ -66,8 +66,9 @@ fn demo_graph_matches_cpu_reference_and_is_validation_clean() {
     common::drop_and_assert_clean(device);
 }
 
-/// An executor told not to keep its images frees them once the GPU is done (the readback
-/// is still there to copy) and makes them again for the next frame, with the same output.
+/// An executor told not to keep its images frees them once the GPU is done: the pool is
+/// empty, an image read back in place lives on only until its readback is taken (its
+/// memory is freed then), and the next frame makes them again, with the same output.
 #[test]
 fn an_executor_that_keeps_no_images_frees_them_after_each_frame() {
     let device = common::validated_device();
@@ -81,13 +82,30 @@ fn an_executor_that_keeps_no_images_frees_them_after_each_frame() {
     );
     executor.keep_images(false);
     for _ in 0..2 {
-        let freed = render(&mut executor, &demo, w, h);
-        assert_eq!(freed, kept, "the readback survives the images");
+        let mut graph = RenderGraph::new();
+        let outputs = demo.add_to(&mut graph, w, h).expect("demo graph");
+        let id = graph.readback(&outputs.output);
+        let mut frame = executor.run(graph).expect("frame runs");
         assert_eq!(
-            executor.pooled_images(),
-            executor.in_place_readbacks(),
-            "no image is kept but those read back in place"
+            frame.readback(id),
+            &kept[..],
+            "the readback survives the images"
         );
+        let before = device.allocated_bytes();
+        let taken = frame.take_readback(id);
+        let after = device.allocated_bytes();
+        assert_eq!(taken, kept);
+        if device.properties.device_type == sumi_core::vk::PhysicalDeviceType::CPU {
+            assert!(
+                after < before,
+                "taking an in-place readback frees its image ({before} -> {after} bytes)"
+            );
+            assert!(
+                frame.readback(id).is_empty(),
+                "a taken readback reads as empty"
+            );
+        }
+        assert_eq!(executor.pooled_images(), 0, "no image is kept");
     }
     executor.keep_images(true);
     assert_eq!(render(&mut executor, &demo, w, h), kept);

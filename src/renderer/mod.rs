@@ -435,6 +435,18 @@ impl Renderer {
         self.executor.keep_images(keep);
     }
 
+    /// Whether a frame's transient images share memory where their lifetimes allow it (the
+    /// default): a frame then holds the memory of its largest live set of images, not of
+    /// all of them. `false` gives every image memory of its own (the same pixels).
+    pub fn alias_transient_memory(&mut self, alias: bool) {
+        self.executor.alias_memory(alias);
+    }
+
+    /// Bytes of device memory the frames' pooled transient images and buffers hold now.
+    pub fn transient_memory_bytes(&self) -> u64 {
+        self.executor.pooled_bytes()
+    }
+
     /// The estimated device memory of a frame of `request` as [`Renderer::render`] runs
     /// it: its transient images (G-buffer, depths, HDR and post images) and readback buffers
     /// at the rendered size. Allocates nothing. The shadow map is not among them: the
@@ -453,7 +465,7 @@ impl Renderer {
             self.state.ids = Some(pipelines);
         }
         let (graph, ids) = self.state.render_graph(request);
-        let out = run_checked(
+        let mut out = run_checked(
             &self.device,
             &mut self.executor,
             &self.state.lighting,
@@ -461,23 +473,23 @@ impl Renderer {
             request,
         )?;
         let (beauty_id, display_id) = (ids.beauty, ids.display);
-        let beauty_rgba16f = out.readback(beauty_id).to_vec();
+        let beauty_rgba16f = out.take_readback(beauty_id);
         let gbuffer = ids.gbuffer.map(|(targets, depth, stencil)| GBufferData {
             targets: targets
                 .iter()
-                .map(|id| id.map_or_else(Vec::new, |id| out.readback(id).to_vec()))
+                .map(|id| id.map_or_else(Vec::new, |id| out.take_readback(id)))
                 .collect(),
             depth: floats(out.readback(depth)),
-            stencil: stencil.map_or_else(Vec::new, |id| out.readback(id).to_vec()),
+            stencil: stencil.map_or_else(Vec::new, |id| out.take_readback(id)),
             emissive_factors: emissive_factors(&self.state.gpu),
         });
         Ok(Frame {
             width: request.width,
             height: request.height,
             beauty_rgba16f,
-            display: display_id.map(|id| out.readback(id).to_vec()),
+            display: display_id.map(|id| out.take_readback(id)),
             ids: ids.ids.map(|id| {
-                out.readback(id)
+                out.take_readback(id)
                     .chunks_exact(8)
                     .map(|p| {
                         let object = u32::from_le_bytes([p[0], p[1], p[2], p[3]]);

@@ -8,6 +8,13 @@ use ash::vk;
 use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
 use std::sync::Arc;
 
+/// Images of at least this many bytes get memory of their own, so that freeing one
+/// returns its memory at once (on a CPU device: to the operating system) instead of leaving
+/// a hole in one of the allocator's 64 MiB blocks. A frame that frees its images before
+/// copying its readbacks relies on it for its peak memory; drivers prefer render targets
+/// this way too.
+pub const DEDICATED_MIN_BYTES: u64 = 4 << 20;
+
 /// The shape of a 2D image.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct ImageDesc {
@@ -82,6 +89,51 @@ impl Image {
     }
 
     fn create(device: &Device, name: &str, desc: ImageDesc) -> Result<Image> {
+        let mut image = Image::unbound(device, name, desc)?;
+        let requirements = image.requirements();
+        let heap = device.memory_heap_bytes();
+        if requirements.size > heap {
+            return Err(CoreError::Allocation {
+                name: name.into(),
+                reason: format!(
+                    "it needs {}, more than the device's {} heap",
+                    crate::budget::size_text(requirements.size),
+                    crate::budget::size_text(heap)
+                ),
+            });
+        }
+        let allocation = device
+            .allocator()
+            .allocate(&AllocationCreateDesc {
+                name,
+                requirements,
+                location: if desc.host_readable {
+                    MemoryLocation::GpuToCpu
+                } else {
+                    MemoryLocation::GpuOnly
+                },
+                linear: desc.host_readable,
+                allocation_scheme: if requirements.size >= DEDICATED_MIN_BYTES {
+                    AllocationScheme::DedicatedImage(image.raw)
+                } else {
+                    AllocationScheme::GpuAllocatorManaged
+                },
+            })
+            .map_err(|e| CoreError::Allocation {
+                name: name.into(),
+                reason: e.to_string(),
+            })?;
+        // SAFETY: the memory stays alive while the allocation is held (until drop).
+        let (memory, offset) = (unsafe { allocation.memory() }, allocation.offset());
+        device.count_allocated(allocation.size());
+        image.allocation = Some(allocation);
+        image.bind(device, name, memory, offset)?;
+        Ok(image)
+    }
+
+    /// Creates a named image with no memory yet: [`Image::bind`] gives it memory that its
+    /// owner keeps alive for as long as the image (memory shared by several images).
+    pub(crate) fn unbound(device: &Device, name: &str, desc: ImageDesc) -> Result<Image> {
         let limit = device.properties.limits.max_image_dimension2_d;
         if desc.width == 0 || desc.height == 0 || desc.width > limit || desc.height > limit {
             return Err(CoreError::Invalid(format!(
@@ -111,49 +163,33 @@ impl Image {
         let raw = unsafe { device.raw.create_image(&info, None) }.vk("vkCreateImage")?;
         device.count_created();
         device.set_name(raw, name);
-        let mut image = Image {
+        Ok(Image {
             device: device.shared().clone(),
             raw,
             view: vk::ImageView::null(),
             allocation: None,
             host_layout: None,
             desc,
-        };
-        // SAFETY: `raw` was just created on this device.
-        let requirements = unsafe { device.raw.get_image_memory_requirements(raw) };
-        let heap = device.memory_heap_bytes();
-        if requirements.size > heap {
-            return Err(CoreError::Allocation {
-                name: name.into(),
-                reason: format!(
-                    "it needs {}, more than the device's {} heap",
-                    crate::budget::size_text(requirements.size),
-                    crate::budget::size_text(heap)
-                ),
-            });
-        }
-        let allocation = device
-            .allocator()
-            .allocate(&AllocationCreateDesc {
-                name,
-                requirements,
-                location: if desc.host_readable {
-                    MemoryLocation::GpuToCpu
-                } else {
-                    MemoryLocation::GpuOnly
-                },
-                linear: desc.host_readable,
-                allocation_scheme: AllocationScheme::GpuAllocatorManaged,
-            })
-            .map_err(|e| CoreError::Allocation {
-                name: name.into(),
-                reason: e.to_string(),
-            })?;
-        // SAFETY: the memory stays alive while the allocation is held (until drop).
-        let (memory, offset) = (unsafe { allocation.memory() }, allocation.offset());
-        device.count_allocated(allocation.size());
-        image.allocation = Some(allocation);
-        // SAFETY: memory made for these requirements.
+        })
+    }
+
+    /// The memory the image needs.
+    pub(crate) fn requirements(&self) -> vk::MemoryRequirements {
+        // SAFETY: `raw` is a live image of this device.
+        unsafe { self.device.raw.get_image_memory_requirements(self.raw) }
+    }
+
+    /// Binds the image to `memory` at `offset` (memory that satisfies its requirements and
+    /// outlives it) and makes its default view.
+    pub(crate) fn bind(
+        &mut self,
+        device: &Device,
+        name: &str,
+        memory: vk::DeviceMemory,
+        offset: u64,
+    ) -> Result<()> {
+        let (raw, desc) = (self.raw, self.desc);
+        // SAFETY: memory made for these requirements, bound once.
         unsafe { device.raw.bind_image_memory(raw, memory, offset) }.vk("vkBindImageMemory")?;
         if desc.host_readable {
             let subresource = vk::ImageSubresource {
@@ -162,7 +198,7 @@ impl Image {
                 array_layer: 0,
             };
             // SAFETY: a linear image with bound memory.
-            image.host_layout =
+            self.host_layout =
                 Some(unsafe { device.raw.get_image_subresource_layout(raw, subresource) });
         }
         let view_info = vk::ImageViewCreateInfo::default()
@@ -177,11 +213,11 @@ impl Image {
                 layer_count: 1,
             });
         // SAFETY: valid image and create info.
-        image.view =
+        self.view =
             unsafe { device.raw.create_image_view(&view_info, None) }.vk("vkCreateImageView")?;
         device.count_created();
-        device.set_name(image.view, &format!("{name} view"));
-        Ok(image)
+        device.set_name(self.view, &format!("{name} view"));
+        Ok(())
     }
 
     /// Creates a sampled image holding `data` (tightly packed mip 0), left in

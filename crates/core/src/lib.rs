@@ -12,6 +12,7 @@ pub mod gpu_struct;
 pub mod graph;
 pub mod image;
 mod instance;
+mod memory_block;
 pub mod mip_chain;
 pub mod mipmap;
 pub mod physical;

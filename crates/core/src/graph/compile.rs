@@ -54,6 +54,11 @@ pub struct CompiledGraph {
     pub buffer_usage: Vec<vk::BufferUsageFlags>,
     /// Per resource: whether a surviving pass uses it.
     pub used: Vec<bool>,
+    /// Per resource: the positions in `passes` of its first and last use.
+    pub lifetimes: Vec<Option<(usize, usize)>>,
+    /// Per resource: the stages and the writes of its last uses, which whatever reuses its
+    /// memory after it must wait for.
+    pub last_use: Vec<(vk::PipelineStageFlags2, vk::AccessFlags2)>,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -91,6 +96,8 @@ pub fn compile(graph: &RenderGraph<'_>) -> Result<CompiledGraph, GraphError> {
         image_usage: vec![vk::ImageUsageFlags::empty(); graph.resources.len()],
         buffer_usage: vec![vk::BufferUsageFlags::empty(); graph.resources.len()],
         used: vec![false; graph.resources.len()],
+        lifetimes: vec![None; graph.resources.len()],
+        last_use: Vec::new(),
     };
     let mut states: Vec<State> = graph.resources.iter().map(initial_state).collect();
     for index in (0..graph.passes.len()).filter(|&i| needed[i]) {
@@ -108,6 +115,9 @@ pub fn compile(graph: &RenderGraph<'_>) -> Result<CompiledGraph, GraphError> {
                 compiled.buffer_usage[r] |= info.buffer_usage;
             }
             compiled.used[r] = true;
+            let position = compiled.passes.len();
+            let lifetime = &mut compiled.lifetimes[r];
+            *lifetime = Some((lifetime.map_or(position, |(first, _)| first), position));
             let is_image = graph.resources[r].is_image();
             if let Some(b) = transition(&mut states[r], u, is_image) {
                 barriers.push(b);
@@ -115,6 +125,17 @@ pub fn compile(graph: &RenderGraph<'_>) -> Result<CompiledGraph, GraphError> {
         }
         compiled.passes.push(CompiledPass { index, barriers });
     }
+    compiled.last_use = states
+        .iter()
+        .map(|state| {
+            let access = if state.written {
+                state.write_access
+            } else {
+                vk::AccessFlags2::NONE
+            };
+            (state.write_stage | state.reader_stages, access)
+        })
+        .collect();
     for (r, node) in graph.resources.iter().enumerate() {
         let Some(final_state) = node.export else {
             continue;

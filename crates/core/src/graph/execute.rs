@@ -1,5 +1,6 @@
 //! Executing a compiled graph: physical resources, barriers, rendering, timings, readbacks.
 
+use super::arena::ArenaKey;
 use super::builder::{PassKind, ReadbackRegion, RenderGraph, ResourceKind};
 use super::compile::{compile, Barrier, CompiledGraph};
 use super::context::PassContext;
@@ -11,7 +12,7 @@ use crate::buffer::BufferDesc;
 use crate::device::Device;
 use crate::error::{CoreError, Result, VkContext};
 use crate::format;
-use crate::image::{copy_region, full_range, ImageDesc};
+use crate::image::{copy_region, full_range, Image, ImageDesc};
 use crate::sync::Fence;
 use ash::vk;
 use std::collections::HashMap;
@@ -51,6 +52,13 @@ enum ReadbackSlot {
         image: Slot<ImageDesc>,
         packed: Option<Vec<u8>>,
     },
+    /// An in-place readback whose image a frame that keeps no images took out of the pool:
+    /// [`FrameOutput::take_readback`] copies it out and frees it (`None` once taken, or at
+    /// once when `packed` holds the rows).
+    Detached {
+        image: Option<Image>,
+        packed: Option<Vec<u8>>,
+    },
 }
 
 /// CPU time spent on the phases of one frame.
@@ -82,6 +90,10 @@ pub struct GraphExecutor {
     /// Per resource: a transient image created for this frame, on a CPU device, whose
     /// `DontCare` attachment loads are recorded as clears (`begin_rendering`).
     fresh: Vec<bool>,
+    alias_memory: bool,
+    /// Per resource: the stages and writes its first use waits for, those of the earlier
+    /// images whose memory it reuses (empty for the others).
+    alias_wait: Vec<(vk::PipelineStageFlags2, vk::AccessFlags2)>,
     timings: Vec<PassTiming>,
     cpu_times: FrameCpuTimes,
     skip_barriers: bool,
@@ -90,7 +102,7 @@ pub struct GraphExecutor {
 
 /// What a frame produced: pass timings and readback bytes (valid until the next frame).
 pub struct FrameOutput<'e> {
-    executor: &'e GraphExecutor,
+    executor: &'e mut GraphExecutor,
 }
 
 impl FrameOutput<'_> {
@@ -121,16 +133,43 @@ impl FrameOutput<'_> {
             ReadbackSlot::InPlace {
                 image,
                 packed: None,
-            } => {
-                let image = pool.image(*image);
-                let size = image.desc.byte_size().unwrap_or(0) as usize;
-                image
-                    .host_texels()
-                    .and_then(|(texels, _)| texels.get(..size))
-                    .unwrap_or(&[])
-            }
+            } => image_bytes(pool.image(*image)),
+            ReadbackSlot::Detached {
+                packed: Some(bytes),
+                ..
+            } => bytes,
+            ReadbackSlot::Detached {
+                image,
+                packed: None,
+            } => image.as_ref().map_or(&[], image_bytes),
         }
     }
+
+    /// The bytes of a readback as an owned vector. On a frame that keeps no images
+    /// ([`GraphExecutor::keep_images`]) an in-place readback moves out without a second copy
+    /// of the frame alive: its image is freed as soon as its texels are copied, and the
+    /// readback reads as empty afterwards. Otherwise a copy of [`FrameOutput::readback`].
+    pub fn take_readback(&mut self, id: ReadbackId) -> Vec<u8> {
+        match &mut self.executor.readbacks[id.0] {
+            ReadbackSlot::Detached { image, packed } => {
+                let bytes = packed
+                    .take()
+                    .unwrap_or_else(|| image.as_ref().map_or(&[][..], image_bytes).to_vec());
+                *image = None;
+                bytes
+            }
+            _ => self.readback(id).to_vec(),
+        }
+    }
+}
+
+/// The tightly packed texels of mip 0 of a host-readable image whose rows are not padded.
+fn image_bytes(image: &Image) -> &[u8] {
+    let size = image.desc.byte_size().unwrap_or(0) as usize;
+    image
+        .host_texels()
+        .and_then(|(texels, _)| texels.get(..size))
+        .unwrap_or(&[])
 }
 
 impl GraphExecutor {
@@ -176,6 +215,8 @@ impl GraphExecutor {
             linear_support: HashMap::new(),
             allow_in_place: true,
             fresh: Vec::new(),
+            alias_memory: true,
+            alias_wait: Vec::new(),
             timings: Vec::new(),
             cpu_times: FrameCpuTimes::default(),
             skip_barriers: false,
@@ -204,11 +245,23 @@ impl GraphExecutor {
         self.allow_in_place = allow;
     }
 
+    /// Whether a frame's transient images share memory where their lifetimes allow it (the
+    /// default; `aliasing`): the frame then needs the memory of its largest live set of
+    /// images rather than of all of them. With `false` each image has memory of its own.
+    pub fn alias_memory(&mut self, alias: bool) {
+        self.alias_memory = alias;
+    }
+
     /// How many readbacks of the last frame were read in place, with no copy.
     pub fn in_place_readbacks(&self) -> usize {
         self.readbacks
             .iter()
-            .filter(|r| matches!(r, ReadbackSlot::InPlace { .. }))
+            .filter(|r| {
+                matches!(
+                    r,
+                    ReadbackSlot::InPlace { .. } | ReadbackSlot::Detached { .. }
+                )
+            })
             .count()
     }
 
@@ -284,9 +337,23 @@ impl GraphExecutor {
             .map_err(|e| e.within(format!("reading the timestamps of {}", frame())))?;
         self.pack_padded_readbacks();
         if !self.keep_images {
-            self.pool.release_images();
+            self.detach_images();
         }
         Ok(FrameOutput { executor: self })
+    }
+
+    /// Empties the pool of images for a frame that keeps none: the in-place readbacks'
+    /// images move into their readback slots (freed one by one as the caller takes them),
+    /// the others are freed now. Call only when the GPU has finished the frame.
+    fn detach_images(&mut self) {
+        let mut images = self.pool.drain_images();
+        for slot in &mut self.readbacks {
+            if let ReadbackSlot::InPlace { image, packed } = slot {
+                let packed = packed.take();
+                let image = images.take(*image).filter(|_| packed.is_none());
+                *slot = ReadbackSlot::Detached { image, packed };
+            }
+        }
     }
 
     /// Compiles `graph` with its readbacks in place where the device allows it
@@ -352,16 +419,72 @@ impl GraphExecutor {
         self.physical.clear();
         self.fresh.clear();
         self.fresh.resize(graph.resources.len(), false);
+        self.alias_wait.clear();
+        self.alias_wait.resize(
+            graph.resources.len(),
+            (vk::PipelineStageFlags2::NONE, vk::AccessFlags2::NONE),
+        );
         let cpu = self.device.properties.device_type == vk::PhysicalDeviceType::CPU;
+        let desc_of = |r: usize, t: &super::builder::TransientImage| ImageDesc {
+            host_readable: in_place[r],
+            ..ImageDesc::new(t.format, t.width, t.height, compiled.image_usage[r])
+        };
+        // The transient images that share memory: all but those read in place, whose
+        // memory is the host's.
+        let mut arena_index = vec![None; graph.resources.len()];
+        let mut key = ArenaKey(Vec::new());
+        let mut names = Vec::new();
+        for (r, node) in graph.resources.iter().enumerate() {
+            if let (ResourceKind::TransientImage(t), Some((first, last)), true, false) = (
+                &node.kind,
+                compiled.lifetimes[r],
+                self.alias_memory && compiled.used[r],
+                in_place[r],
+            ) {
+                arena_index[r] = Some(key.0.len());
+                key.0.push((desc_of(r, t), first, last));
+                names.push(node.name.as_str());
+            }
+        }
+        let arena_key = if key.0.is_empty() {
+            None
+        } else {
+            let (arena, created) = self
+                .pool
+                .acquire_arena(&self.device, &key, &names)
+                .map_err(|e| e.within(format!("the frame's transient images {names:?}")))?;
+            let members: Vec<usize> = (0..graph.resources.len())
+                .filter(|&r| arena_index[r].is_some())
+                .collect();
+            for &r in &members {
+                let index = arena_index[r].unwrap_or_default();
+                for &before in arena.predecessors(index) {
+                    let (stage, access) = compiled.last_use[members[before]];
+                    self.alias_wait[r].0 |= stage;
+                    self.alias_wait[r].1 |= access;
+                }
+                self.fresh[r] = created && cpu && arena.predecessors(index).is_empty();
+            }
+            Some(key)
+        };
         let mut image_slots = vec![None; graph.resources.len()];
         for (r, node) in graph.resources.iter().enumerate() {
             let physical = match &node.kind {
                 _ if !compiled.used[r] => Physical::Unused,
+                ResourceKind::TransientImage(_) if arena_index[r].is_some() => {
+                    let arena = arena_key
+                        .as_ref()
+                        .and_then(|k| self.pool.arena(k))
+                        .ok_or_else(|| CoreError::Invalid("the frame's arena is gone".into()))?;
+                    let image = arena.image(arena_index[r].unwrap_or_default());
+                    Physical::Image(PhysicalImage {
+                        raw: image.raw,
+                        view: image.view,
+                        desc: image.desc,
+                    })
+                }
                 ResourceKind::TransientImage(t) => {
-                    let desc = ImageDesc {
-                        host_readable: in_place[r],
-                        ..ImageDesc::new(t.format, t.width, t.height, compiled.image_usage[r])
-                    };
+                    let desc = desc_of(r, t);
                     let (slot, created) =
                         self.pool.acquire_image(&self.device, &node.name, desc)?;
                     self.fresh[r] = created && cpu;
@@ -518,11 +641,18 @@ impl GraphExecutor {
         let mut images = Vec::new();
         let mut buffers = Vec::new();
         for b in barriers {
-            match self.physical[b.resource.0 as usize] {
+            let r = b.resource.0 as usize;
+            // An image's first use (from UNDEFINED) also waits for the earlier images whose
+            // memory it takes.
+            let (wait_stage, wait_access) = match b.old_layout {
+                vk::ImageLayout::UNDEFINED if b.image => self.alias_wait[r],
+                _ => (vk::PipelineStageFlags2::NONE, vk::AccessFlags2::NONE),
+            };
+            match self.physical[r] {
                 Physical::Image(img) => images.push(
                     vk::ImageMemoryBarrier2::default()
-                        .src_stage_mask(b.src_stage)
-                        .src_access_mask(b.src_access)
+                        .src_stage_mask(b.src_stage | wait_stage)
+                        .src_access_mask(b.src_access | wait_access)
                         .dst_stage_mask(b.dst_stage)
                         .dst_access_mask(b.dst_access)
                         .old_layout(b.old_layout)

@@ -2,6 +2,8 @@
 //! layouts and barriers follow from that (see `docs/architecture.md`).
 
 mod access;
+mod aliasing;
+mod arena;
 mod builder;
 mod compile;
 mod context;

@@ -1,5 +1,6 @@
 //! Transient images and readback buffers kept across frames, keyed by their description.
 
+use super::arena::{ArenaKey, ImageArena};
 use crate::buffer::{Buffer, BufferDesc, MemoryLocation};
 use crate::device::Device;
 use crate::error::Result;
@@ -20,6 +21,7 @@ struct Pooled<T> {
 pub struct TransientPool {
     images: HashMap<ImageDesc, Vec<Pooled<Image>>>,
     buffers: HashMap<BufferDesc, Vec<Pooled<Buffer>>>,
+    arenas: HashMap<ArenaKey, Pooled<ImageArena>>,
     frame: u64,
 }
 
@@ -42,6 +44,42 @@ impl TransientPool {
         for list in self.buffers.values_mut() {
             list.retain(|p| frame - p.last_frame <= KEEP_UNUSED_FRAMES);
         }
+        self.arenas
+            .retain(|_, p| frame - p.last_frame <= KEEP_UNUSED_FRAMES);
+    }
+
+    /// The arena of aliased images for a frame of shape `key` (`names` in its order),
+    /// created if the pool has none (then `true`: its memory was never written). One arena
+    /// serves one frame at a time.
+    pub(crate) fn acquire_arena(
+        &mut self,
+        device: &Device,
+        key: &ArenaKey,
+        names: &[&str],
+    ) -> Result<(&ImageArena, bool)> {
+        let frame = self.frame;
+        let created = !self.arenas.contains_key(key);
+        if created {
+            let arena = ImageArena::new(device, key, names)?;
+            self.arenas.insert(
+                key.clone(),
+                Pooled {
+                    item: arena,
+                    last_frame: frame,
+                },
+            );
+        }
+        let pooled = self
+            .arenas
+            .get_mut(key)
+            .expect("the arena was found or inserted");
+        pooled.last_frame = frame;
+        Ok((&pooled.item, created))
+    }
+
+    /// The arena acquired for a frame of shape `key`.
+    pub(crate) fn arena(&self, key: &ArenaKey) -> Option<&ImageArena> {
+        self.arenas.get(key).map(|p| &p.item)
     }
 
     /// A free image of exactly `desc`, created if none is free (then `true`: its memory
@@ -106,19 +144,38 @@ impl TransientPool {
             .flatten()
             .map(|p| p.item.memory_size())
             .sum();
-        images + buffers
+        let arenas: u64 = self.arenas.values().map(|p| p.item.memory_size()).sum();
+        images + buffers + arenas
     }
 
-    /// Destroys every pooled image but the host-readable ones, whose texels the frame's
-    /// readbacks still point at (the buffers stay). Call only when the GPU has finished
-    /// with them.
-    pub(crate) fn release_images(&mut self) {
-        self.images.retain(|desc, _| desc.host_readable);
+    /// Takes every pooled image out of the pool (the buffers stay): the caller keeps those
+    /// it still needs by their slot ([`DrainedImages::take`]); the rest are destroyed with
+    /// the returned value, the arenas of aliased images now. Call only when the GPU has
+    /// finished with them.
+    pub(crate) fn drain_images(&mut self) -> DrainedImages {
+        self.arenas.clear();
+        DrainedImages(
+            self.images
+                .drain()
+                .map(|(desc, list)| (desc, list.into_iter().map(|p| Some(p.item)).collect()))
+                .collect(),
+        )
     }
 
     /// Number of images the pool holds.
     pub fn image_count(&self) -> usize {
-        self.images.values().map(Vec::len).sum()
+        let arenas: usize = self.arenas.values().map(|p| p.item.image_count()).sum();
+        self.images.values().map(Vec::len).sum::<usize>() + arenas
+    }
+}
+
+/// Images taken out of a pool, still found by the slots they had there.
+pub(crate) struct DrainedImages(HashMap<ImageDesc, Vec<Option<Image>>>);
+
+impl DrainedImages {
+    /// The image that was at `slot` (`None` if already taken).
+    pub(crate) fn take(&mut self, slot: Slot<ImageDesc>) -> Option<Image> {
+        self.0.get_mut(&slot.key)?.get_mut(slot.index)?.take()
     }
 }
 

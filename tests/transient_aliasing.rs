@@ -1,0 +1,80 @@
+//! Transient images sharing memory (`GraphExecutor::alias_memory`), on lavapipe with the
+//! validation layers: the demo character's deferred frame with the shadow map, every post
+//! pass and every read-back target is the same with shared memory as with memory per image,
+//! holds less memory, and is free of synchronization hazards.
+
+mod common;
+
+use std::path::PathBuf;
+use sumi::{Frame, FrameRequest, Renderer};
+use sumi_gbuffer::camera::View;
+use sumi_gbuffer::scene::{load, Limits};
+use sumi_toon::{LightRig, ShadowSettings};
+
+const SIZE: u32 = 192;
+
+/// Everything a frame read back, as bytes.
+fn outputs(frame: &Frame) -> Vec<Vec<u8>> {
+    let gbuffer = frame.gbuffer.as_ref().expect("the G-buffer is read back");
+    let mut all = vec![
+        frame.beauty_rgba16f.clone(),
+        frame.display.clone().unwrap_or_default(),
+        gbuffer.stencil.clone(),
+        gbuffer.depth.iter().flat_map(|d| d.to_le_bytes()).collect(),
+    ];
+    all.extend(gbuffer.targets.iter().cloned());
+    all
+}
+
+#[test]
+fn a_frame_with_shared_transient_memory_equals_one_with_memory_per_image() {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/demo.glb");
+    let scene = load(&path, None, &Limits::default()).unwrap();
+    let device = common::validated_device();
+    let mut renderer = Renderer::new(&device, scene).unwrap();
+    let camera = renderer.scene().cameras.first().unwrap().clone();
+    renderer
+        .set_view(&View::from_camera(&camera, SIZE, SIZE))
+        .unwrap();
+    let mut rig = LightRig::from_scene(renderer.scene());
+    rig.shadows = Some(ShadowSettings {
+        resolution: 512,
+        ..ShadowSettings::default()
+    });
+    renderer.set_lights(&rig).unwrap();
+    let request = FrameRequest {
+        gbuffer: true,
+        ..FrameRequest::new(SIZE, SIZE)
+    };
+    let mut render = |alias: bool| {
+        renderer.alias_transient_memory(alias);
+        let frame = renderer.render(&request).unwrap();
+        // The same frame again reuses the pooled images (and their shared memory), which
+        // hold the first frame's contents.
+        let again = renderer.render(&request).unwrap();
+        assert_eq!(
+            outputs(&again),
+            outputs(&frame),
+            "alias {alias}: deterministic"
+        );
+        let bytes = renderer.transient_memory_bytes();
+        // A frame that keeps no images empties the pool for the next case.
+        renderer.keep_frame_images(false);
+        renderer.render(&request).unwrap();
+        renderer.keep_frame_images(true);
+        (outputs(&frame), bytes)
+    };
+    let (separate, separate_bytes) = render(false);
+    let (shared, shared_bytes) = render(true);
+    assert!(
+        shared == separate,
+        "every readback is the same with shared memory"
+    );
+    assert!(
+        shared_bytes < separate_bytes,
+        "shared memory holds less: {shared_bytes} bytes against {separate_bytes}"
+    );
+    common::assert_clean(&device);
+    drop(renderer);
+    common::drop_and_assert_clean(device);
+}
