@@ -62,6 +62,30 @@ impl ImageDesc {
     }
 }
 
+/// How errors name an image: its name, size and format.
+pub(crate) fn described(name: &str, desc: &ImageDesc) -> String {
+    format!(
+        "image {name:?} ({}x{} {:?})",
+        desc.width, desc.height, desc.format
+    )
+}
+
+/// An error naming `name` when `size` bytes exceed the device's memory heap.
+pub(crate) fn check_fits_heap(device: &Device, name: &str, size: u64) -> Result<()> {
+    let heap = device.memory_heap_bytes();
+    if size > heap {
+        return Err(CoreError::Allocation {
+            name: name.into(),
+            reason: format!(
+                "it needs {}, more than the device's {} heap",
+                crate::budget::size_text(size),
+                crate::budget::size_text(heap)
+            ),
+        });
+    }
+    Ok(())
+}
+
 /// An image, its memory and a view of all its mips.
 pub struct Image {
     device: Arc<DeviceShared>,
@@ -80,28 +104,13 @@ impl Image {
     /// Creates a named image and its default view. Errors name the image, its size and
     /// format, and the Vulkan result or allocator message.
     pub fn new(device: &Device, name: &str, desc: ImageDesc) -> Result<Image> {
-        Image::create(device, name, desc).map_err(|e| {
-            e.within(format!(
-                "image {name:?} ({}x{} {:?})",
-                desc.width, desc.height, desc.format
-            ))
-        })
+        Image::create(device, name, desc).map_err(|e| e.within(described(name, &desc)))
     }
 
     fn create(device: &Device, name: &str, desc: ImageDesc) -> Result<Image> {
         let mut image = Image::unbound(device, name, desc)?;
         let requirements = image.requirements();
-        let heap = device.memory_heap_bytes();
-        if requirements.size > heap {
-            return Err(CoreError::Allocation {
-                name: name.into(),
-                reason: format!(
-                    "it needs {}, more than the device's {} heap",
-                    crate::budget::size_text(requirements.size),
-                    crate::budget::size_text(heap)
-                ),
-            });
-        }
+        check_fits_heap(device, name, requirements.size)?;
         let allocation = device
             .allocator()
             .allocate(&AllocationCreateDesc {

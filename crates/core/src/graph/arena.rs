@@ -4,7 +4,7 @@
 use super::aliasing::{Lifetime, Placement};
 use crate::device::Device;
 use crate::error::Result;
-use crate::image::{Image, ImageDesc};
+use crate::image::{check_fits_heap, described, Image, ImageDesc};
 use crate::memory_block::MemoryBlock;
 
 /// The frame shape an arena serves: per image, its description and the positions of its
@@ -36,8 +36,12 @@ impl ImageArena {
         };
         let mut lifetimes = Vec::with_capacity(key.0.len());
         for (&(desc, first, last), name) in key.0.iter().zip(names) {
-            let image = Image::unbound(device, &format!("transient {name}"), desc)?;
+            let name = format!("transient {name}");
+            let image = Image::unbound(device, &name, desc)
+                .map_err(|e| e.within(described(&name, &desc)))?;
             let requirements = image.requirements();
+            check_fits_heap(device, &name, requirements.size)
+                .map_err(|e| e.within(described(&name, &desc)))?;
             lifetimes.push((
                 requirements.memory_type_bits,
                 Lifetime {
@@ -67,7 +71,9 @@ impl ImageArena {
                 alignment: group.iter().map(|l| l.alignment).max().unwrap_or(1),
                 memory_type_bits,
             };
-            let block = MemoryBlock::new(device, "transient images (aliased)", requirements)?;
+            let what = format!("the shared memory of {} transient images", members.len());
+            check_fits_heap(device, &what, placement.size)?;
+            let block = MemoryBlock::new(device, &what, requirements)?;
             let memory = block.raw;
             arena.memory.push(block);
             for (m, &i) in members.iter().enumerate() {

@@ -449,10 +449,7 @@ impl GraphExecutor {
         let arena_key = if key.0.is_empty() {
             None
         } else {
-            let (arena, created) = self
-                .pool
-                .acquire_arena(&self.device, &key, &names)
-                .map_err(|e| e.within(format!("the frame's transient images {names:?}")))?;
+            let (arena, created) = self.pool.acquire_arena(&self.device, &key, &names)?;
             let members: Vec<usize> = (0..graph.resources.len())
                 .filter(|&r| arena_index[r].is_some())
                 .collect();
