@@ -118,6 +118,9 @@ fn block_bytes(
     order: &[usize],
 ) -> Vec<u8> {
     let width = content.frame.width as usize;
+    if content.aovs.is_empty() && content.crypto.is_none() {
+        return beauty_block_bytes(&content.frame.beauty_rgba16f, width, rows, cols, order);
+    }
     let (part, layers, _) = band_layers(content, rows.clone());
     let rect = Rect {
         x: cols.start,
@@ -140,6 +143,30 @@ fn block_bytes(
                 FlatSamples::U32(v) => {
                     bytes.extend(v[samples.clone()].iter().flat_map(|u| u.to_ne_bytes()));
                 }
+            }
+        }
+    }
+    bytes
+}
+
+/// [`block_bytes`] of a file holding the beauty alone, straight from the GPU's interleaved
+/// `R16G16B16A16_SFLOAT` bytes (`order`: the beauty channel, 0..4 = R, G, B, A, of each file
+/// channel): the same bits, moved once.
+fn beauty_block_bytes(
+    rgba16f: &[u8],
+    width: usize,
+    rows: Range<usize>,
+    cols: Range<usize>,
+    order: &[usize],
+) -> Vec<u8> {
+    let mut bytes = vec![0u8; rows.len() * cols.len() * order.len() * 2];
+    let mut out = bytes.chunks_exact_mut(cols.len() * 2);
+    for y in rows {
+        let line = &rgba16f[(y * width + cols.start) * 8..(y * width + cols.end) * 8];
+        for (&c, samples) in order.iter().zip(out.by_ref()) {
+            for (sample, pixel) in samples.chunks_exact_mut(2).zip(line.chunks_exact(8)) {
+                let bits = u16::from_le_bytes([pixel[2 * c], pixel[2 * c + 1]]);
+                sample.copy_from_slice(&bits.to_ne_bytes());
             }
         }
     }
@@ -274,16 +301,18 @@ mod tests {
         }
     }
 
-    /// The file the whole-plane writer makes of `frame`: every AOV and Cryptomatte layer
-    /// decoded over the whole frame first.
+    /// The file the whole-plane writer makes of `frame`: every AOV and (when `aovs` has
+    /// them) Cryptomatte layer decoded over the whole frame first.
     fn whole_planes(path: &Path, frame: &Frame, aovs: &[Aov], format: ExrFormat) {
         let mut header = header();
         let mut layers = crate::capture::aov_layers(frame, aovs);
         let (w, h) = (frame.width as usize, frame.height as usize);
-        let (crypto, attributes) =
-            cryptomatte_layers(frame.ids.as_deref().unwrap_or(&[]), &names(), w, h, 1);
-        layers.extend(crypto);
-        header.attributes.extend(attributes);
+        if aovs.contains(&Aov::Cryptomatte) {
+            let (crypto, attributes) =
+                cryptomatte_layers(frame.ids.as_deref().unwrap_or(&[]), &names(), w, h, 1);
+            layers.extend(crypto);
+            header.attributes.extend(attributes);
+        }
         write_exr_with_halves(
             path,
             frame.width,
@@ -303,6 +332,7 @@ mod tests {
         // 37 rows: ZIP's and PIZ's blocks of 16 and 32 lines end with a partial one.
         let frame = frame(29, 37);
         let names = names();
+        // The last: the beauty alone, whose blocks are made straight from its bytes.
         let aov_sets: [&[Aov]; 3] = [&Aov::ALL, &[Aov::Normal, Aov::Albedo], &[]];
         for aovs in aov_sets {
             for compression in [
@@ -322,7 +352,7 @@ mod tests {
                     let content = StreamedExr {
                         frame: &frame,
                         aovs,
-                        crypto: Some(&names),
+                        crypto: aovs.contains(&Aov::Cryptomatte).then_some(&names),
                     };
                     write_exr_streamed(&b, &content, format, &header()).unwrap();
                     let (a, b) = (std::fs::read(a).unwrap(), std::fs::read(b).unwrap());

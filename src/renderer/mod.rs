@@ -49,7 +49,13 @@ pub struct Renderer {
     executor: GraphExecutor,
     /// The rig as the host set it (before culling against the posed bounds).
     rig: LightRig,
+    /// Byte buffers of frames given back ([`Renderer::recycle`]), reused by the next
+    /// frames' readback copies.
+    spare: Vec<Vec<u8>>,
 }
+
+/// How many given-back buffers a renderer keeps for reuse.
+const MAX_SPARE_BUFFERS: usize = 8;
 
 /// The uploaded scene and the pipelines of its passes (apart from the executor, so a graph
 /// can borrow them while the executor runs it).
@@ -378,6 +384,7 @@ impl Renderer {
             },
             executor: GraphExecutor::new(device)?,
             rig: LightRig::default(),
+            spare: Vec::new(),
         })
     }
 
@@ -447,6 +454,28 @@ impl Renderer {
         self.executor.pooled_bytes()
     }
 
+    /// Gives a frame's byte buffers back once the caller is done with it: the next frames
+    /// copy their readbacks into them instead of new allocations (a capture loop that hands
+    /// each written frame back allocates no frame memory in steady state). Keeps at most a
+    /// few buffers.
+    pub fn recycle(&mut self, frame: Frame) {
+        let gbuffer = frame.gbuffer.map(|g| {
+            let mut buffers = g.targets;
+            buffers.push(g.stencil);
+            buffers
+        });
+        let buffers = std::iter::once(frame.beauty_rgba16f)
+            .chain(frame.display)
+            .chain(gbuffer.into_iter().flatten())
+            .filter(|b| b.capacity() > 0);
+        for buffer in buffers {
+            if self.spare.len() >= MAX_SPARE_BUFFERS {
+                break;
+            }
+            self.spare.push(buffer);
+        }
+    }
+
     /// The estimated device memory of a frame of `request` as [`Renderer::render`] runs
     /// it: its transient images (G-buffer, depths, HDR and post images) and readback buffers
     /// at the rendered size. Allocates nothing. The shadow map is not among them: the
@@ -473,21 +502,30 @@ impl Renderer {
             request,
         )?;
         let (beauty_id, display_id) = (ids.beauty, ids.display);
-        let beauty_rgba16f = out.take_readback(beauty_id);
+        let spare = &mut self.spare;
+        let mut take = |out: &mut sumi_core::graph::FrameOutput<'_>, id| {
+            let size = out.readback(id).len();
+            let buffer = spare
+                .iter()
+                .position(|b| b.capacity() >= size)
+                .map_or_else(Vec::new, |i| spare.swap_remove(i));
+            out.take_readback_into(id, buffer)
+        };
+        let beauty_rgba16f = take(&mut out, beauty_id);
         let gbuffer = ids.gbuffer.map(|(targets, depth, stencil)| GBufferData {
             targets: targets
                 .iter()
-                .map(|id| id.map_or_else(Vec::new, |id| out.take_readback(id)))
+                .map(|id| id.map_or_else(Vec::new, |id| take(&mut out, id)))
                 .collect(),
             depth: floats(out.readback(depth)),
-            stencil: stencil.map_or_else(Vec::new, |id| out.take_readback(id)),
+            stencil: stencil.map_or_else(Vec::new, |id| take(&mut out, id)),
             emissive_factors: emissive_factors(&self.state.gpu),
         });
         Ok(Frame {
             width: request.width,
             height: request.height,
             beauty_rgba16f,
-            display: display_id.map(|id| out.take_readback(id)),
+            display: display_id.map(|id| take(&mut out, id)),
             ids: ids.ids.map(|id| {
                 out.take_readback(id)
                     .chunks_exact(8)

@@ -75,7 +75,9 @@ pub fn run(
         },
         output: sumi_post::OutputParams::default(),
     };
-    let request = FrameRequest::new(w, h);
+    // As `sumi render` writing EXR: no display image (only PNG output and previews make it).
+    let mut request = FrameRequest::new(w, h);
+    request.post.output.enabled = false;
 
     // Startup: device, load, upload, pipelines, first frame, first file written.
     let start = Instant::now();
@@ -104,7 +106,8 @@ pub fn run(
     for f in 0..frames {
         renderer.set_view(&turntable_view(&renderer, f, frames, w, h))?;
         pose(&mut renderer, f)?;
-        std::hint::black_box(renderer.render(&request)?);
+        let frame = std::hint::black_box(renderer.render(&request)?);
+        renderer.recycle(frame);
     }
     let render_fps = frames as f64 / render_only.elapsed().as_secs_f64();
 
@@ -113,6 +116,9 @@ pub fn run(
     for f in 0..frames {
         renderer.set_view(&turntable_view(&renderer, f, frames, w, h))?;
         pose(&mut renderer, f)?;
+        for written in writer.written_frames() {
+            renderer.recycle(written);
+        }
         let frame = renderer.render(&request)?;
         writer.push(job(dir.join(format!("turn_{f:04}.exr")), frame))?;
     }

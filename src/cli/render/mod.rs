@@ -317,6 +317,9 @@ fn render_frames(args: &RenderArgs, frames: &[u32], paths: &[PathBuf]) -> Result
                 let pose = player.pose_at(renderer.scene(), view.time, target)?;
                 renderer.set_pose(&pose)?;
             }
+            for written in writer.written_frames() {
+                renderer.recycle(written);
+            }
             let rendered = renderer.render(&request)?;
             let header = ExrHeader {
             world_to_camera: view.view.to_cols_array(),

@@ -4,7 +4,7 @@
 
 use anyhow::{anyhow, Context, Result};
 use std::path::PathBuf;
-use std::sync::mpsc::{sync_channel, SyncSender};
+use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
 use std::sync::Arc;
 use std::thread::JoinHandle;
 use sumi::capture::cryptomatte::{cryptomatte_layers, CryptoNames};
@@ -44,9 +44,13 @@ pub struct Encoding {
     pub output: OutputParams,
 }
 
+/// Written frames the writer holds for the renderer to take back (`Writer::written_frames`).
+const RETURNED_FRAMES: usize = 4;
+
 /// A writer thread and the queue feeding it (two frames deep), and the thread that commits
 /// the written files in order (two frames deep).
 pub struct Writer {
+    returned: Receiver<Frame>,
     sender: Option<SyncSender<WriteJob>>,
     thread: Option<JoinHandle<Result<()>>>,
     committer: Option<JoinHandle<Result<()>>>,
@@ -132,6 +136,7 @@ impl Writer {
     /// (written or committed) no later frame's file appears.
     pub fn start(encoding: Encoding) -> Result<Writer> {
         let (sender, receiver) = sync_channel::<WriteJob>(2);
+        let (give_back, returned) = sync_channel::<Frame>(RETURNED_FRAMES);
         let (commits, written) = sync_channel::<Vec<PendingFile>>(2);
         let committer = std::thread::Builder::new()
             .name("sumi-commit".into())
@@ -154,15 +159,24 @@ impl Writer {
                         // The committer failed: its error is the one to report.
                         break;
                     }
+                    // Nobody taking them back (or too many waiting) just drops the frame.
+                    let _ = give_back.try_send(job.frame);
                 }
                 Ok(())
             })
             .context("cannot start the writer thread")?;
         Ok(Writer {
+            returned,
             sender: Some(sender),
             thread: Some(thread),
             committer: Some(committer),
         })
+    }
+
+    /// The frames written since the last call, for [`sumi::Renderer::recycle`]: their
+    /// buffers take the next frames' readbacks.
+    pub fn written_frames(&self) -> impl Iterator<Item = Frame> + '_ {
+        self.returned.try_iter()
     }
 
     /// Queues a frame (blocks while two frames are already waiting).

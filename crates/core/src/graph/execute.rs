@@ -150,15 +150,35 @@ impl FrameOutput<'_> {
     /// of the frame alive: its image is freed as soon as its texels are copied, and the
     /// readback reads as empty afterwards. Otherwise a copy of [`FrameOutput::readback`].
     pub fn take_readback(&mut self, id: ReadbackId) -> Vec<u8> {
+        self.take_readback_into(id, Vec::new())
+    }
+
+    /// [`FrameOutput::take_readback`] into `buffer`'s memory where the bytes are copied:
+    /// a buffer that held an earlier frame's readback takes the copy without new pages (no
+    /// allocation, no page faults for the frame's largest copies).
+    pub fn take_readback_into(&mut self, id: ReadbackId, mut buffer: Vec<u8>) -> Vec<u8> {
         match &mut self.executor.readbacks[id.0] {
-            ReadbackSlot::Detached { image, packed } => {
-                let bytes = packed
-                    .take()
-                    .unwrap_or_else(|| image.as_ref().map_or(&[][..], image_bytes).to_vec());
+            ReadbackSlot::Detached {
+                image,
+                packed: Some(bytes),
+            } => {
                 *image = None;
-                bytes
+                std::mem::take(bytes)
             }
-            _ => self.readback(id).to_vec(),
+            ReadbackSlot::Detached {
+                image,
+                packed: None,
+            } => {
+                buffer.clear();
+                buffer.extend_from_slice(image.as_ref().map_or(&[][..], image_bytes));
+                *image = None;
+                buffer
+            }
+            _ => {
+                buffer.clear();
+                buffer.extend_from_slice(self.readback(id));
+                buffer
+            }
         }
     }
 }

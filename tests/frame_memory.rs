@@ -1,7 +1,9 @@
-//! Transient images sharing memory (`GraphExecutor::alias_memory`), on lavapipe with the
-//! validation layers: the demo character's deferred frame with the shadow map, every post
-//! pass and every read-back target is the same with shared memory as with memory per image,
-//! holds less memory, and is free of synchronization hazards.
+//! How frames use memory, on lavapipe with the validation layers. Transient images sharing
+//! memory (`GraphExecutor::alias_memory`): the demo character's deferred frame with the
+//! shadow map, every post pass and every read-back target is the same with shared memory as
+//! with memory per image, holds less memory, and is free of synchronization hazards. Frames
+//! given back (`Renderer::recycle`): the next frame's readbacks are copied into their
+//! buffers, with the same bytes.
 
 mod common;
 
@@ -26,12 +28,10 @@ fn outputs(frame: &Frame) -> Vec<Vec<u8>> {
     all
 }
 
-#[test]
-fn a_frame_with_shared_transient_memory_equals_one_with_memory_per_image() {
+fn demo_renderer(device: &sumi_core::Device) -> Renderer {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/demo.glb");
     let scene = load(&path, None, &Limits::default()).unwrap();
-    let device = common::validated_device();
-    let mut renderer = Renderer::new(&device, scene).unwrap();
+    let mut renderer = Renderer::new(device, scene).unwrap();
     let camera = renderer.scene().cameras.first().unwrap().clone();
     renderer
         .set_view(&View::from_camera(&camera, SIZE, SIZE))
@@ -42,6 +42,13 @@ fn a_frame_with_shared_transient_memory_equals_one_with_memory_per_image() {
         ..ShadowSettings::default()
     });
     renderer.set_lights(&rig).unwrap();
+    renderer
+}
+
+#[test]
+fn a_frame_with_shared_transient_memory_equals_one_with_memory_per_image() {
+    let device = common::validated_device();
+    let mut renderer = demo_renderer(&device);
     let request = FrameRequest {
         gbuffer: true,
         ..FrameRequest::new(SIZE, SIZE)
@@ -73,6 +80,36 @@ fn a_frame_with_shared_transient_memory_equals_one_with_memory_per_image() {
     assert!(
         shared_bytes < separate_bytes,
         "shared memory holds less: {shared_bytes} bytes against {separate_bytes}"
+    );
+    common::assert_clean(&device);
+    drop(renderer);
+    common::drop_and_assert_clean(device);
+}
+
+#[test]
+fn a_frame_given_back_lends_its_buffers_to_the_next_frame() {
+    let device = common::validated_device();
+    let mut renderer = demo_renderer(&device);
+    let request = FrameRequest {
+        gbuffer: true,
+        ..FrameRequest::new(SIZE, SIZE)
+    };
+    let first = renderer.render(&request).unwrap();
+    let expected = outputs(&first);
+    let beauty = first.beauty_rgba16f.as_ptr();
+    renderer.recycle(first);
+    let second = renderer.render(&request).unwrap();
+    assert_eq!(
+        outputs(&second),
+        expected,
+        "the same bytes in reused buffers"
+    );
+    let reused = std::iter::once(&second.beauty_rgba16f)
+        .chain(second.gbuffer.iter().flat_map(|g| &g.targets))
+        .any(|b| b.as_ptr() == beauty);
+    assert!(
+        reused,
+        "the first frame's beauty buffer took one of the copies"
     );
     common::assert_clean(&device);
     drop(renderer);
