@@ -242,6 +242,9 @@ pub fn run_model(
             let camera = &run.cameras[v];
             let view = views::view(camera, &bounds, front, n, w * ss, h * ss);
             renderer.set_view(&view)?;
+            for written in writer.written_frames() {
+                renderer.recycle(written);
+            }
             let frame = renderer.render(&request)?;
             let stem = format!("{model_dir}/{pose_dir}/v{v:04}");
             let mut settings = format!(

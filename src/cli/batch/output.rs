@@ -9,6 +9,7 @@ use anyhow::{anyhow, Context, Result};
 use std::path::PathBuf;
 use std::sync::mpsc::{channel, sync_channel, Receiver, SyncSender};
 use std::thread::JoinHandle;
+use sumi::Frame;
 
 /// One item's files to write.
 pub struct ItemFiles {
@@ -24,8 +25,13 @@ pub struct ItemFiles {
     pub entry: Entry,
 }
 
-fn write_item(item: ItemFiles, encoding: Encoding) -> Result<Entry> {
+/// Written frames held for the render thread to take back (`ItemWriter::written_frames`).
+const RETURNED_FRAMES: usize = 4;
+
+fn write_item(item: ItemFiles, encoding: Encoding, give_back: &SyncSender<Frame>) -> Result<Entry> {
     write_job(&item.frame, encoding)?;
+    // Nobody taking it back (or too many waiting) just drops the frame.
+    let _ = give_back.try_send(item.frame.frame);
     let (path, text) = &item.sidecar;
     sumi::capture::write_atomically(path, |f| {
         use std::io::Write;
@@ -48,6 +54,7 @@ fn write_item(item: ItemFiles, encoding: Encoding) -> Result<Entry> {
 pub struct ItemWriter {
     sender: Option<SyncSender<ItemFiles>>,
     finished: Receiver<Result<Entry>>,
+    returned: Receiver<Frame>,
     thread: Option<JoinHandle<()>>,
 }
 
@@ -56,11 +63,12 @@ impl ItemWriter {
     pub fn start(encoding: Encoding) -> Result<ItemWriter> {
         let (sender, receiver) = sync_channel::<ItemFiles>(2);
         let (done, finished) = channel();
+        let (give_back, returned) = sync_channel::<Frame>(RETURNED_FRAMES);
         let thread = std::thread::Builder::new()
             .name("sumi-batch-writer".into())
             .spawn(move || {
                 for item in receiver {
-                    let result = write_item(item, encoding);
+                    let result = write_item(item, encoding, &give_back);
                     let failed = result.is_err();
                     if done.send(result).is_err() || failed {
                         return;
@@ -71,6 +79,7 @@ impl ItemWriter {
         Ok(ItemWriter {
             sender: Some(sender),
             finished,
+            returned,
             thread: Some(thread),
         })
     }
@@ -84,6 +93,11 @@ impl ItemWriter {
         sender
             .send(item)
             .map_err(|_| anyhow!("the batch writer thread stopped"))
+    }
+
+    /// The frames written since the last call, for [`sumi::Renderer::recycle`].
+    pub fn written_frames(&self) -> impl Iterator<Item = Frame> + '_ {
+        self.returned.try_iter()
     }
 
     /// The entries of the items written since the last call (an error if a write failed).
