@@ -44,13 +44,20 @@ float shadow_lookup(sampler2D shadow_map, LightingParams params, vec3 p, vec3 n)
     }
     ivec2 size = textureSize(shadow_map, 0);
     ivec2 center = ivec2(uv * vec2(size));
-    float lit = 0.0;
-    for (int dy = -1; dy <= 1; dy++) {
-        for (int dx = -1; dx <= 1; dx++) {
-            ivec2 q = clamp(center + ivec2(dx, dy), ivec2(0), size - 1);
-            lit += (s.z - params.shadow.y <= texelFetch(shadow_map, q, 0).r) ? 1.0 : 0.0;
-        }
-    }
+    // The 3x3 texels around `center` (indices clamped to the map) from four gathers of the
+    // 2x2 blocks whose top-left texels are center + (-1 | +1, -1 | +1): the sampler clamps
+    // to the edge, so a gather at the blocks' shared corner reads exactly those texels.
+    // Gather order: x (i0, j1), y (i1, j1), z (i1, j0), w (i0, j0); the blocks' texels
+    // beyond the 3x3 are left out. Four texture reads instead of nine.
+    vec2 texel = 1.0 / vec2(size);
+    float depth = s.z - params.shadow.y;
+    vec2 corner = vec2(center);
+    vec4 top_left = step(depth, textureGather(shadow_map, corner * texel));
+    vec4 top_right = step(depth, textureGather(shadow_map, (corner + vec2(2.0, 0.0)) * texel));
+    vec4 bottom_left = step(depth, textureGather(shadow_map, (corner + vec2(0.0, 2.0)) * texel));
+    vec4 bottom_right = step(depth, textureGather(shadow_map, (corner + vec2(2.0)) * texel));
+    float lit = dot(top_left, vec4(1.0)) + top_right.x + top_right.w + bottom_left.z
+        + bottom_left.w + bottom_right.w;
     float pcf = lit / 9.0;
     float edge = params.shadow.x;
     return edge > 0.0 ? smoothstep(0.5 - edge, 0.5 + edge, pcf) : step(0.5, pcf);

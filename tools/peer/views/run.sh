@@ -5,12 +5,13 @@
 # readbacks per view in headless Chromium on lavapipe (tools/peer/views/views.js).
 # Run from the project root after `cargo build --release` and the peer's first run
 # (`bash ../shared/peer/run.sh --shots=godette:full --backends=vulkan --frames=1 --warm=0`).
-# Usage: bash tools/peer/views/run.sh [runs] [views]
+# Usage: bash tools/peer/views/run.sh [runs] [views]   (SUMI_BIN: another sumi binary to time)
 # sumi's second figure is the rate once started: (3 x views - views) / (t(3 x views) - t(views)).
 set -euo pipefail
 RUNS=${1:-3}
 VIEWS=${2:-8}
 WORK=${PEER_WORK:-target/peer}
+BIN=${SUMI_BIN:-target/release/sumi}
 [ -f "$WORK/node_modules/@pixiv/three-vrm/package.json" ] || {
   echo "run the peer once first: bash ../shared/peer/run.sh --shots=godette:full --backends=vulkan --frames=1 --warm=0" >&2
   exit 1
@@ -36,7 +37,7 @@ seconds() {
   rm -rf "$tmp/out"
   local start end
   start=$(date +%s.%N)
-  SUMI_VALIDATION=0 target/release/sumi batch "$1" >/dev/null 2>&1
+  SUMI_VALIDATION=0 "$BIN" batch "$1" >/dev/null 2>&1
   end=$(date +%s.%N)
   echo "$end - $start" | bc
 }
