@@ -76,6 +76,14 @@ mod tests {
             "{names:?}"
         );
         assert!(!names.contains(&"shadow map"), "{names:?}");
+        // Sharing memory by lifetime: the edge segments (8 bytes a pixel, born at the edge
+        // pass) take the memory of the toon target and the hair depth (4 + 4, dead by then).
+        assert!(
+            estimate.shared_image_bytes + pixels * 8 <= estimate.image_bytes() + (1 << 20),
+            "{} shared of {}",
+            estimate.shared_image_bytes,
+            estimate.image_bytes()
+        );
         // The beauty (RGBA16F) and the display image (RGBA8) are read back.
         assert_eq!(estimate.readback_bytes, pixels * (8 + 4));
         let formats = |f| estimate.images.iter().filter(|i| i.format == f).count();

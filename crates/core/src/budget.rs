@@ -98,6 +98,10 @@ pub struct MemoryEstimate {
     pub buffer_bytes: u64,
     /// Readback buffers (host-visible copies of what the frame reads back), in bytes.
     pub readback_bytes: u64,
+    /// Bytes the images need once those not read back share memory by their lifetimes,
+    /// as the executor places them (`GraphExecutor::alias_memory`); the read-back images
+    /// count whole (a CPU device reads them in place, in memory of their own).
+    pub shared_image_bytes: u64,
 }
 
 impl MemoryEstimate {
@@ -106,9 +110,10 @@ impl MemoryEstimate {
         self.images.iter().map(|i| i.bytes).sum()
     }
 
-    /// Bytes of everything: images, buffers and readbacks.
+    /// Bytes of everything: images (sharing memory as the executor places them), buffers
+    /// and readbacks.
     pub fn total(&self) -> u64 {
-        self.image_bytes() + self.buffer_bytes + self.readback_bytes
+        self.shared_image_bytes + self.buffer_bytes + self.readback_bytes
     }
 
     /// The image with the longest side.
@@ -237,6 +242,7 @@ mod tests {
             images: vec![image("hdr", vk::Format::R16G16B16A16_SFLOAT, 16384, 16384)],
             buffer_bytes: 0,
             readback_bytes: 16384 * 16384 * 8,
+            shared_image_bytes: 16384 * 16384 * 8,
         };
         assert_eq!(estimate.total(), 4 << 30);
         let e = check_budget(&estimate, &LAVAPIPE, 0).unwrap_err();
@@ -246,6 +252,7 @@ mod tests {
         );
         let small = MemoryEstimate {
             images: vec![image("hdr", vk::Format::R16G16B16A16_SFLOAT, 1024, 1024)],
+            shared_image_bytes: 1024 * 1024 * 8,
             ..Default::default()
         };
         assert!(check_budget(&small, &LAVAPIPE, 1 << 30).is_ok());

@@ -1,6 +1,7 @@
 //! The device memory a graph's frame allocates: its transient images and buffers and the
 //! readback buffers of what it reads back, before anything is allocated.
 
+use super::aliasing::{Lifetime, Placement};
 use super::builder::{RenderGraph, ResourceKind};
 use super::compile::compile;
 use super::execute::readback_region_size;
@@ -8,32 +9,52 @@ use crate::budget::{memory_texel_size, EstimatedImage, MemoryEstimate};
 use crate::error::Result;
 use crate::image::ImageDesc;
 
+/// The offset alignment the estimate gives each shared image (drivers ask 4 to 64 KiB).
+const ESTIMATE_ALIGNMENT: u64 = 64 << 10;
+
 impl RenderGraph<'_> {
     /// Estimates the device memory this graph's frame allocates: every transient image the
     /// compiled graph keeps (width x height x [`memory_texel_size`]), every transient buffer,
     /// and a readback buffer for each readback. Culled resources are not counted; imported
-    /// ones belong to the host. Nothing is allocated.
+    /// ones belong to the host. The images that are not read back share memory by their
+    /// lifetimes ([`MemoryEstimate::shared_image_bytes`], with a 64 KiB alignment each).
+    /// Nothing is allocated.
     pub fn memory_estimate(&self) -> Result<MemoryEstimate> {
         let compiled = compile(self)?;
         let mut estimate = MemoryEstimate::default();
+        let mut shared = Vec::new();
         for (r, node) in self.resources.iter().enumerate() {
             if !compiled.used[r] {
                 continue;
             }
             match &node.kind {
-                ResourceKind::TransientImage(t) => estimate.images.push(EstimatedImage {
-                    name: node.name.clone(),
-                    format: t.format,
-                    width: t.width,
-                    height: t.height,
-                    bytes: u64::from(t.width)
+                ResourceKind::TransientImage(t) => {
+                    let bytes = u64::from(t.width)
                         * u64::from(t.height)
-                        * u64::from(memory_texel_size(t.format)),
-                }),
+                        * u64::from(memory_texel_size(t.format));
+                    estimate.images.push(EstimatedImage {
+                        name: node.name.clone(),
+                        format: t.format,
+                        width: t.width,
+                        height: t.height,
+                        bytes,
+                    });
+                    let read_back = self.readbacks.iter().any(|(x, _)| x.0 as usize == r);
+                    match compiled.lifetimes[r] {
+                        Some((first, last)) if !read_back => shared.push(Lifetime {
+                            size: bytes,
+                            alignment: ESTIMATE_ALIGNMENT,
+                            first,
+                            last,
+                        }),
+                        _ => estimate.shared_image_bytes += bytes,
+                    }
+                }
                 ResourceKind::TransientBuffer { size } => estimate.buffer_bytes += size,
                 _ => {}
             }
         }
+        estimate.shared_image_bytes += Placement::of(&shared).size;
         for &(resource, region) in &self.readbacks {
             let desc = match &self.resources[resource.0 as usize].kind {
                 ResourceKind::TransientImage(t) => {
@@ -104,7 +125,10 @@ mod tests {
         assert_eq!(e.images.len(), 8, "the culled image is not counted");
         assert_eq!(e.image_bytes(), pixels * (6 * 4 + 8 + 8));
         assert_eq!(e.readback_bytes, pixels * (8 + 1));
-        assert_eq!(e.total(), pixels * (6 * 4 + 8 + 8 + 8 + 1));
+        // Nothing dies before another image is born: no memory is shared.
+        assert!(e.shared_image_bytes >= e.image_bytes());
+        assert!(e.shared_image_bytes < e.image_bytes() + 8 * ESTIMATE_ALIGNMENT);
+        assert_eq!(e.total(), e.shared_image_bytes + pixels * (8 + 1));
         assert_eq!(e.largest_image().map(|i| i.width), Some(w));
     }
 }
