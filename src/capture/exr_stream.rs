@@ -10,6 +10,7 @@ use super::data_window::{DataWindow, Rect};
 use super::exr_layers::{exr_image, file_channels, finish_exr, ExrFormat, ExrHeader};
 use crate::renderer::{Frame, GBufferData};
 use anyhow::{Context, Result};
+use exr::block::chunk::{Chunk, CompressedBlock, CompressedScanLineBlock};
 use exr::block::writer::ChunksWriter;
 use exr::prelude::*;
 use std::ops::Range;
@@ -216,9 +217,32 @@ pub fn write_exr_streamed(
             let (w, h) = (index.pixel_size.width(), index.pixel_size.height());
             block_bytes(content, y..y + h, x..x + w, &order)
         });
-        chunks
-            .on_progress(|_| ())
-            .compress_all_blocks_sequential(&meta, blocks)
+        if format.compression != super::ExrCompression::Rle || cfg!(target_endian = "big") {
+            return chunks
+                .on_progress(|_| ())
+                .compress_all_blocks_sequential(&meta, blocks);
+        }
+        // RLE through `exr_rle` (the crate's bytes, faster); stored raw when that is not
+        // smaller, as the crate does.
+        for (index, block) in blocks {
+            let compressed = super::exr_rle::compress(&block.data);
+            let pixels = if compressed.len() < block.data.len() {
+                compressed
+            } else {
+                block.data
+            };
+            let y = rect.y + block.index.pixel_position.y();
+            let chunk = Chunk {
+                layer_index: block.index.layer,
+                compressed_block: CompressedBlock::ScanLine(CompressedScanLineBlock {
+                    y_coordinate: i32::try_from(y)
+                        .map_err(|_| exr::error::Error::Invalid("block position".into()))?,
+                    compressed_pixels_le: pixels,
+                }),
+            };
+            chunks.write_chunk(index, chunk)?;
+        }
+        Ok(())
     })
     .map_err(super::exr_error)
     .with_context(|| format!("{}: cannot write OpenEXR", path.display()))?;

@@ -11,6 +11,7 @@ pub mod cryptomatte;
 mod data_window;
 mod exr_header_order;
 mod exr_layers;
+mod exr_rle;
 mod exr_stream;
 
 pub use aov::{
