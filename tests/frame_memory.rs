@@ -45,14 +45,19 @@ fn demo_renderer(device: &sumi_core::Device) -> Renderer {
     renderer
 }
 
+/// The default frame with every G-buffer target read back.
+fn gbuffer_request() -> FrameRequest {
+    FrameRequest {
+        gbuffer: true,
+        ..FrameRequest::new(SIZE, SIZE)
+    }
+}
+
 #[test]
 fn a_frame_with_shared_transient_memory_equals_one_with_memory_per_image() {
     let device = common::validated_device();
     let mut renderer = demo_renderer(&device);
-    let request = FrameRequest {
-        gbuffer: true,
-        ..FrameRequest::new(SIZE, SIZE)
-    };
+    let request = gbuffer_request();
     let mut render = |alias: bool| {
         renderer.alias_transient_memory(alias);
         let frame = renderer.render(&request).unwrap();
@@ -90,10 +95,7 @@ fn a_frame_with_shared_transient_memory_equals_one_with_memory_per_image() {
 fn a_frame_given_back_lends_its_buffers_to_the_next_frame() {
     let device = common::validated_device();
     let mut renderer = demo_renderer(&device);
-    let request = FrameRequest {
-        gbuffer: true,
-        ..FrameRequest::new(SIZE, SIZE)
-    };
+    let request = gbuffer_request();
     let first = renderer.render(&request).unwrap();
     let expected = outputs(&first);
     let beauty = first.beauty_rgba16f.as_ptr();
