@@ -150,6 +150,26 @@ fn block_bytes(
     bytes
 }
 
+/// Rows made at once for blocks of fewer lines (RLE and uncompressed blocks are one line
+/// each), so the layers of those rows are decoded once, not once per line.
+const BAND_ROWS: usize = 16;
+
+/// The block bytes of the rows last made together ([`block_bytes`] of `rows`).
+#[derive(Default)]
+struct Band {
+    rows: Range<usize>,
+    bytes: Vec<u8>,
+}
+
+impl Band {
+    /// The bytes of `rows` (inside the band): whole lines, each holding every channel.
+    fn lines(&self, rows: Range<usize>) -> &[u8] {
+        let line = self.bytes.len() / self.rows.len().max(1);
+        let start = (rows.start - self.rows.start) * line;
+        &self.bytes[start..start + rows.len() * line]
+    }
+}
+
 /// [`block_bytes`] of a file holding the beauty alone, straight from the GPU's interleaved
 /// `R16G16B16A16_SFLOAT` bytes (`order`: the beauty channel, 0..4 = R, G, B, A, of each file
 /// channel): the same bits, moved once.
@@ -209,13 +229,25 @@ pub fn write_exr_streamed(
         .collect();
     let mut file = std::io::Cursor::new(Vec::new());
     exr::block::write(&mut file, headers, true, |meta, chunks| {
+        let mut band = Band::default();
         let blocks = meta.collect_ordered_block_data(|index| {
             let (x, y) = (
                 rect.x + index.pixel_position.x(),
                 rect.y + index.pixel_position.y(),
             );
             let (w, h) = (index.pixel_size.width(), index.pixel_size.height());
-            block_bytes(content, y..y + h, x..x + w, &order)
+            let beauty_only = content.aovs.is_empty() && content.crypto.is_none();
+            if h >= BAND_ROWS || beauty_only {
+                return block_bytes(content, y..y + h, x..x + w, &order);
+            }
+            if !(band.rows.start <= y && y + h <= band.rows.end) {
+                let end = (y + BAND_ROWS).min(rect.y + rect.height).max(y + h);
+                band = Band {
+                    bytes: block_bytes(content, y..end, x..x + w, &order),
+                    rows: y..end,
+                };
+            }
+            band.lines(y..y + h).to_vec()
         });
         if format.compression != super::ExrCompression::Rle || cfg!(target_endian = "big") {
             return chunks
