@@ -27,6 +27,13 @@ pub struct StreamedExr<'a> {
     pub crypto: Option<&'a CryptoNames>,
 }
 
+impl StreamedExr<'_> {
+    /// Whether the file holds the beauty alone (no AOV or Cryptomatte layer).
+    fn beauty_only(&self) -> bool {
+        self.aovs.is_empty() && self.crypto.is_none()
+    }
+}
+
 /// Rows per band when finding the data window.
 const SCAN_ROWS: usize = 16;
 
@@ -119,7 +126,7 @@ fn block_bytes(
     order: &[usize],
 ) -> Vec<u8> {
     let width = content.frame.width as usize;
-    if content.aovs.is_empty() && content.crypto.is_none() {
+    if content.beauty_only() {
         return beauty_block_bytes(&content.frame.beauty_rgba16f, width, rows, cols, order);
     }
     let (part, layers, _) = band_layers(content, rows.clone());
@@ -230,13 +237,13 @@ pub fn write_exr_streamed(
     let mut file = std::io::Cursor::new(Vec::new());
     exr::block::write(&mut file, headers, true, |meta, chunks| {
         let mut band = Band::default();
+        let beauty_only = content.beauty_only();
         let blocks = meta.collect_ordered_block_data(|index| {
             let (x, y) = (
                 rect.x + index.pixel_position.x(),
                 rect.y + index.pixel_position.y(),
             );
             let (w, h) = (index.pixel_size.width(), index.pixel_size.height());
-            let beauty_only = content.aovs.is_empty() && content.crypto.is_none();
             if h >= BAND_ROWS || beauty_only {
                 return block_bytes(content, y..y + h, x..x + w, &order);
             }

@@ -4,7 +4,7 @@
 //! once every file of the item is in place.
 
 use super::manifest::{sha256_of, Entry, OutputFile};
-use crate::cli::render::writer::{write_job, Encoding, WriteJob};
+use crate::cli::render::writer::{write_job, Encoding, WriteJob, RETURNED_FRAMES};
 use anyhow::{anyhow, Context, Result};
 use std::path::PathBuf;
 use std::sync::mpsc::{channel, sync_channel, Receiver, SyncSender};
@@ -24,9 +24,6 @@ pub struct ItemFiles {
     /// The item's manifest entry, its outputs to be filled in.
     pub entry: Entry,
 }
-
-/// Written frames held for the render thread to take back (`ItemWriter::written_frames`).
-const RETURNED_FRAMES: usize = 4;
 
 fn write_item(item: ItemFiles, encoding: Encoding, give_back: &SyncSender<Frame>) -> Result<Entry> {
     write_job(&item.frame, encoding)?;

@@ -44,8 +44,9 @@ pub struct Encoding {
     pub output: OutputParams,
 }
 
-/// Written frames the writer holds for the renderer to take back (`Writer::written_frames`).
-const RETURNED_FRAMES: usize = 4;
+/// Written frames a writer holds for the renderer to take back (`Writer::written_frames`,
+/// the batch's `ItemWriter::written_frames`); more are dropped.
+pub const RETURNED_FRAMES: usize = 4;
 
 /// A writer thread and the queue feeding it (two frames deep), and the thread that commits
 /// the written files in order (two frames deep).

@@ -34,14 +34,14 @@ impl ImageArena {
             predecessors: vec![Vec::new(); key.0.len()],
             memory: Vec::new(),
         };
+        let names: Vec<String> = names.iter().map(|n| format!("transient {n}")).collect();
         let mut lifetimes = Vec::with_capacity(key.0.len());
-        for (&(desc, first, last), name) in key.0.iter().zip(names) {
-            let name = format!("transient {name}");
-            let image = Image::unbound(device, &name, desc)
-                .map_err(|e| e.within(described(&name, &desc)))?;
+        for (&(desc, first, last), name) in key.0.iter().zip(&names) {
+            let image =
+                Image::unbound(device, name, desc).map_err(|e| e.within(described(name, &desc)))?;
             let requirements = image.requirements();
-            check_fits_heap(device, &name, requirements.size)
-                .map_err(|e| e.within(described(&name, &desc)))?;
+            check_fits_heap(device, name, requirements.size)
+                .map_err(|e| e.within(described(name, &desc)))?;
             lifetimes.push((
                 requirements.memory_type_bits,
                 Lifetime {
@@ -77,8 +77,7 @@ impl ImageArena {
             let memory = block.raw;
             arena.memory.push(block);
             for (m, &i) in members.iter().enumerate() {
-                let name = format!("transient {}", names[i]);
-                arena.images[i].bind(device, &name, memory, placement.offsets[m])?;
+                arena.images[i].bind(device, &names[i], memory, placement.offsets[m])?;
             }
         }
         Ok(arena)

@@ -452,6 +452,7 @@ impl GraphExecutor {
         // The transient images that share memory: all but those read in place, whose
         // memory is the host's.
         let mut arena_index = vec![None; graph.resources.len()];
+        let mut members = Vec::new();
         let mut key = ArenaKey(Vec::new());
         let mut names = Vec::new();
         for (r, node) in graph.resources.iter().enumerate() {
@@ -462,43 +463,36 @@ impl GraphExecutor {
                 in_place[r],
             ) {
                 arena_index[r] = Some(key.0.len());
+                members.push(r);
                 key.0.push((desc_of(r, t), first, last));
                 names.push(node.name.as_str());
             }
         }
-        let arena_key = if key.0.is_empty() {
-            None
-        } else {
+        // Per arena index, the image the frame uses.
+        let mut arena_images = Vec::with_capacity(members.len());
+        if !members.is_empty() {
             let (arena, created) = self.pool.acquire_arena(&self.device, &key, &names)?;
-            let members: Vec<usize> = (0..graph.resources.len())
-                .filter(|&r| arena_index[r].is_some())
-                .collect();
-            for &r in &members {
-                let index = arena_index[r].unwrap_or_default();
+            for (index, &r) in members.iter().enumerate() {
                 for &before in arena.predecessors(index) {
                     let (stage, access) = compiled.last_use[members[before]];
                     self.alias_wait[r].0 |= stage;
                     self.alias_wait[r].1 |= access;
                 }
                 self.fresh[r] = created && cpu && arena.predecessors(index).is_empty();
+                let image = arena.image(index);
+                arena_images.push(PhysicalImage {
+                    raw: image.raw,
+                    view: image.view,
+                    desc: image.desc,
+                });
             }
-            Some(key)
-        };
+        }
         let mut image_slots = vec![None; graph.resources.len()];
         for (r, node) in graph.resources.iter().enumerate() {
             let physical = match &node.kind {
                 _ if !compiled.used[r] => Physical::Unused,
                 ResourceKind::TransientImage(_) if arena_index[r].is_some() => {
-                    let arena = arena_key
-                        .as_ref()
-                        .and_then(|k| self.pool.arena(k))
-                        .ok_or_else(|| CoreError::Invalid("the frame's arena is gone".into()))?;
-                    let image = arena.image(arena_index[r].unwrap_or_default());
-                    Physical::Image(PhysicalImage {
-                        raw: image.raw,
-                        view: image.view,
-                        desc: image.desc,
-                    })
+                    Physical::Image(arena_images[arena_index[r].unwrap_or_default()])
                 }
                 ResourceKind::TransientImage(t) => {
                     let desc = desc_of(r, t);

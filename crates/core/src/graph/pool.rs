@@ -77,11 +77,6 @@ impl TransientPool {
         Ok((&pooled.item, created))
     }
 
-    /// The arena acquired for a frame of shape `key`.
-    pub(crate) fn arena(&self, key: &ArenaKey) -> Option<&ImageArena> {
-        self.arenas.get(key).map(|p| &p.item)
-    }
-
     /// A free image of exactly `desc`, created if none is free (then `true`: its memory
     /// was never written).
     pub(crate) fn acquire_image(
