@@ -102,3 +102,53 @@ fn demo_goldens() {
     }
     common::assert_clean(&device);
 }
+
+/// The hair depth is drawn only where the hair shadow can look it up unless
+/// `whole_hair_depth`; the lit image is the same byte for byte either way, for light
+/// directions on both sides, a long offset and a wide look-up disc.
+#[test]
+fn the_hair_depth_drawn_where_the_hair_shadow_looks_gives_the_same_image() {
+    let scene = load(&demo_path(), None, &Limits::default()).unwrap();
+    let device = common::validated_device();
+    let mut renderer = Renderer::new(&device, scene).unwrap();
+    let camera = renderer.scene().cameras[0].clone();
+    renderer
+        .set_view(&View::from_camera(&camera, SIZE, SIZE))
+        .unwrap();
+    for (yaw, offset, softness) in [
+        (0.0, None, None),
+        (75.0, Some(0.2), None),
+        (-52.0, None, Some(0.05)),
+    ] {
+        let rig = rig(&renderer, yaw, true);
+        renderer.set_lights(&rig).unwrap();
+        let mut post = post(true, true, true);
+        if let Some(o) = offset {
+            post.hair_shadow.offset = o;
+        }
+        if let Some(s) = softness {
+            post.hair_shadow.softness = s;
+        }
+        let mut beauty = |whole_hair_depth| {
+            let request = FrameRequest {
+                post,
+                whole_hair_depth,
+                ..FrameRequest::new(SIZE, SIZE)
+            };
+            renderer.render(&request).unwrap().beauty_rgba16f
+        };
+        let (within, whole) = (beauty(false), beauty(true));
+        let unshadowed = {
+            let mut off = post;
+            off.hair_shadow.enabled = false;
+            let request = FrameRequest {
+                post: off,
+                ..FrameRequest::new(SIZE, SIZE)
+            };
+            renderer.render(&request).unwrap().beauty_rgba16f
+        };
+        assert_ne!(whole, unshadowed, "yaw {yaw}: the hair shadow shows");
+        assert!(within == whole, "yaw {yaw}: the image changed");
+    }
+    common::assert_clean(&device);
+}

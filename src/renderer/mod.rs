@@ -554,7 +554,10 @@ impl Renderer {
         x: u32,
         y: u32,
     ) -> Result<(PixelInfo, [f32; 4])> {
-        let request = &request.deferred();
+        let request = &FrameRequest {
+            whole_hair_depth: true,
+            ..request.deferred()
+        };
         let mut graph = RenderGraph::new();
         let passes = self.state.passes(&mut graph, request);
         let pixel = add_pixel_readback(&mut graph, &passes.gbuffer, x, y)?;
