@@ -55,6 +55,12 @@ fn display_transform_matches_the_rust_twin() {
             settings.output.background = background;
             let frame = rig.render(&settings, Chain::Fused, true);
             let display = frame.display.as_ref().expect("display image");
+            // Run over the lit area only (the rest cleared to the twin's transform of 0),
+            // the pass gives the bytes it gives run over every pixel.
+            assert!(
+                frame.display_whole.as_ref() == Some(display),
+                "{tonemap:?} {exposure} EV {background:?}: the lit area's display differs"
+            );
             let (mut worst, mut off) = (0u8, 0usize);
             for (hdr, got) in frame.post.iter().zip(display) {
                 let want = display_bytes(*hdr, &settings.output);

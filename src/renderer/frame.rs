@@ -2,7 +2,7 @@
 
 use sumi_core::graph::{ImageHandle, RenderGraph};
 use sumi_gbuffer::base_pass::{
-    add_base_passes_with, BasePipelines, DepthArea, GBufferTargets, GBufferWrites,
+    add_base_passes_with, BasePipelines, DrawArea, GBufferTargets, GBufferWrites,
 };
 use sumi_gbuffer::deform::add_deform_pass;
 use sumi_gbuffer::id_pass::{add_id_pass, IdPipelines};
@@ -165,11 +165,11 @@ pub fn add_frame_passes<'a>(
         }
     }
     let hair_depth = if request.gbuffer || request.whole_hair_depth {
-        DepthArea::Whole
+        DrawArea::Whole
     } else {
         match hair_shadow_read_rect(scene, &post.hair_shadow) {
-            Some(rect) => DepthArea::Within(rect),
-            None => DepthArea::Nowhere,
+            Some(rect) => DrawArea::Within(rect),
+            None => DrawArea::Nowhere,
         }
     };
     // The colour targets are read outside drawn pixels only when the G-buffer is read back.

@@ -399,6 +399,11 @@ impl Renderer {
         &self.scene
     }
 
+    /// The uploaded scene: its current view, posed bounds, draws and material rows.
+    pub fn gpu_scene(&self) -> &GpuScene {
+        &self.state.gpu
+    }
+
     /// The device.
     pub fn device(&self) -> &Device {
         &self.device
@@ -672,12 +677,16 @@ impl Renderer {
         &self.state.gpu.material_names
     }
 
-    /// Runs one frame of `request` (the beauty read back but not converted); returns the
+    /// Runs one frame of `request` (the beauty, and the display image when the output
+    /// transform is on, read back but not converted); returns the
     /// per-pass GPU times, the total and the frame's CPU phases. For benchmarks.
     pub fn render_timed(&mut self, request: &FrameRequest) -> Result<TimedFrame> {
         let mut graph = RenderGraph::new();
         let passes = self.state.passes(&mut graph, request);
         graph.readback(&passes.beauty);
+        if let Some(display) = &passes.display {
+            graph.readback(display);
+        }
         let out = run_checked(
             &self.device,
             &mut self.executor,

@@ -5,7 +5,7 @@
 use glam::Vec4;
 use sumi_core::graph::{GraphExecutor, ReadbackRegion, RenderGraph};
 use sumi_core::{vk, Device};
-use sumi_gbuffer::base_pass::{add_base_passes, BasePipelines};
+use sumi_gbuffer::base_pass::{add_base_passes, BasePipelines, DrawArea};
 use sumi_gbuffer::camera::View;
 use sumi_gbuffer::deform::SceneGeometry;
 use sumi_gbuffer::gpu_types::{FrameUniforms, MaterialParams};
@@ -42,6 +42,8 @@ pub struct PostFrame {
     pub post: Vec<Vec4>,
     /// The display image, when the output transform ran.
     pub display: Option<Vec<[u8; 4]>>,
+    /// The same transform run over every pixel (`DrawArea::Whole`), when it ran.
+    pub display_whole: Option<Vec<[u8; 4]>>,
     /// The edge pass's segment and width words per pixel (fused chain only).
     pub edges: Option<Vec<[u32; 2]>>,
     pub timings: Vec<(String, f64)>,
@@ -144,6 +146,17 @@ impl<'d> PostRig<'d> {
         };
         let post_id = graph.readback(&images.hdr);
         let display_id = images.display.as_ref().map(|d| graph.readback(d));
+        let whole_id = images.display.as_ref().and_then(|_| {
+            let whole = sumi_post::output::add_output_transform_pass(
+                &mut graph,
+                &self.post,
+                &images.hdr,
+                (w, h),
+                DrawArea::Whole,
+                &settings.output,
+            )?;
+            Some(graph.readback(&whole))
+        });
         let edges_id = images
             .edges
             .as_ref()
@@ -156,13 +169,15 @@ impl<'d> PostRig<'d> {
             .map(|t| (t.name.clone(), t.gpu_ms))
             .collect();
         let post = halves(frame.readback(post_id));
-        let display = display_id.map(|id| {
+        let rgba8 = |id| {
             frame
                 .readback(id)
                 .chunks_exact(4)
                 .map(|c| [c[0], c[1], c[2], c[3]])
                 .collect()
-        });
+        };
+        let display = display_id.map(rgba8);
+        let display_whole = whole_id.map(rgba8);
         // The edge image is defined inside edge_image_rect only (outside it the pooled
         // image keeps an earlier frame's texels, which no pass reads): 0 outside here.
         let defined = sumi_post::outline::edge_image_rect(&self.gpu).unwrap_or((0, 0, 0, 0));
@@ -200,6 +215,7 @@ impl<'d> PostRig<'d> {
             lit: Vec::new(),
             post,
             display,
+            display_whole,
             edges,
             timings,
         };

@@ -86,7 +86,8 @@ pub fn reads_gbuffer(scene: &GpuScene, settings: &PostSettings, height: u32) -> 
 /// passes: the hair shadow (into a new image), then one edge pass (lines, covered eyebrows
 /// and their outline), its line-tile pass and one line pass drawing the eyebrows and lines
 /// in place, then the display pass. `hdr` is the lit scene-linear image (read it back or
-/// bind it before handing it over if it is needed unchanged later).
+/// bind it before handing it over if it is needed unchanged later), 0 outside
+/// [`output::lit_area`] (the display pass transforms only that area).
 pub fn add_post_passes<'a>(
     graph: &mut RenderGraph<'a>,
     pipelines: &'a PostPipelines,
@@ -119,8 +120,8 @@ pub fn add_post_passes<'a>(
         graph,
         pipelines,
         &hdr,
-        gbuffer.width,
-        gbuffer.height,
+        (gbuffer.width, gbuffer.height),
+        output::lit_area(scene),
         &settings.output,
     );
     PostImages {
@@ -160,8 +161,8 @@ pub fn add_separate_passes<'a>(
         graph,
         pipelines,
         &hdr,
-        gbuffer.width,
-        gbuffer.height,
+        (gbuffer.width, gbuffer.height),
+        output::lit_area(scene),
         &settings.output,
     );
     PostImages {

@@ -149,7 +149,7 @@ pub const MAX_LINE_REACH: u32 = 17;
 
 /// How far outside the scene's rectangle the line-tile and line passes read the edge image:
 /// the tiles reach [`MAX_LINE_REACH`] beyond it (in whole tiles), their windows as far again.
-const READ_MARGIN: u32 = 2 * MAX_LINE_REACH + TILE_SIZE;
+pub(crate) const READ_MARGIN: u32 = 2 * MAX_LINE_REACH + TILE_SIZE;
 
 /// How far (in pixels, at a render `height`) the line pass looks for segments: the widest
 /// line's half width plus one pixel, 0 when no line can be drawn.

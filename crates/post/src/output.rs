@@ -3,11 +3,15 @@
 //! [+ (1 - alpha) * background]))`, alpha clamped (1 over a background). The functions here are the Rust twin of `glsl/post/display.frag`.
 
 use crate::gpu_types::{DisplayConstants, TONEMAP_ACES_FITTED, TONEMAP_AGX, TONEMAP_NONE};
+use crate::outline::READ_MARGIN;
 use crate::pipelines::{PostPipelines, DISPLAY_FORMAT};
 use crate::settings::{OutputParams, Tonemap};
 use crate::shaders::display_frag as b;
 use glam::{Mat3, Vec3, Vec4};
-use sumi_core::graph::{ImageHandle, LoadOp, PassKind, RenderGraph, TransientImage};
+use sumi_core::graph::{ClearValue, ImageHandle, LoadOp, PassKind, RenderGraph, TransientImage};
+use sumi_gbuffer::base_pass::DrawArea;
+use sumi_gbuffer::scene::Aabb;
+use sumi_gbuffer::upload::GpuScene;
 
 /// Name of the display pass.
 pub const OUTPUT_PASS: &str = "output transform";
@@ -27,19 +31,29 @@ pub fn display_constants(params: &OutputParams) -> DisplayConstants {
 }
 
 /// Adds the display pass: `input` (scene-linear HDR) into a new [`DISPLAY_FORMAT`] image of
-/// `width` x `height` (the input's size). `None` when `params.enabled` is false.
+/// `width` x `height` (the input's size). `None` when `params.enabled` is false. `lit` is
+/// where `input` can differ from 0 (such as [`crate::lit_area`]): only there does the
+/// shader run, the rest of the image is cleared to the transform of 0
+/// ([`display_bytes`], the background colour or transparent black).
 pub fn add_output_transform_pass<'a>(
     graph: &mut RenderGraph<'a>,
     pipelines: &'a PostPipelines,
     input: &ImageHandle,
-    width: u32,
-    height: u32,
+    (width, height): (u32, u32),
+    lit: DrawArea,
     params: &OutputParams,
 ) -> Option<ImageHandle> {
     if !params.enabled {
         return None;
     }
     let constants = display_constants(params);
+    let load = match lit {
+        DrawArea::Whole => LoadOp::DontCare,
+        _ => {
+            let zero = display_bytes(Vec4::ZERO, params).map(|b| f32::from(b) / 255.0);
+            LoadOp::Clear(ClearValue::Color(zero))
+        }
+    };
     let mut out = graph.create_image(
         "display (sRGB)",
         TransientImage {
@@ -50,15 +64,50 @@ pub fn add_output_transform_pass<'a>(
     );
     let mut pass = graph.add_pass(OUTPUT_PASS, PassKind::Raster);
     pass.bind_sampled_with(b::U_INPUT, input, pipelines.nearest.raw)
-        .color(&mut out, LoadOp::DontCare);
+        .color(&mut out, load);
     let pipeline = &pipelines.display[constants.mode[0] as usize];
     pass.execute(move |ctx| {
+        let Some((x, y, w, h)) = lit.clamped((width, height)) else {
+            return Ok(());
+        };
+        ctx.set_scissor(x, y, w, h);
         ctx.bind_pipeline(pipeline)?;
         ctx.push_constants(pipeline, constants.as_bytes())?;
         ctx.draw(3);
         Ok(())
     });
     Some(out)
+}
+
+/// Where a frame's lit image of `scene` can differ from 0 (the lighting, the forward passes
+/// and the post passes write nothing else): the screen rectangle of the scene's posed
+/// bounds grown by the widest hull outline (in metres, and in image heights), by the reach
+/// of the post lines and by two pixels for rounding.
+pub fn lit_area(scene: &GpuScene) -> DrawArea {
+    let (mut metres, mut heights) = (0.0f32, 0.0f32);
+    for m in &scene.material_params {
+        // The hull shader extrudes by metres in world mode (1), else by a fraction of the
+        // image height, times a width texture of at most 1.
+        let width = m.hull[1].abs();
+        if m.hull[0] > 0.5 && m.hull[0] < 1.5 {
+            metres = metres.max(width);
+        } else {
+            heights = heights.max(width);
+        }
+    }
+    let b = &scene.bounds;
+    if b.is_empty() {
+        return DrawArea::Nowhere;
+    }
+    let grown = Aabb {
+        min: b.min - Vec3::splat(metres),
+        max: b.max + Vec3::splat(metres),
+    };
+    let margin = 2.0 + heights * scene.view.height as f32 + READ_MARGIN as f32;
+    match scene.view.screen_rect(&grown, margin) {
+        Some(rect) => DrawArea::Within(rect),
+        None => DrawArea::Nowhere,
+    }
 }
 
 const ACES_INPUT: [f32; 9] = [

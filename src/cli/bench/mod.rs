@@ -56,6 +56,10 @@ pub struct BenchArgs {
     /// Without the post passes (outlines, eyebrows, hair shadow, display transform).
     #[arg(long)]
     no_post: bool,
+    /// Also make and read back the display image (the output transform of PNG output and
+    /// previews); without it the frame ends at the scene-linear image, as for EXR output.
+    #[arg(long, conflicts_with = "no_post")]
+    display: bool,
     /// Lighting pass implementation.
     #[arg(long, value_enum, default_value = "forward")]
     lighting: LightingArg,

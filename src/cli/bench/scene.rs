@@ -44,6 +44,7 @@ pub fn run(args: &BenchArgs, model: &Path) -> Result<Report> {
     if args.no_post {
         post = sumi_post::PostSettings::none();
     }
+    post.output.enabled = args.display;
     let request = FrameRequest {
         width,
         height,

@@ -127,7 +127,7 @@ pub fn add_base_passes<'a>(
     let writes = GBufferWrites::Shaded {
         cleared: u32::MAX,
         prepass: None,
-        hair_depth: DepthArea::Whole,
+        hair_depth: DrawArea::Whole,
     };
     add_base_passes_with(graph, scene, pipelines, &geometry, width, height, writes)
 }
@@ -144,7 +144,7 @@ pub enum GBufferWrites {
         /// The targets, depth and stencil are the same either way.
         prepass: Option<bool>,
         /// Where the hair depth is drawn (the hair shadow reads only part of it).
-        hair_depth: DepthArea,
+        hair_depth: DrawArea,
     },
     /// Only the depth prepass (and the custom depths, for the passes that read them): a
     /// frame lit forward that no pass and no readback reads the G-buffer of. The colour
@@ -153,15 +153,32 @@ pub enum GBufferWrites {
     DepthOnly,
 }
 
-/// Where a depth-only pass draws; the rest of its image keeps the clear value 1.
+/// Where a pass draws (a depth-only pass, the display transform); the rest of its image
+/// keeps the clear value.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum DepthArea {
+pub enum DrawArea {
     /// The whole image.
     Whole,
     /// Only this pixel rectangle (x, y, width, height), clamped to the image.
     Within((u32, u32, u32, u32)),
     /// Nowhere: the image is only cleared.
     Nowhere,
+}
+
+impl DrawArea {
+    /// The rectangle (x, y, width, height) to draw in an image of `size`; `None` when
+    /// nothing is left.
+    pub fn clamped(self, size: (u32, u32)) -> Option<(u32, u32, u32, u32)> {
+        let (x, y, w, h) = match self {
+            DrawArea::Whole => (0, 0, size.0, size.1),
+            DrawArea::Within(rect) => rect,
+            DrawArea::Nowhere => return None,
+        };
+        let (x0, y0) = (x.min(size.0), y.min(size.1));
+        let x1 = x.saturating_add(w).min(size.0);
+        let y1 = y.saturating_add(h).min(size.1);
+        (x1 > x0 && y1 > y0).then_some((x0, y0, x1 - x0, y1 - y0))
+    }
 }
 
 /// Declares that the pass reads the frame's posed vertices, if any.
@@ -250,7 +267,7 @@ pub fn add_base_passes_with<'a>(
     }
     let hair_area = match writes {
         GBufferWrites::Shaded { hair_depth, .. } => hair_depth,
-        GBufferWrites::DepthOnly => DepthArea::Whole,
+        GBufferWrites::DepthOnly => DrawArea::Whole,
     };
     let custom_depth = add_depth_pass(
         graph,
@@ -262,7 +279,7 @@ pub fn add_base_passes_with<'a>(
             frame_uniforms: scene.frame.raw,
             width,
             height,
-            area: DepthArea::Whole,
+            area: DrawArea::Whole,
         },
         |d| d.eyebrow && d.opaque(),
     );
@@ -288,17 +305,6 @@ pub fn add_base_passes_with<'a>(
         width,
         height,
     }
-}
-
-/// `rect` (x, y, width, height) within an image of `size`; `None` when nothing is left.
-fn clamp_rect(
-    (x, y, w, h): (u32, u32, u32, u32),
-    size: (u32, u32),
-) -> Option<(u32, u32, u32, u32)> {
-    let (x0, y0) = (x.min(size.0), y.min(size.1));
-    let x1 = x.saturating_add(w).min(size.0);
-    let y1 = y.saturating_add(h).min(size.1);
-    (x1 > x0 && y1 > y0).then_some((x0, y0, x1 - x0, y1 - y0))
 }
 
 /// Screen pixels per opaque triangle below which the deferred frame skips its depth
@@ -391,7 +397,7 @@ pub struct DepthPass<'n> {
     /// Height of the depth image.
     pub height: u32,
     /// Where the draws are drawn.
-    pub area: DepthArea,
+    pub area: DrawArea,
 }
 
 /// Adds a depth-only pass ([`CUSTOM_DEPTH_FORMAT`], cleared to 1) of the draws `select`
@@ -433,17 +439,11 @@ pub fn add_depth_pass_into<'a>(
     node.depth(&mut target, LoadOp::Clear(ClearValue::DepthStencil(1.0, 0)));
     read_geometry(&mut node, pass.geometry);
     node.execute(move |ctx| {
-        match area {
-            DepthArea::Whole => {}
-            DepthArea::Nowhere => return Ok(()),
-            DepthArea::Within(rect) => {
-                // Triangles outside the scissor are dropped before rasterisation.
-                let Some((x, y, w, h)) = clamp_rect(rect, size) else {
-                    return Ok(());
-                };
-                ctx.set_scissor(x, y, w, h);
-            }
-        }
+        // Triangles outside the scissor are dropped before rasterisation.
+        let Some((x, y, w, h)) = area.clamped(size) else {
+            return Ok(());
+        };
+        ctx.set_scissor(x, y, w, h);
         record_draws(
             ctx,
             scene,
