@@ -61,6 +61,37 @@ impl Bounds {
     }
 }
 
+/// Bytes of the pixel groups [`first_drawn`] and [`last_drawn`] test at once (eight
+/// `R16G16B16A16_SFLOAT` pixels).
+const GROUP_BYTES: usize = 64;
+
+/// Whether any byte of `bytes` is not zero (a loop the compiler vectorises).
+fn any_set(bytes: &[u8]) -> bool {
+    bytes.iter().fold(0u8, |a, &b| a | b) != 0
+}
+
+/// The first pixel of an `R16G16B16A16_SFLOAT` row with a bit set.
+fn first_drawn(row: &[u8]) -> Option<usize> {
+    let (offset, group) = row
+        .chunks(GROUP_BYTES)
+        .enumerate()
+        .find(|(_, g)| any_set(g))
+        .map(|(i, g)| (i * GROUP_BYTES, g))?;
+    let pixel = group.chunks_exact(8).position(any_set)?;
+    Some(offset / 8 + pixel)
+}
+
+/// The last pixel of an `R16G16B16A16_SFLOAT` row with a bit set.
+fn last_drawn(row: &[u8]) -> Option<usize> {
+    let (end, group) = row
+        .rchunks(GROUP_BYTES)
+        .enumerate()
+        .find(|(_, g)| any_set(g))
+        .map(|(i, g)| (row.len() - i * GROUP_BYTES, g))?;
+    let pixel = group.chunks_exact(8).rposition(any_set)?;
+    Some((end - group.len()) / 8 + pixel)
+}
+
 impl Rect {
     /// The whole `width` x `height` frame.
     pub fn full(width: usize, height: usize) -> Rect {
@@ -102,15 +133,17 @@ impl Rect {
     ) -> Option<Rect> {
         let mut bounds = Bounds::empty();
         if let Some(bytes) = beauty_rgba16f {
-            let mut pixels = Vec::with_capacity(width);
+            // A row is read in place, from the left and from the right only up to its first
+            // drawn pixel.
             for (y, row) in bytes.chunks_exact(width * 8).enumerate() {
-                pixels.clear();
-                pixels.extend(
-                    row.chunks_exact(8).map(|p| {
-                        u64::from_ne_bytes([p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7]])
-                    }),
-                );
-                bounds.add_row(y, &pixels, |p| p != 0);
+                let Some(first) = first_drawn(row) else {
+                    continue;
+                };
+                let last = last_drawn(row).unwrap_or(first);
+                bounds.x0 = bounds.x0.min(first);
+                bounds.x1 = bounds.x1.max(last);
+                bounds.y0 = bounds.y0.min(y);
+                bounds.y1 = bounds.y1.max(y);
             }
         }
         for (_, values) in layers.iter().flat_map(|layer| &layer.channels) {
@@ -123,6 +156,37 @@ impl Rect {
             y: bounds.y0,
             width: bounds.x1 + 1 - bounds.x0,
             height: bounds.y1 + 1 - bounds.y0,
+        })
+    }
+
+    /// [`Rect::covered`] of a `width`-wide frame's beauty alone (`R16G16B16A16_SFLOAT`
+    /// bytes), looking only inside `area`, outside which every pixel is 0: the first and
+    /// the last drawn rows from the top and the bottom, then on the rows between only the
+    /// columns left and right of the columns found so far.
+    pub(super) fn covered_beauty(bytes: &[u8], width: usize, area: Rect) -> Option<Rect> {
+        let row = |y: usize| {
+            let start = (y * width + area.x) * 8;
+            &bytes[start..start + area.width * 8]
+        };
+        let drawn = |y: usize| Some((y, first_drawn(row(y))?, last_drawn(row(y))?));
+        let rows = area.y..area.y + area.height;
+        let (y0, first0, last0) = rows.clone().find_map(drawn)?;
+        let (y1, first1, last1) = rows.rev().find_map(drawn).unwrap_or((y0, first0, last0));
+        let (mut x0, mut x1) = (first0.min(first1), last0.max(last1));
+        for y in y0 + 1..y1 {
+            let r = row(y);
+            if let Some(f) = first_drawn(&r[..x0 * 8]) {
+                x0 = f;
+            }
+            if let Some(l) = last_drawn(&r[(x1 + 1) * 8..]) {
+                x1 += 1 + l;
+            }
+        }
+        Some(Rect {
+            x: area.x + x0,
+            y: y0,
+            width: x1 + 1 - x0,
+            height: y1 + 1 - y0,
         })
     }
 
@@ -181,6 +245,65 @@ impl Rect {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Frames of scattered drawn pixels: scanning only the area that holds them finds the
+    /// window the whole-frame scan finds.
+    #[test]
+    fn the_beauty_window_inside_an_area_is_the_whole_scan_s() {
+        let mut state = 9u32;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 17;
+            state ^= state << 5;
+            state
+        };
+        for _ in 0..300 {
+            let (w, h) = (1 + next() as usize % 40, 1 + next() as usize % 30);
+            let area = Rect {
+                x: next() as usize % w,
+                y: next() as usize % h,
+                width: 0,
+                height: 0,
+            };
+            let area = Rect {
+                width: 1 + next() as usize % (w - area.x),
+                height: 1 + next() as usize % (h - area.y),
+                ..area
+            };
+            let mut bytes = vec![0u8; w * h * 8];
+            for _ in 0..next() % 6 {
+                let (x, y) = (
+                    area.x + next() as usize % area.width,
+                    area.y + next() as usize % area.height,
+                );
+                bytes[(y * w + x) * 8 + next() as usize % 8] = 1 + next() as u8 % 255;
+            }
+            assert_eq!(
+                Rect::covered_beauty(&bytes, w, area),
+                Rect::covered(w, Some(&bytes), &[]),
+                "{w}x{h}, area {area:?}"
+            );
+        }
+    }
+
+    /// Every single drawn pixel (one bit of one of its bytes) of rows of 1 to 21 pixels,
+    /// and two at once, are found from both sides.
+    #[test]
+    fn the_first_and_last_drawn_pixels_of_a_row_are_found_across_groups() {
+        for width in 1..=21usize {
+            assert_eq!(first_drawn(&vec![0u8; width * 8]), None);
+            assert_eq!(last_drawn(&vec![0u8; width * 8]), None);
+            for a in 0..width {
+                for b in a..width {
+                    let mut row = vec![0u8; width * 8];
+                    row[a * 8 + (a + b) % 8] = 1 << (b % 8);
+                    row[b * 8 + 7 - a % 8] |= 0x80;
+                    assert_eq!(first_drawn(&row), Some(a), "width {width}, pixels {a} {b}");
+                    assert_eq!(last_drawn(&row), Some(b), "width {width}, pixels {a} {b}");
+                }
+            }
+        }
+    }
 
     fn frame(width: usize, height: usize, lit: &[(usize, usize)]) -> Vec<u8> {
         let mut bytes = vec![0u8; width * height * 8];

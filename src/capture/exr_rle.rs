@@ -22,6 +22,39 @@ pub(super) fn compress(data_le: &[u8]) -> Vec<u8> {
     pack(&predicted)
 }
 
+/// [`compress`] of the block a line of interleaved `R16G16B16A16_SFLOAT` pixels makes
+/// (`order`: the pixel channel, 0..4 = R, G, B, A, of each file channel; the block holds each
+/// file channel's samples in turn, little-endian), made straight from the pixels: the low
+/// bytes of the block's samples are its even bytes and the high bytes its odd ones, so the
+/// reordering and the predictor are one pass over the line, into `scratch`.
+pub(super) fn compress_rgba16f_line(
+    line: &[u8],
+    order: &[usize],
+    scratch: &mut Vec<u8>,
+) -> Vec<u8> {
+    let pixels = line.len() / 8;
+    let samples = pixels * order.len();
+    scratch.clear();
+    scratch.resize(2 * samples, 0);
+    let (low, high) = scratch.split_at_mut(samples);
+    for ((&c, low), high) in order
+        .iter()
+        .zip(low.chunks_exact_mut(pixels.max(1)))
+        .zip(high.chunks_exact_mut(pixels.max(1)))
+    {
+        for ((l, h), pixel) in low
+            .iter_mut()
+            .zip(high.iter_mut())
+            .zip(line.chunks_exact(8))
+        {
+            *l = pixel[2 * c];
+            *h = pixel[2 * c + 1];
+        }
+    }
+    predict(scratch);
+    pack(scratch)
+}
+
 /// The even bytes then the odd bytes of `data`, each byte after the first replaced by its
 /// difference to the previous one plus 128.
 fn reorder_and_predict(data: &[u8]) -> Vec<u8> {
@@ -39,13 +72,19 @@ fn reorder_and_predict(data: &[u8]) -> Vec<u8> {
     if data.len() % 2 == 1 {
         first[half - 1] = data[data.len() - 1];
     }
-    let mut previous = out.first().copied().unwrap_or(0);
-    for byte in out.iter_mut().skip(1) {
+    predict(&mut out);
+    out
+}
+
+/// Replaces each byte of `data` after the first by its difference to the one before plus
+/// 128 (wrapping).
+fn predict(data: &mut [u8]) {
+    let mut previous = data.first().copied().unwrap_or(0);
+    for byte in data.iter_mut().skip(1) {
         let current = *byte;
         *byte = current.wrapping_sub(previous).wrapping_add(128);
         previous = current;
     }
-    out
 }
 
 /// How many bytes from `start` equal `data[start]` (at least 1, at most [`MAX_RUN`]).
@@ -181,6 +220,31 @@ mod tests {
                     pack(&data),
                     reference_pack(&data),
                     "len {len} flavour {flavour}"
+                );
+            }
+        }
+    }
+
+    /// A line straight from its pixels compresses to the bytes of its block compressed.
+    #[test]
+    fn an_rgba16f_line_compresses_as_its_block_does() {
+        let mut next = noise(11);
+        let mut scratch = Vec::new();
+        for pixels in [0usize, 1, 2, 7, 64, 1920] {
+            for order in [vec![3, 2, 1, 0], vec![0, 1, 2, 3], vec![2]] {
+                let line: Vec<u8> = (0..pixels * 8)
+                    .map(|i| if i % 16 < 6 { 0 } else { next() as u8 })
+                    .collect();
+                let mut block = Vec::new();
+                for &c in &order {
+                    for p in line.chunks_exact(8) {
+                        block.extend_from_slice(&p[2 * c..2 * c + 2]);
+                    }
+                }
+                assert_eq!(
+                    compress_rgba16f_line(&line, &order, &mut scratch),
+                    compress(&block),
+                    "{pixels} pixels, order {order:?}"
                 );
             }
         }

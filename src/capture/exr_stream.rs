@@ -14,6 +14,7 @@ use exr::block::chunk::{Chunk, CompressedBlock, CompressedScanLineBlock};
 use exr::block::writer::ChunksWriter;
 use exr::prelude::*;
 use std::ops::Range;
+use sumi_gbuffer::base_pass::DrawArea;
 use std::path::Path;
 
 /// What a streamed file holds: the frame's beauty (its half floats as the GPU wrote them),
@@ -59,6 +60,7 @@ fn band(frame: &Frame, rows: Range<usize>) -> Frame {
             .as_ref()
             .map(|ids| ids.get(span(1)).unwrap_or(&[]).to_vec()),
         view: frame.view,
+        lit: DrawArea::Whole,
         timings: Vec::new(),
     }
 }
@@ -86,6 +88,20 @@ fn band_layers(
 /// layer that is not zero on background makes them), the rest is not looked at.
 fn covered_rect(content: &StreamedExr<'_>, width: usize, height: usize) -> Rect {
     let full = Rect::full(width, height);
+    if content.beauty_only() {
+        // The frame's own pixels, without band copies, only where it can be drawn.
+        let area = content.frame.lit.clamped((width as u32, height as u32));
+        let covered = area.and_then(|(x, y, w, h)| {
+            let area = Rect {
+                x: x as usize,
+                y: y as usize,
+                width: w as usize,
+                height: h as usize,
+            };
+            Rect::covered_beauty(&content.frame.beauty_rgba16f, width, area)
+        });
+        return covered.unwrap_or_else(|| first_pixel(full));
+    }
     let mut bands: Vec<Range<usize>> = (0..height)
         .step_by(SCAN_ROWS)
         .map(|y| y..(y + SCAN_ROWS).min(height))
@@ -109,11 +125,16 @@ fn covered_rect(content: &StreamedExr<'_>, width: usize, height: usize) -> Rect 
             break;
         }
     }
-    found.unwrap_or(Rect {
-        width: 1.min(width),
-        height: 1.min(height),
+    found.unwrap_or_else(|| first_pixel(full))
+}
+
+/// The data window of a frame with nothing in it: its first pixel (none if it has none).
+fn first_pixel(full: Rect) -> Rect {
+    Rect {
+        width: 1.min(full.width),
+        height: 1.min(full.height),
         ..full
-    })
+    }
 }
 
 /// The uncompressed bytes of a block: `rows` x `cols` of the frame, each line holding every
@@ -238,6 +259,36 @@ pub fn write_exr_streamed(
     exr::block::write(&mut file, headers, true, |meta, chunks| {
         let mut band = Band::default();
         let beauty_only = content.beauty_only();
+        let rle =
+            format.compression == super::ExrCompression::Rle && cfg!(target_endian = "little");
+        if rle && beauty_only {
+            // Each one-line block compressed straight from the GPU's pixels.
+            let mut scratch = Vec::new();
+            for (index, block) in meta.enumerate_ordered_header_block_indices() {
+                let (x, y) = (
+                    rect.x + block.pixel_position.x(),
+                    rect.y + block.pixel_position.y(),
+                );
+                let (w, h) = (block.pixel_size.width(), block.pixel_size.height());
+                let start = (y * width + x) * 8;
+                let compressed = match h {
+                    1 => {
+                        let line = &content.frame.beauty_rgba16f[start..start + w * 8];
+                        super::exr_rle::compress_rgba16f_line(line, &order, &mut scratch)
+                    }
+                    _ => {
+                        super::exr_rle::compress(&block_bytes(content, y..y + h, x..x + w, &order))
+                    }
+                };
+                let pixels = if compressed.len() < w * h * order.len() * 2 {
+                    compressed
+                } else {
+                    block_bytes(content, y..y + h, x..x + w, &order)
+                };
+                chunks.write_chunk(index, rle_chunk(block.layer, y, pixels)?)?;
+            }
+            return Ok(());
+        }
         let blocks = meta.collect_ordered_block_data(|index| {
             let (x, y) = (
                 rect.x + index.pixel_position.x(),
@@ -256,7 +307,7 @@ pub fn write_exr_streamed(
             }
             band.lines(y..y + h).to_vec()
         });
-        if format.compression != super::ExrCompression::Rle || cfg!(target_endian = "big") {
+        if !rle {
             return chunks
                 .on_progress(|_| ())
                 .compress_all_blocks_sequential(&meta, blocks);
@@ -271,21 +322,26 @@ pub fn write_exr_streamed(
                 block.data
             };
             let y = rect.y + block.index.pixel_position.y();
-            let chunk = Chunk {
-                layer_index: block.index.layer,
-                compressed_block: CompressedBlock::ScanLine(CompressedScanLineBlock {
-                    y_coordinate: i32::try_from(y)
-                        .map_err(|_| exr::error::Error::Invalid("block position".into()))?,
-                    compressed_pixels_le: pixels,
-                }),
-            };
-            chunks.write_chunk(index, chunk)?;
+            chunks.write_chunk(index, rle_chunk(block.index.layer, y, pixels)?)?;
         }
         Ok(())
     })
     .map_err(super::exr_error)
     .with_context(|| format!("{}: cannot write OpenEXR", path.display()))?;
     finish_exr(path, file.into_inner())
+}
+
+/// The scan-line chunk of layer `layer` whose block starts at row `y` and holds `pixels`
+/// (RLE-compressed, or raw where that is not smaller).
+fn rle_chunk(layer: usize, y: usize, pixels: Vec<u8>) -> exr::error::Result<Chunk> {
+    Ok(Chunk {
+        layer_index: layer,
+        compressed_block: CompressedBlock::ScanLine(CompressedScanLineBlock {
+            y_coordinate: i32::try_from(y)
+                .map_err(|_| exr::error::Error::Invalid("block position".into()))?,
+            compressed_pixels_le: pixels,
+        }),
+    })
 }
 
 #[cfg(test)]
@@ -344,6 +400,7 @@ mod tests {
             }),
             ids: Some(ids),
             view: View::look_at(Vec3::new(0.0, 1.0, 3.0), Vec3::ZERO, 0.6, width, height),
+            lit: DrawArea::Whole,
             timings: Vec::new(),
         }
     }
@@ -442,6 +499,12 @@ mod tests {
         // Columns 3..24 and rows 4..35 are covered; the normal is 0 on background.
         let rect = covered_rect(&content, 29, 37);
         assert_eq!((rect.x, rect.y, rect.width, rect.height), (3, 4, 21, 31));
+        // The beauty alone is scanned in place, to the same window.
+        let beauty = StreamedExr {
+            aovs: &[],
+            ..content
+        };
+        assert_eq!(covered_rect(&beauty, 29, 37), rect);
         let everything = StreamedExr {
             aovs: &[Aov::Material],
             ..content

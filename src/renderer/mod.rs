@@ -21,7 +21,7 @@ use sumi_core::vk;
 use sumi_core::Device;
 use sumi_core::ImageDesc;
 use sumi_core::MemoryEstimate;
-use sumi_gbuffer::base_pass::BasePipelines;
+use sumi_gbuffer::base_pass::{BasePipelines, DrawArea};
 use sumi_gbuffer::camera::View;
 use sumi_gbuffer::id_pass::IdPipelines;
 use sumi_gbuffer::inspect::{add_pixel_readback, PixelInfo};
@@ -192,6 +192,9 @@ pub struct Frame {
     pub ids: Option<Vec<[u32; 3]>>,
     /// The camera of the frame.
     pub view: View,
+    /// Where the beauty can differ from 0: no pass draws outside this area
+    /// (`sumi_post::output::lit_area`); `DrawArea::Whole` when that is not known.
+    pub lit: DrawArea,
     /// GPU time of each pass, in execution order.
     pub timings: Vec<(String, f64)>,
 }
@@ -543,6 +546,7 @@ impl Renderer {
             }),
             gbuffer,
             view: self.state.gpu.view,
+            lit: sumi_post::output::lit_area(&self.state.gpu),
             timings: out
                 .timings()
                 .iter()
