@@ -25,6 +25,9 @@ fn outputs(frame: &Frame) -> Vec<Vec<u8>> {
         gbuffer.depth.iter().flat_map(|d| d.to_le_bytes()).collect(),
     ];
     all.extend(gbuffer.targets.iter().cloned());
+    if let Some(ids) = &frame.ids {
+        all.push(ids.iter().flatten().flat_map(|v| v.to_le_bytes()).collect());
+    }
     all
 }
 
@@ -95,10 +98,15 @@ fn a_frame_with_shared_transient_memory_equals_one_with_memory_per_image() {
 fn a_frame_given_back_lends_its_buffers_to_the_next_frame() {
     let device = common::validated_device();
     let mut renderer = demo_renderer(&device);
-    let request = gbuffer_request();
+    let request = FrameRequest {
+        ids: true,
+        ..gbuffer_request()
+    };
     let first = renderer.render(&request).unwrap();
     let expected = outputs(&first);
     let beauty = first.beauty_rgba16f.as_ptr();
+    let depth = first.gbuffer.as_ref().map(|g| g.depth.as_ptr());
+    let ids = first.ids.as_ref().map(|i| i.as_ptr());
     renderer.recycle(first);
     let second = renderer.render(&request).unwrap();
     assert_eq!(
@@ -112,6 +120,16 @@ fn a_frame_given_back_lends_its_buffers_to_the_next_frame() {
     assert!(
         reused,
         "the first frame's beauty buffer took one of the copies"
+    );
+    assert_eq!(
+        second.gbuffer.as_ref().map(|g| g.depth.as_ptr()),
+        depth,
+        "the depths are decoded into the first frame's vector"
+    );
+    assert_eq!(
+        second.ids.as_ref().map(|i| i.as_ptr()),
+        ids,
+        "the ids are decoded into the first frame's vector"
     );
     common::assert_clean(&device);
     drop(renderer);

@@ -14,8 +14,8 @@ use exr::block::chunk::{Chunk, CompressedBlock, CompressedScanLineBlock};
 use exr::block::writer::ChunksWriter;
 use exr::prelude::*;
 use std::ops::Range;
-use sumi_gbuffer::base_pass::DrawArea;
 use std::path::Path;
+use sumi_gbuffer::base_pass::DrawArea;
 
 /// What a streamed file holds: the frame's beauty (its half floats as the GPU wrote them),
 /// its AOVs and, with `crypto`, its Cryptomatte layers (the frame must have ids then).

@@ -5,6 +5,9 @@
 
 mod budget;
 mod frame;
+mod spare;
+
+use spare::SpareBuffers;
 
 pub use budget::size_label;
 
@@ -49,13 +52,10 @@ pub struct Renderer {
     executor: GraphExecutor,
     /// The rig as the host set it (before culling against the posed bounds).
     rig: LightRig,
-    /// Byte buffers of frames given back ([`Renderer::recycle`]), reused by the next
-    /// frames' readback copies.
-    spare: Vec<Vec<u8>>,
+    /// Buffers of frames given back ([`Renderer::recycle`]), reused by the next frames'
+    /// readbacks.
+    spare: SpareBuffers,
 }
-
-/// How many given-back buffers a renderer keeps for reuse.
-const MAX_SPARE_BUFFERS: usize = 8;
 
 /// The uploaded scene and the pipelines of its passes (apart from the executor, so a graph
 /// can borrow them while the executor runs it).
@@ -337,13 +337,6 @@ fn emissive_factors(gpu: &GpuScene) -> Vec<Vec3> {
         .collect()
 }
 
-fn floats(bytes: &[u8]) -> Vec<f32> {
-    bytes
-        .chunks_exact(4)
-        .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
-        .collect()
-}
-
 impl Renderer {
     /// Uploads `scene` and creates the pipelines it needs. The decoded pixels of the scene's
     /// images are released once uploaded (their names and sizes stay): the GPU holds them.
@@ -387,7 +380,7 @@ impl Renderer {
             },
             executor: GraphExecutor::new(device)?,
             rig: LightRig::default(),
-            spare: Vec::new(),
+            spare: SpareBuffers::default(),
         })
     }
 
@@ -467,20 +460,21 @@ impl Renderer {
     /// each written frame back allocates no frame memory in steady state). Keeps at most a
     /// few buffers.
     pub fn recycle(&mut self, frame: Frame) {
-        let gbuffer = frame.gbuffer.map(|g| {
-            let mut buffers = g.targets;
-            buffers.push(g.stencil);
-            buffers
-        });
-        let buffers = std::iter::once(frame.beauty_rgba16f)
+        let spare = &mut self.spare;
+        let mut gbuffer_bytes = Vec::new();
+        if let Some(g) = frame.gbuffer {
+            gbuffer_bytes = g.targets;
+            gbuffer_bytes.push(g.stencil);
+            spare::keep(&mut spare.floats, g.depth);
+        }
+        if let Some(ids) = frame.ids {
+            spare::keep(&mut spare.ids, ids);
+        }
+        let bytes = std::iter::once(frame.beauty_rgba16f)
             .chain(frame.display)
-            .chain(gbuffer.into_iter().flatten())
-            .filter(|b| b.capacity() > 0);
-        for buffer in buffers {
-            if self.spare.len() >= MAX_SPARE_BUFFERS {
-                break;
-            }
-            self.spare.push(buffer);
+            .chain(gbuffer_bytes);
+        for buffer in bytes {
+            spare::keep(&mut spare.bytes, buffer);
         }
     }
 
@@ -510,13 +504,13 @@ impl Renderer {
             request,
         )?;
         let (beauty_id, display_id) = (ids.beauty, ids.display);
-        let spare = &mut self.spare;
+        let SpareBuffers {
+            bytes: spare_bytes,
+            floats: spare_floats,
+            ids: spare_ids,
+        } = &mut self.spare;
         let mut take = |out: &mut sumi_core::graph::FrameOutput<'_>, id| {
-            let size = out.readback(id).len();
-            let buffer = spare
-                .iter()
-                .position(|b| b.capacity() >= size)
-                .map_or_else(Vec::new, |i| spare.swap_remove(i));
+            let buffer = spare::take(spare_bytes, out.readback(id).len());
             out.take_readback_into(id, buffer)
         };
         let beauty_rgba16f = take(&mut out, beauty_id);
@@ -525,7 +519,16 @@ impl Renderer {
                 .iter()
                 .map(|id| id.map_or_else(Vec::new, |id| take(&mut out, id)))
                 .collect(),
-            depth: floats(out.readback(depth)),
+            depth: {
+                let bytes = out.readback(depth);
+                let mut depth = spare::take(spare_floats, bytes.len() / 4);
+                depth.extend(
+                    bytes
+                        .chunks_exact(4)
+                        .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])),
+                );
+                depth
+            },
             stencil: stencil.map_or_else(Vec::new, |id| take(&mut out, id)),
             emissive_factors: emissive_factors(&self.state.gpu),
         });
@@ -535,14 +538,14 @@ impl Renderer {
             beauty_rgba16f,
             display: display_id.map(|id| take(&mut out, id)),
             ids: ids.ids.map(|id| {
-                out.take_readback(id)
-                    .chunks_exact(8)
-                    .map(|p| {
-                        let object = u32::from_le_bytes([p[0], p[1], p[2], p[3]]);
-                        let rest = u32::from_le_bytes([p[4], p[5], p[6], p[7]]);
-                        [object, rest & 255, rest >> 8]
-                    })
-                    .collect()
+                let bytes = out.readback(id);
+                let mut ids = spare::take(spare_ids, bytes.len() / 8);
+                ids.extend(bytes.chunks_exact(8).map(|p| {
+                    let object = u32::from_le_bytes([p[0], p[1], p[2], p[3]]);
+                    let rest = u32::from_le_bytes([p[4], p[5], p[6], p[7]]);
+                    [object, rest & 255, rest >> 8]
+                }));
+                ids
             }),
             gbuffer,
             view: self.state.gpu.view,
