@@ -15,7 +15,7 @@ use exr::block::writer::ChunksWriter;
 use exr::prelude::*;
 use std::ops::Range;
 use std::path::Path;
-use sumi_gbuffer::base_pass::DrawArea;
+use sumi_gbuffer::camera::DrawArea;
 
 /// What a streamed file holds: the frame's beauty (its half floats as the GPU wrote them),
 /// its AOVs and, with `crypto`, its Cryptomatte layers (the frame must have ids then).

@@ -1,13 +1,10 @@
 //! The passes of one frame, as free functions of the crates, chained in a render graph.
 
 use sumi_core::graph::{ImageHandle, RenderGraph};
-use sumi_gbuffer::base_pass::{
-    add_base_passes_with, BasePipelines, DrawArea, GBufferTargets, GBufferWrites,
-};
+use sumi_gbuffer::base_pass::{add_base_passes_with, BasePipelines, GBufferTargets, GBufferWrites};
 use sumi_gbuffer::deform::add_deform_pass;
 use sumi_gbuffer::id_pass::{add_id_pass, IdPipelines};
 use sumi_gbuffer::upload::GpuScene;
-use sumi_post::hair_shadow::hair_shadow_read_rect;
 use sumi_post::{add_post_passes, PostPipelines, PostSettings};
 use sumi_toon::{
     add_forward_opaque_pass, add_forward_passes, ForwardInputs, ForwardOpaqueTargets,
@@ -32,10 +29,6 @@ pub struct FrameRequest {
     pub post: PostSettings,
     /// Keep `post.hair_shadow.light_direction` as given instead of the main light's.
     pub hair_shadow_light_fixed: bool,
-    /// Draw the hair depth over the whole frame (for what reads it besides the hair shadow,
-    /// such as the pixel inspector); otherwise it is drawn only where the hair shadow can
-    /// look it up, and is 1 (no hair) elsewhere. The G-buffer readback implies it.
-    pub whole_hair_depth: bool,
     /// Also read back the G-buffer and depth (for AOVs and the inspector).
     pub gbuffer: bool,
     /// Draw the materials' hull outlines (MToon's outline pass); the post outlines are
@@ -102,7 +95,6 @@ impl FrameRequest {
             lighting: LightingVariant::default(),
             post: PostSettings::default(),
             hair_shadow_light_fixed: false,
-            whole_hair_depth: false,
             gbuffer: false,
             emission: false,
             ids: false,
@@ -157,35 +149,21 @@ pub fn add_frame_passes<'a>(
     let geometry = add_deform_pass(graph, scene, pipelines.base.deform());
     let shadow_map = lighting.add_shadow_pass(graph, scene, pipelines.base, &geometry);
     let forward = request.lights_forward(scene);
-    let mut post = request.post;
-    if !request.hair_shadow_light_fixed {
-        let rig = lighting.rig();
-        if let Some(main) = rig.main_light() {
-            post.hair_shadow.light_direction = rig.lights[main].direction;
-        }
-    }
-    let hair_depth = if request.gbuffer || request.whole_hair_depth {
-        DrawArea::Whole
-    } else {
-        match hair_shadow_read_rect(scene, &post.hair_shadow) {
-            Some(rect) => DrawArea::Within(rect),
-            None => DrawArea::Nowhere,
-        }
-    };
     // The colour targets are read outside drawn pixels only when the G-buffer is read back.
-    let cleared = match (request.gbuffer, request.gbuffer_targets) {
-        (false, _) => 0,
-        (true, Some(mask)) => mask,
-        (true, None) => u32::MAX,
-    };
-    let writes = if forward {
-        GBufferWrites::DepthOnly
-    } else {
-        GBufferWrites::Shaded {
-            cleared,
+    let writes = match (forward, request.gbuffer, request.gbuffer_targets) {
+        (true, _, _) => GBufferWrites::DepthOnly,
+        (false, false, _) => GBufferWrites::Shaded {
+            cleared: 0,
             prepass: None,
-            hair_depth,
-        }
+        },
+        (false, true, Some(mask)) => GBufferWrites::Shaded {
+            cleared: mask,
+            prepass: None,
+        },
+        (false, true, None) => GBufferWrites::Shaded {
+            cleared: u32::MAX,
+            prepass: None,
+        },
     };
     let mut gbuffer = add_base_passes_with(
         graph,
@@ -245,6 +223,13 @@ pub fn add_frame_passes<'a>(
             depth: &mut gbuffer.depth,
         },
     );
+    let mut post = request.post;
+    if !request.hair_shadow_light_fixed {
+        let rig = lighting.rig();
+        if let Some(main) = rig.main_light() {
+            post.hair_shadow.light_direction = rig.lights[main].direction;
+        }
+    }
     let images = add_post_passes(graph, pipelines.post, &gbuffer, scene, lit, &post);
     FramePasses {
         gbuffer,

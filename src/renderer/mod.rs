@@ -24,8 +24,8 @@ use sumi_core::vk;
 use sumi_core::Device;
 use sumi_core::ImageDesc;
 use sumi_core::MemoryEstimate;
-use sumi_gbuffer::base_pass::{BasePipelines, DrawArea};
-use sumi_gbuffer::camera::View;
+use sumi_gbuffer::base_pass::BasePipelines;
+use sumi_gbuffer::camera::{DrawArea, View};
 use sumi_gbuffer::id_pass::IdPipelines;
 use sumi_gbuffer::inspect::{add_pixel_readback, PixelInfo};
 use sumi_gbuffer::scene::{self, Limits, Pose, Scene};
@@ -566,10 +566,7 @@ impl Renderer {
         x: u32,
         y: u32,
     ) -> Result<(PixelInfo, [f32; 4])> {
-        let request = &FrameRequest {
-            whole_hair_depth: true,
-            ..request.deferred()
-        };
+        let request = &request.deferred();
         let mut graph = RenderGraph::new();
         let passes = self.state.passes(&mut graph, request);
         let pixel = add_pixel_readback(&mut graph, &passes.gbuffer, x, y)?;

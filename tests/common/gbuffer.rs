@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 use sumi_core::graph::{GraphExecutor, ReadbackRegion, RenderGraph};
 use sumi_core::{vk, Device};
-use sumi_gbuffer::base_pass::{add_base_passes_with, BasePipelines, DrawArea, GBufferWrites};
+use sumi_gbuffer::base_pass::{add_base_passes_with, BasePipelines, GBufferWrites};
 use sumi_gbuffer::camera::View;
 use sumi_gbuffer::deform::add_deform_pass;
 use sumi_gbuffer::scene::Scene;
@@ -100,7 +100,6 @@ pub fn render_gbuffer_with(
     let writes = GBufferWrites::Shaded {
         cleared: u32::MAX,
         prepass,
-        hair_depth: DrawArea::Whole,
     };
     let targets = add_base_passes_with(&mut graph, &gpu, &pipelines, &geometry, w, h, writes);
     let ids: Vec<_> = targets.targets.iter().map(|t| graph.readback(t)).collect();

@@ -5,7 +5,8 @@
 use glam::Vec4;
 use sumi_core::graph::{GraphExecutor, ReadbackRegion, RenderGraph};
 use sumi_core::{vk, Device};
-use sumi_gbuffer::base_pass::{add_base_passes, BasePipelines, DrawArea};
+use sumi_gbuffer::base_pass::{add_base_passes, BasePipelines};
+use sumi_gbuffer::camera::DrawArea;
 use sumi_gbuffer::camera::View;
 use sumi_gbuffer::deform::SceneGeometry;
 use sumi_gbuffer::gpu_types::{FrameUniforms, MaterialParams};

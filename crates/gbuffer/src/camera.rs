@@ -217,9 +217,55 @@ impl View {
     }
 }
 
+/// Where a pass draws in an image (a screen area); the rest of its image keeps the clear
+/// value.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DrawArea {
+    /// The whole image.
+    Whole,
+    /// Only this pixel rectangle (x, y, width, height), clamped to the image.
+    Within((u32, u32, u32, u32)),
+    /// Nowhere: the image is only cleared.
+    Nowhere,
+}
+
+impl DrawArea {
+    /// The rectangle (x, y, width, height) to draw in an image of `size`; `None` when
+    /// nothing is left.
+    pub fn clamped(self, size: (u32, u32)) -> Option<(u32, u32, u32, u32)> {
+        let (x, y, w, h) = match self {
+            DrawArea::Whole => (0, 0, size.0, size.1),
+            DrawArea::Within(rect) => rect,
+            DrawArea::Nowhere => return None,
+        };
+        let (x0, y0) = (x.min(size.0), y.min(size.1));
+        let x1 = x.saturating_add(w).min(size.0);
+        let y1 = y.saturating_add(h).min(size.1);
+        (x1 > x0 && y1 > y0).then_some((x0, y0, x1 - x0, y1 - y0))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::View;
+
+    #[test]
+    fn a_draw_area_is_clamped_to_the_image() {
+        use super::DrawArea;
+        let size = (100, 50);
+        assert_eq!(DrawArea::Whole.clamped(size), Some((0, 0, 100, 50)));
+        assert_eq!(DrawArea::Nowhere.clamped(size), None);
+        assert_eq!(
+            DrawArea::Within((90, 40, 30, 30)).clamped(size),
+            Some((90, 40, 10, 10))
+        );
+        assert_eq!(DrawArea::Within((100, 0, 5, 5)).clamped(size), None);
+        assert_eq!(
+            DrawArea::Within((u32::MAX, 0, u32::MAX, 5)).clamped(size),
+            None,
+            "no overflow"
+        );
+    }
     use crate::scene::Aabb;
     use glam::Vec3;
 

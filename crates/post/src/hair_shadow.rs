@@ -5,7 +5,6 @@
 //! shadows it (multiply colour, by the fraction of the disc's taps that hit).
 
 use crate::gpu_types::HairShadowConstants;
-use crate::outline::{metres_to_1080, PixelRect};
 use crate::pipelines::{PostPipelines, HAIR_SHADOW_STENCIL};
 use crate::settings::HairShadowParams;
 use crate::shaders::hair_shadow_frag as b;
@@ -14,7 +13,6 @@ use sumi_core::vk;
 use sumi_core::DescriptorKind;
 use sumi_gbuffer::base_pass::GBufferTargets;
 use sumi_gbuffer::encoding::{FLAG_CASTS_HAIR_SHADOW, FLAG_RECEIVES_HAIR_SHADOW};
-use sumi_gbuffer::scene::Aabb;
 use sumi_gbuffer::upload::GpuScene;
 
 /// Name of the hair-shadow pass.
@@ -35,33 +33,6 @@ pub fn hair_shadow_constants(params: &HairShadowParams) -> HairShadowConstants {
 pub fn hair_shadow_applies(scene: &GpuScene, params: &HairShadowParams) -> bool {
     let has = |flag: u8| scene.any_material_has_flag(flag);
     params.enabled && has(FLAG_RECEIVES_HAIR_SHADOW) && has(FLAG_CASTS_HAIR_SHADOW)
-}
-
-/// The posed bounds of the opaque draws whose material receives the hair shadow.
-fn receivers(scene: &GpuScene) -> Aabb {
-    scene
-        .bounds_of(|d| d.opaque() && scene.material_has_flag(d.material, FLAG_RECEIVES_HAIR_SHADOW))
-}
-
-/// The pixels of the hair depth that the hair-shadow pass can look up for `scene` (x, y,
-/// width, height; `None`: none): the receivers' bounds joined with the same bounds moved
-/// `offset` towards the light, on screen, grown by the widest look-up disc (its radius at
-/// the scene's nearest depth) and two pixels for rounding. Drawing the hair depth only there
-/// gives the pass the same hair.
-pub fn hair_shadow_read_rect(scene: &GpuScene, params: &HairShadowParams) -> Option<PixelRect> {
-    let c = hair_shadow_constants(params);
-    let shift = glam::Vec3::from_slice(&c.light[..3]) * c.light[3];
-    let near = receivers(scene);
-    if near.is_empty() {
-        return None;
-    }
-    let moved = Aabb {
-        min: near.min + shift,
-        max: near.max + shift,
-    };
-    let pixels_per_metre = metres_to_1080(scene) * scene.view.height as f32 / 1080.0;
-    let radius = (c.shadow[3] * pixels_per_metre).max(0.5);
-    scene.view.screen_rect(&near.union(&moved), radius + 2.0)
 }
 
 /// Adds the hair-shadow pass: multiplies `input` in place (multiply blending, only toon
@@ -99,7 +70,10 @@ pub fn add_hair_shadow_pass<'a>(
     let pipeline = &pipelines.hair_shadow;
     // Only receiving pixels change: the screen rectangle of the opaque draws whose
     // material receives the hair shadow.
-    let rect = scene.view.screen_rect(&receivers(scene), 2.0);
+    let receivers = scene.bounds_of(|d| {
+        d.opaque() && scene.material_has_flag(d.material, FLAG_RECEIVES_HAIR_SHADOW)
+    });
+    let rect = scene.view.screen_rect(&receivers, 2.0);
     pass.execute(move |ctx| {
         let Some((x, y, w, h)) = rect else {
             return Ok(());

@@ -9,7 +9,7 @@ use crate::settings::{OutputParams, Tonemap};
 use crate::shaders::display_frag as b;
 use glam::{Mat3, Vec3, Vec4};
 use sumi_core::graph::{ClearValue, ImageHandle, LoadOp, PassKind, RenderGraph, TransientImage};
-use sumi_gbuffer::base_pass::DrawArea;
+use sumi_gbuffer::camera::DrawArea;
 use sumi_gbuffer::scene::Aabb;
 use sumi_gbuffer::upload::GpuScene;
 

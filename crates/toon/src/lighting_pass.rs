@@ -13,7 +13,7 @@ use sumi_core::vk;
 use sumi_core::{BindingDecl, Buffer, BufferDesc, DescriptorKind, Device, GraphicsPipelineDesc};
 use sumi_core::{Image, ImageDesc, LazyPipeline, MemoryLocation, Pipeline, Sampler, SamplerDesc};
 use sumi_gbuffer::base_pass::{
-    add_depth_pass, BasePipelines, DepthPass, DrawArea, GBufferTargets, DEPTH_FORMAT,
+    add_depth_pass, BasePipelines, DepthPass, GBufferTargets, DEPTH_FORMAT,
 };
 use sumi_gbuffer::camera::View;
 use sumi_gbuffer::deform::SceneGeometry;
@@ -317,7 +317,6 @@ impl ToonLighting {
             frame_uniforms: self.shadow_frame.raw,
             width: resolution,
             height: resolution,
-            area: DrawArea::Whole,
         };
         Some(match &self.shadow_cache {
             Some(cache) if cache.resolution() == resolution => {

@@ -50,7 +50,6 @@ pub fn run(args: &BenchArgs, model: &Path) -> Result<Report> {
         height,
         post,
         hair_shadow_light_fixed: false,
-        whole_hair_depth: false,
         gbuffer: false,
         emission: false,
         ids: false,

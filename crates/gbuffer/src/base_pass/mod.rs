@@ -6,7 +6,7 @@ mod pipelines;
 
 pub use passes::{
     add_base_passes, add_base_passes_with, add_depth_pass, add_depth_pass_into, push_constants,
-    read_geometry, record_draws, DepthPass, DrawArea, DrawBinding, GBufferTargets, GBufferWrites,
+    read_geometry, record_draws, DepthPass, DrawBinding, GBufferTargets, GBufferWrites,
 };
 pub use pipelines::{
     material_specialization, raster_state, scene_depth_format, vertex_input, BasePipelines,

@@ -25,8 +25,7 @@ pub struct GBufferTargets {
     pub depth: ImageHandle,
     /// Depth of the eyebrows alone (1 where there is no eyebrow).
     pub custom_depth: ImageHandle,
-    /// Depth of the hair alone (1 where there is no hair), drawn where
-    /// [`GBufferWrites::Shaded`]'s `hair_depth` says (1 elsewhere).
+    /// Depth of the hair alone (1 where there is no hair).
     pub hair_depth: ImageHandle,
     /// Render width.
     pub width: u32,
@@ -127,7 +126,6 @@ pub fn add_base_passes<'a>(
     let writes = GBufferWrites::Shaded {
         cleared: u32::MAX,
         prepass: None,
-        hair_depth: DrawArea::Whole,
     };
     add_base_passes_with(graph, scene, pipelines, &geometry, width, height, writes)
 }
@@ -143,42 +141,12 @@ pub enum GBufferWrites {
         /// Whether a depth prepass is drawn first; `None`: when it pays ([`prepass_pays`]).
         /// The targets, depth and stencil are the same either way.
         prepass: Option<bool>,
-        /// Where the hair depth is drawn (the hair shadow reads only part of it).
-        hair_depth: DrawArea,
     },
     /// Only the depth prepass (and the custom depths, for the passes that read them): a
     /// frame lit forward that no pass and no readback reads the G-buffer of. The colour
     /// targets are declared and never written; the scene depth is
     /// [`FORWARD_DEPTH_FORMAT`](super::FORWARD_DEPTH_FORMAT), without stencil.
     DepthOnly,
-}
-
-/// Where a pass draws (a depth-only pass, the display transform); the rest of its image
-/// keeps the clear value.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum DrawArea {
-    /// The whole image.
-    Whole,
-    /// Only this pixel rectangle (x, y, width, height), clamped to the image.
-    Within((u32, u32, u32, u32)),
-    /// Nowhere: the image is only cleared.
-    Nowhere,
-}
-
-impl DrawArea {
-    /// The rectangle (x, y, width, height) to draw in an image of `size`; `None` when
-    /// nothing is left.
-    pub fn clamped(self, size: (u32, u32)) -> Option<(u32, u32, u32, u32)> {
-        let (x, y, w, h) = match self {
-            DrawArea::Whole => (0, 0, size.0, size.1),
-            DrawArea::Within(rect) => rect,
-            DrawArea::Nowhere => return None,
-        };
-        let (x0, y0) = (x.min(size.0), y.min(size.1));
-        let x1 = x.saturating_add(w).min(size.0);
-        let y1 = y.saturating_add(h).min(size.1);
-        (x1 > x0 && y1 > y0).then_some((x0, y0, x1 - x0, y1 - y0))
-    }
 }
 
 /// Declares that the pass reads the frame's posed vertices, if any.
@@ -265,10 +233,6 @@ pub fn add_base_passes_with<'a>(
             },
         );
     }
-    let hair_area = match writes {
-        GBufferWrites::Shaded { hair_depth, .. } => hair_depth,
-        GBufferWrites::DepthOnly => DrawArea::Whole,
-    };
     let custom_depth = add_depth_pass(
         graph,
         scene,
@@ -279,7 +243,6 @@ pub fn add_base_passes_with<'a>(
             frame_uniforms: scene.frame.raw,
             width,
             height,
-            area: DrawArea::Whole,
         },
         |d| d.eyebrow && d.opaque(),
     );
@@ -293,7 +256,6 @@ pub fn add_base_passes_with<'a>(
             frame_uniforms: scene.frame.raw,
             width,
             height,
-            area: hair_area,
         },
         |d| d.hair && d.opaque(),
     );
@@ -396,8 +358,6 @@ pub struct DepthPass<'n> {
     pub width: u32,
     /// Height of the depth image.
     pub height: u32,
-    /// Where the draws are drawn.
-    pub area: DrawArea,
 }
 
 /// Adds a depth-only pass ([`CUSTOM_DEPTH_FORMAT`], cleared to 1) of the draws `select`
@@ -433,17 +393,10 @@ pub fn add_depth_pass_into<'a>(
 ) -> ImageHandle {
     let frame = pass.frame_uniforms;
     let posed = pass.geometry.posed.is_some();
-    let area = pass.area;
-    let size = (pass.width, pass.height);
     let mut node = graph.add_pass(pass.name, PassKind::Raster);
     node.depth(&mut target, LoadOp::Clear(ClearValue::DepthStencil(1.0, 0)));
     read_geometry(&mut node, pass.geometry);
     node.execute(move |ctx| {
-        // Triangles outside the scissor are dropped before rasterisation.
-        let Some((x, y, w, h)) = area.clamped(size) else {
-            return Ok(());
-        };
-        ctx.set_scissor(x, y, w, h);
         record_draws(
             ctx,
             scene,
