@@ -32,7 +32,7 @@ pub fn display_constants(params: &OutputParams) -> DisplayConstants {
 
 /// Adds the display pass: `input` (scene-linear HDR) into a new [`DISPLAY_FORMAT`] image of
 /// `width` x `height` (the input's size). `None` when `params.enabled` is false. `lit` is
-/// where `input` can differ from 0 (such as [`crate::lit_area`]): only there does the
+/// where `input` can differ from 0 (such as [`lit_area`]): only there does the
 /// shader run, the rest of the image is cleared to the transform of 0
 /// ([`display_bytes`], the background colour or transparent black).
 pub fn add_output_transform_pass<'a>(
