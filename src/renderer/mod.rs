@@ -193,7 +193,9 @@ pub struct Frame {
     /// The camera of the frame.
     pub view: View,
     /// Where the beauty can differ from 0: no pass draws outside this area
-    /// (`sumi_post::output::lit_area`); `DrawArea::Whole` when that is not known.
+    /// (`sumi_post::output::lit_area`); `DrawArea::Whole` when that is not known. The EXR
+    /// writer looks for the data window only inside it, so a host that draws into
+    /// `beauty_rgba16f` itself sets it to `DrawArea::Whole`.
     pub lit: DrawArea,
     /// GPU time of each pass, in execution order.
     pub timings: Vec<(String, f64)>,
