@@ -271,19 +271,20 @@ pub fn write_exr_streamed(
                 );
                 let (w, h) = (block.pixel_size.width(), block.pixel_size.height());
                 let start = (y * width + x) * 8;
-                let compressed = match h {
-                    1 => {
-                        let line = &content.frame.beauty_rgba16f[start..start + w * 8];
-                        super::exr_rle::compress_rgba16f_line(line, &order, &mut scratch)
-                    }
-                    _ => {
-                        super::exr_rle::compress(&block_bytes(content, y..y + h, x..x + w, &order))
-                    }
+                let raw = || block_bytes(content, y..y + h, x..x + w, &order);
+                // RLE blocks are one line; a taller one goes through its block bytes.
+                let (compressed, bytes) = if h == 1 {
+                    let line = &content.frame.beauty_rgba16f[start..start + w * 8];
+                    let line = super::exr_rle::compress_rgba16f_line(line, &order, &mut scratch);
+                    (line, None)
+                } else {
+                    let bytes = raw();
+                    (super::exr_rle::compress(&bytes), Some(bytes))
                 };
                 let pixels = if compressed.len() < w * h * order.len() * 2 {
                     compressed
                 } else {
-                    block_bytes(content, y..y + h, x..x + w, &order)
+                    bytes.unwrap_or_else(raw)
                 };
                 chunks.write_chunk(index, rle_chunk(block.layer, y, pixels)?)?;
             }
