@@ -135,3 +135,47 @@ fn a_frame_given_back_lends_its_buffers_to_the_next_frame() {
     drop(renderer);
     common::drop_and_assert_clean(device);
 }
+
+/// Frames whose lit areas move, grow and shrink, each given back before the next: every
+/// beauty equals the same frame rendered into a new buffer (the lit-area copy zeroes what
+/// the earlier frame left outside the new area).
+#[test]
+fn given_back_beauty_buffers_hold_only_the_new_frame() {
+    let device = common::validated_device();
+    let mut recycling = demo_renderer(&device);
+    let mut fresh = demo_renderer(&device);
+    let request = FrameRequest::new(SIZE, SIZE);
+    let bounds = recycling.scene().bounds;
+    // (yaw, margin): the character whole, then small and off to the side, then close up.
+    let shots = [
+        (0.0f32, 1.05f32),
+        (1.6, 3.0),
+        (3.5, 0.6),
+        (0.3, 2.0),
+        (5.0, 1.2),
+    ];
+    let mut kept = None;
+    for (i, &(yaw, margin)) in shots.iter().enumerate() {
+        let view = View::framing(&bounds, yaw, 0.2, 0.6, margin, SIZE, SIZE);
+        recycling.set_view(&view).unwrap();
+        fresh.set_view(&view).unwrap();
+        let frame = recycling.render(&request).unwrap();
+        let expected = fresh.render(&request).unwrap();
+        assert_eq!(
+            frame.beauty_rgba16f, expected.beauty_rgba16f,
+            "shot {i}: the same beauty as a new buffer's"
+        );
+        if let Some(pointer) = kept {
+            assert_eq!(
+                frame.beauty_rgba16f.as_ptr(),
+                pointer,
+                "shot {i}: the given-back buffer is reused"
+            );
+        }
+        kept = Some(frame.beauty_rgba16f.as_ptr());
+        recycling.recycle(frame);
+    }
+    common::assert_clean(&device);
+    drop((recycling, fresh));
+    common::drop_and_assert_clean(device);
+}

@@ -5,6 +5,7 @@
 
 mod budget;
 mod frame;
+mod lit_copy;
 mod spare;
 
 use spare::SpareBuffers;
@@ -472,10 +473,14 @@ impl Renderer {
         if let Some(ids) = frame.ids {
             spare::keep(&mut spare.ids, ids);
         }
-        let bytes = std::iter::once(frame.beauty_rgba16f)
-            .chain(frame.display)
-            .chain(gbuffer_bytes);
-        for buffer in bytes {
+        if spare.beauty.len() < spare::MAX_SPARE && frame.beauty_rgba16f.capacity() > 0 {
+            spare.beauty.push(lit_copy::KeptBeauty {
+                bytes: frame.beauty_rgba16f,
+                size: (frame.width, frame.height),
+                lit: frame.lit,
+            });
+        }
+        for buffer in frame.display.into_iter().chain(gbuffer_bytes) {
             spare::keep(&mut spare.bytes, buffer);
         }
     }
@@ -506,7 +511,10 @@ impl Renderer {
             request,
         )?;
         let (beauty_id, display_id) = (ids.beauty, ids.display);
+        let size = (request.width, request.height);
+        let lit = sumi_post::output::lit_area(&self.state.gpu);
         let SpareBuffers {
+            beauty: spare_beauty,
             bytes: spare_bytes,
             floats: spare_floats,
             ids: spare_ids,
@@ -515,7 +523,12 @@ impl Renderer {
             let buffer = spare::take(spare_bytes, out.readback(id).len());
             out.take_readback_into(id, buffer)
         };
-        let beauty_rgba16f = take(&mut out, beauty_id);
+        // Only the lit area is copied: the rest is 0.
+        let len = out.readback(beauty_id).len();
+        let (mut beauty_rgba16f, dirty) = lit_copy::take_beauty(spare_beauty, len, size);
+        out.take_readback_with(beauty_id, |src| {
+            lit_copy::copy_lit(&mut beauty_rgba16f, src, size, 8, lit, dirty)
+        });
         let gbuffer = ids.gbuffer.map(|(targets, depth, stencil)| GBufferData {
             targets: targets
                 .iter()
@@ -551,7 +564,7 @@ impl Renderer {
             }),
             gbuffer,
             view: self.state.gpu.view,
-            lit: sumi_post::output::lit_area(&self.state.gpu),
+            lit,
             timings: out
                 .timings()
                 .iter()

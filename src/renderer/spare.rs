@@ -3,12 +3,14 @@
 //! faults for a frame's largest vectors in a loop that hands its frames back).
 
 /// How many given-back buffers of each kind are kept.
-const MAX_SPARE: usize = 8;
+pub(super) const MAX_SPARE: usize = 8;
 
 /// The kept buffers, by element type.
 #[derive(Default)]
 pub(super) struct SpareBuffers {
-    /// Readback bytes: beauty, display, G-buffer targets, stencil.
+    /// Beauty readbacks, with where they can differ from 0.
+    pub beauty: Vec<super::lit_copy::KeptBeauty>,
+    /// Readback bytes: display, G-buffer targets, stencil.
     pub bytes: Vec<Vec<u8>>,
     /// Depths.
     pub floats: Vec<Vec<f32>>,

@@ -153,6 +153,18 @@ impl FrameOutput<'_> {
         self.take_readback_into(id, Vec::new())
     }
 
+    /// Hands the bytes of a readback to `read` (as [`FrameOutput::readback`]), then, as
+    /// [`FrameOutput::take_readback`] does, frees a detached readback's image: for a caller
+    /// that copies only part of the bytes.
+    pub fn take_readback_with<R>(&mut self, id: ReadbackId, read: impl FnOnce(&[u8]) -> R) -> R {
+        let result = read(self.readback(id));
+        if let ReadbackSlot::Detached { image, packed } = &mut self.executor.readbacks[id.0] {
+            *image = None;
+            *packed = None;
+        }
+        result
+    }
+
     /// [`FrameOutput::take_readback`] into `buffer`'s memory where the bytes are copied:
     /// a buffer that held an earlier frame's readback takes the copy without new pages (no
     /// allocation, no page faults for the frame's largest copies).
