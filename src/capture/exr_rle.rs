@@ -56,24 +56,77 @@ pub(super) fn compress_rgba16f_line(
 }
 
 /// The even bytes then the odd bytes of `data`, each byte after the first replaced by its
-/// difference to the previous one plus 128.
+/// difference to the previous one plus 128. Sixteen bytes at a time: their eight even and
+/// eight odd bytes gathered into a word each, and each word's bytes differenced against the
+/// word shifted by one byte (carrying the last byte of the word before).
 fn reorder_and_predict(data: &[u8]) -> Vec<u8> {
     let half = data.len().div_ceil(2);
     let mut out = vec![0u8; data.len()];
     let (first, second) = out.split_at_mut(half);
-    for ((even, odd), pair) in first
-        .iter_mut()
-        .zip(second.iter_mut())
-        .zip(data.chunks_exact(2))
-    {
-        *even = pair[0];
-        *odd = pair[1];
+    let word = |b: &[u8]| u64::from_le_bytes(b.try_into().unwrap_or([0; 8]));
+    let (mut even_before, mut odd_before) = (0u64, 0u64);
+    let whole = data.len() / 16 * 8;
+    let chunks = data.chunks_exact(16);
+    let outs = first.chunks_exact_mut(8).zip(second.chunks_exact_mut(8));
+    for (chunk, (even_out, odd_out)) in chunks.zip(outs) {
+        let (x0, x1) = (word(&chunk[..8]), word(&chunk[8..]));
+        let even = low_bytes(x0) | low_bytes(x1) << 32;
+        let odd = low_bytes(x0 >> 8) | low_bytes(x1 >> 8) << 32;
+        let even_diff = byte_differences(even, even << 8 | even_before >> 56);
+        let odd_diff = byte_differences(odd, odd << 8 | odd_before >> 56);
+        even_out.copy_from_slice(&even_diff.to_le_bytes());
+        odd_out.copy_from_slice(&odd_diff.to_le_bytes());
+        (even_before, odd_before) = (even, odd);
+    }
+    // The bytes after the last whole sixteen, one at a time.
+    for i in whole..data.len() / 2 {
+        first[i] = data[2 * i];
+        second[i] = data[2 * i + 1];
     }
     if data.len() % 2 == 1 {
         first[half - 1] = data[data.len() - 1];
     }
-    predict(&mut out);
+    predict_from(&mut first[whole..], (even_before >> 56) as u8);
+    let last_even = data.get(2 * half.saturating_sub(1)).copied().unwrap_or(0);
+    let odd_start = if whole > 0 {
+        (odd_before >> 56) as u8
+    } else {
+        last_even
+    };
+    predict_from(&mut second[whole..], odd_start);
+    // The first byte stays as it is; the first odd byte follows the last even one.
+    if let Some(&byte) = data.first() {
+        first[0] = byte;
+    }
+    if let (true, Some(&byte)) = (whole > 0, data.get(1)) {
+        second[0] = byte.wrapping_sub(last_even).wrapping_add(128);
+    }
     out
+}
+
+/// Bytes 0, 2, 4 and 6 of `x` as the low four bytes of a word.
+fn low_bytes(x: u64) -> u64 {
+    let x = x & 0x00FF_00FF_00FF_00FF;
+    let x = (x | x >> 8) & 0x0000_FFFF_0000_FFFF;
+    (x | x >> 16) & 0xFFFF_FFFF
+}
+
+/// Each byte of `word` minus the same byte of `before`, plus 128 (all wrapping; no borrow
+/// crosses a byte).
+fn byte_differences(word: u64, before: u64) -> u64 {
+    const HIGH: u64 = 0x8080_8080_8080_8080;
+    ((word | HIGH) - (before & !HIGH)) ^ ((word ^ before) & HIGH)
+}
+
+/// Replaces each byte of `data` by its difference to the one before plus 128 (wrapping),
+/// `before` coming before the first.
+fn predict_from(data: &mut [u8], before: u8) {
+    let mut previous = before;
+    for byte in data.iter_mut() {
+        let current = *byte;
+        *byte = current.wrapping_sub(previous).wrapping_add(128);
+        previous = current;
+    }
 }
 
 /// Replaces each byte of `data` after the first by its difference to the one before plus
@@ -247,6 +300,40 @@ mod tests {
                     "{pixels} pixels, order {order:?}"
                 );
             }
+        }
+    }
+
+    /// The word-wide differences equal eight byte-wide ones.
+    #[test]
+    fn byte_differences_are_bytewise() {
+        let mut next = noise(5);
+        let mut word = || u64::from(next()) << 32 | u64::from(next());
+        for _ in 0..10_000 {
+            let (a, b) = (word(), word());
+            let bytes: Vec<u8> = (0..8)
+                .map(|k| ((a >> (8 * k)) as u8).wrapping_sub((b >> (8 * k)) as u8) ^ 0x80)
+                .collect();
+            assert_eq!(byte_differences(a, b).to_le_bytes().to_vec(), bytes);
+        }
+        assert_eq!(byte_differences(0, u64::MAX), 0x8181_8181_8181_8181);
+    }
+
+    /// The sixteen-at-a-time reordering and predictor equal the byte-at-a-time definition
+    /// at every length around the word boundaries.
+    #[test]
+    fn reordering_equals_its_definition() {
+        let mut next = noise(3);
+        for len in (0..200).chain([4095, 4096, 4097]) {
+            let data: Vec<u8> = (0..len).map(|_| next() as u8).collect();
+            let mut expected: Vec<u8> = data.iter().step_by(2).copied().collect();
+            expected.extend(data.iter().skip(1).step_by(2));
+            let mut previous = expected.first().copied().unwrap_or(0);
+            for byte in expected.iter_mut().skip(1) {
+                let current = *byte;
+                *byte = current.wrapping_sub(previous).wrapping_add(128);
+                previous = current;
+            }
+            assert_eq!(reorder_and_predict(&data), expected, "length {len}");
         }
     }
 
