@@ -133,6 +133,26 @@ fn a_main_light_listed_last_matches_the_rust_twin() {
     common::assert_clean(&device);
 }
 
+/// A rig of one light draws with the pipelines compiled without the loop over the other
+/// lights (`EXTRA_LIGHTS` off): a directional light alone and a point light alone still
+/// match the twin, and a rig of three lights needs the loop.
+#[test]
+fn a_rig_of_one_light_matches_the_rust_twin() {
+    let device = common::validated_device();
+    let scene = spheres();
+    let three = three_lights();
+    assert!(three.has_lights_beyond_main());
+    for kept in 0..2 {
+        let mut rig = three.clone();
+        rig.lights = vec![three.lights[kept]];
+        rig.main = None;
+        assert!(!rig.has_lights_beyond_main(), "light {kept} alone");
+        let lit = render_lit(&device, &scene, &view(), &rig, LightingVariant::Fullscreen);
+        assert_every_model_matches(&lit, &format!("light {kept} alone"));
+    }
+    common::assert_clean(&device);
+}
+
 #[test]
 fn shadowed_frame_matches_the_rust_twin() {
     let device = common::validated_device();

@@ -70,7 +70,7 @@ vec3 shade_mtoon(GBuffer g, uint mi, vec3 p, vec3 v, bool main_only) {
         main_radiance = radiance;
     }
     // The other lights after the main one, outside its branch (see shade_pixel).
-    for (uint i = main_light < count ? 1u : 0u; i < count && !main_only; i++) {
+    for (uint i = main_light < count ? 1u : 0u; EXTRA_LIGHTS && i < count && !main_only; i++) {
         LightData light = lights[i];
         vec4 la = light_direction_attenuation(light, p);
         if (la.w <= 0.0) {

@@ -33,6 +33,12 @@ vec4 light_direction_attenuation(LightData light, vec3 p) {
 // under a lane mask for every pixel even with shadows off.
 layout(constant_id = 8) const bool SHADOW_MAP = true;
 
+// Whether the pipeline lights more than the main light (a pipeline variant; the rig's light
+// count still decides). False compiles the loop over the other lights away: a rig of one
+// light never runs it, and llvmpipe compiles each variant at its first draw, so a pipeline
+// without the loop is a shorter wait on a first frame.
+layout(constant_id = 9) const bool EXTRA_LIGHTS = true;
+
 // Crisp received shadow from a 3x3 depth comparison: the lit fraction through a
 // smoothstep of half-width `edge` around 0.5 (a hard step when `edge` is 0).
 float shadow_lookup(sampler2D shadow_map, LightingParams params, vec3 p, vec3 n) {

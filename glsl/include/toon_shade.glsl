@@ -83,7 +83,7 @@ vec3 shade_pixel(GBuffer g, uint model, uint mi, vec3 p, vec3 v, bool main_only)
                             light.color.rgb * la.w, visibility, true);
     }
     // The main light is lights[0] when there is one (LightRig::light_data).
-    for (uint i = main_light < count ? 1u : 0u; i < count && !main_only; i++) {
+    for (uint i = main_light < count ? 1u : 0u; EXTRA_LIGHTS && i < count && !main_only; i++) {
         LightData light = lights[i];
         vec4 la = light_direction_attenuation(light, p);
         if (la.w <= 0.0) {

@@ -12,6 +12,7 @@ pub mod forward;
 pub mod gpu_types;
 pub mod lighting_pass;
 pub mod lights;
+pub mod rig_variant;
 mod shadow_cache;
 pub mod twin;
 

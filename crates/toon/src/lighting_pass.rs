@@ -4,6 +4,7 @@
 use crate::error::Result;
 use crate::gpu_types::{LightData, LightingParams, MAX_LIGHTS};
 use crate::lights::LightRig;
+use crate::rig_variant::RigVariant;
 use crate::shaders::{self, lighting_comp, lighting_frag as b};
 use crate::shadow_cache::ShadowCache;
 use std::hash::{Hash, Hasher};
@@ -100,8 +101,8 @@ fn decls(output: Option<u32>) -> Vec<BindingDecl> {
 
 /// The lighting pipelines, samplers, the per-frame light buffers and the shadow view.
 pub struct ToonLighting {
-    /// Per class: the variant without the shadow lookup, then the one with it.
-    classes: Vec<[LazyPipeline; 2]>,
+    /// Per class: its variants in [`RigVariant::ALL`] order.
+    classes: Vec<[LazyPipeline; 4]>,
     unified: LazyPipeline,
     compute: LazyPipeline,
     pub(crate) nearest: Sampler,
@@ -134,17 +135,14 @@ fn host_buffer(
     )?)
 }
 
-/// Constant id of `SHADOW_MAP` in `toon_lights.glsl`.
-pub(crate) const SHADOW_MAP_CONSTANT_ID: u32 = 8;
-
 /// The full-screen lighting pipeline of class `class` (`CLASS_STENCIL[class]`: its stencil
 /// test admits only that class's pixels; the shader is specialised to it), with or without
-/// the shadow lookup.
+/// the shadow lookup and the loop over the other lights (`rig`).
 fn class_pipeline(
     device: &Device,
     name: &str,
     class: usize,
-    shadowed: bool,
+    rig: RigVariant,
 ) -> sumi_core::Result<Pipeline> {
     let frag_decls = decls(None);
     let mut desc =
@@ -167,10 +165,8 @@ fn class_pipeline(
         write_mask: 0,
         reference: 0,
     });
-    let spec = [
-        (0, class as u32 + 1),
-        (SHADOW_MAP_CONSTANT_ID, u32::from(shadowed)),
-    ];
+    let [shadow, extra] = rig.constants();
+    let spec = [(0, class as u32 + 1), shadow, extra];
     desc.specialization = &spec;
     Pipeline::graphics(device, &desc)
 }
@@ -195,13 +191,18 @@ impl ToonLighting {
         let classes = (0..CLASS_STENCIL.len())
             .map(|i| {
                 let class = ["body", "face", "hair", "non-toon", "MToon"][i];
-                [false, true].map(|shadowed| {
+                RigVariant::ALL.map(|rig| {
                     let name = format!(
-                        "toon lighting ({class}{})",
-                        if shadowed { ", shadowed" } else { "" }
+                        "toon lighting ({class}{}{})",
+                        if rig.shadowed { ", shadowed" } else { "" },
+                        if rig.extra_lights {
+                            ", more lights"
+                        } else {
+                            ""
+                        }
                     );
                     LazyPipeline::new(name.clone(), move |device| {
-                        class_pipeline(device, &name, i, shadowed)
+                        class_pipeline(device, &name, i, rig)
                     })
                 })
             })
@@ -358,7 +359,7 @@ impl ToonLighting {
         };
         let mut pass = graph.add_pass("toon lighting", kind);
         let nearest = self.nearest.raw;
-        let shadowed = shadow_map.is_some();
+        let rig = RigVariant::of(&self.rig, shadow_map.is_some());
         for (target, binding) in GBUFFER_SAMPLED {
             pass.bind_sampled_with(binding, &gbuffer.targets[target], nearest);
         }
@@ -422,7 +423,7 @@ impl ToonLighting {
                             continue;
                         };
                         ctx.set_scissor(x, y, w, h);
-                        let pipeline = &pipelines[usize::from(shadowed)];
+                        let pipeline = &pipelines[rig.index()];
                         ctx.bind_pipeline(pipeline.get(ctx.device)?)?;
                         ctx.set_stencil_reference(reference);
                         ctx.draw(3);

@@ -232,6 +232,12 @@ impl LightRig {
             .collect()
     }
 
+    /// Whether the GPU's light list holds lights after the main one ([`LightRig::light_data`]),
+    /// so the shaders' loop over the others runs.
+    pub fn has_lights_beyond_main(&self) -> bool {
+        self.light_data().len() > usize::from(self.main_light().is_some())
+    }
+
     /// Whether the main light casts a shadow map (shadows on and it is directional).
     pub fn casts_shadow_map(&self) -> bool {
         self.shadows.is_some()

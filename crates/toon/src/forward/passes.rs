@@ -3,6 +3,7 @@
 use super::pipelines::{ForwardKey, ForwardPipelines, SLOT_BINDINGS};
 use crate::lighting_pass::ToonLighting;
 use crate::lighting_pass::HDR_FORMAT;
+use crate::rig_variant::RigVariant;
 use crate::shaders::forward_frag as f;
 use sumi_core::graph::{
     ClearValue, ImageHandle, LoadOp, PassBuilder, PassKind, RenderGraph, TransientImage,
@@ -208,11 +209,11 @@ pub fn add_forward_opaque_pass<'a>(
     pass.depth_read_only(targets.depth);
     read_geometry(&mut pass, inputs.geometry);
     bind_lighting(&mut pass, scene, lighting, inputs.shadow_map);
-    let shadowed = inputs.shadow_map.is_some();
+    let rig = RigVariant::of(lighting.rig(), inputs.shadow_map.is_some());
     pass.execute(move |ctx| {
         let device = ctx.device;
         let opaque = || scene.draws.iter().filter(|d| d.opaque());
-        let pick = |d: &Draw| pipelines.opaque(device, d, shadowed, normal_target);
+        let pick = |d: &Draw| pipelines.opaque(device, d, rig, normal_target);
         for draw in opaque() {
             pick(draw)?;
         }

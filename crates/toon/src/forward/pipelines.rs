@@ -2,7 +2,8 @@
 //! need (surface or outline x blended x depth write x cull state), created once.
 
 use crate::error::Result;
-use crate::lighting_pass::{HDR_FORMAT, SHADOW_MAP_CONSTANT_ID};
+use crate::lighting_pass::HDR_FORMAT;
+use crate::rig_variant::RigVariant;
 use crate::shaders::{self, forward_frag as f};
 use std::collections::btree_map::{BTreeMap, Entry};
 use sumi_core::pipeline::DepthState;
@@ -81,16 +82,20 @@ fn decls() -> Vec<BindingDecl> {
     d
 }
 
-/// How a forward pipeline is specialised besides its key: with or without the shadow
-/// lookup, for a frame lit forward (its scene depth without stencil) or deferred, and
-/// whether it also writes the G-buffer's normal target (an opaque surface of a frame lit
-/// forward that reads back the normal AOV).
+/// How a forward pipeline is specialised besides its key: to the rig (the shadow lookup,
+/// the other lights), for a frame lit forward (its scene depth without stencil) or
+/// deferred, and whether it also writes the G-buffer's normal target (an opaque surface of
+/// a frame lit forward that reads back the normal AOV).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 struct FrameKind {
-    shadowed: bool,
+    rig: RigVariant,
     forward: bool,
     normal_target: bool,
 }
+
+/// The variant of the transparent surfaces and hull outlines, made at setup for any rig:
+/// with the shadow lookup and the other lights (the frame's parameters switch them off).
+const EVERY_LIGHT: RigVariant = RigVariant::ALL[3];
 
 /// Index of the G-buffer's normal target (octahedral normal, shading model, flags) in
 /// `sumi_gbuffer::layout::TARGETS`, which `forward_normal.frag` writes at location 1.
@@ -157,12 +162,14 @@ fn pipeline(device: &Device, key: ForwardKey, frame: FrameKind) -> sumi_core::Re
     desc.cull_mode = cull;
     desc.front_face = front;
     let alpha_test = key.base.alpha_test && !key.blend;
+    let [shadow, extra] = frame.rig.constants();
     let spec = material_specialization(
         key.base,
         &[
             (0, u32::from(alpha_test)),
             (1, u32::from(key.outline)),
-            (SHADOW_MAP_CONSTANT_ID, u32::from(frame.shadowed)),
+            shadow,
+            extra,
         ],
     );
     desc.specialization = &spec;
@@ -177,8 +184,8 @@ pub struct ForwardPipelines {
     in_forward_frame: BTreeMap<ForwardKey, LazyPipeline>,
     /// The surfaces of the opaque draws, lit as they are drawn (the forward lighting
     /// variant), made the first time a frame draws them: indexed by whether they also write
-    /// the normal target, then by whether they have the shadow lookup.
-    opaque: BTreeMap<ForwardKey, [[LazyPipeline; 2]; 2]>,
+    /// the normal target, then by their [`RigVariant`].
+    opaque: BTreeMap<ForwardKey, [[LazyPipeline; 4]; 2]>,
 }
 
 impl ForwardKey {
@@ -207,7 +214,7 @@ impl ForwardPipelines {
             for key in keys.into_iter().flatten() {
                 if let Entry::Vacant(slot) = pipelines.entry(key) {
                     let deferred = FrameKind {
-                        shadowed: true,
+                        rig: EVERY_LIGHT,
                         forward: false,
                         normal_target: false,
                     };
@@ -219,7 +226,7 @@ impl ForwardPipelines {
             .keys()
             .map(|&key| {
                 let forward = FrameKind {
-                    shadowed: true,
+                    rig: EVERY_LIGHT,
                     forward: true,
                     normal_target: false,
                 };
@@ -236,9 +243,9 @@ impl ForwardPipelines {
             .map(|d| {
                 let key = ForwardKey::opaque(d);
                 let lazies = [false, true].map(|normal_target| {
-                    [false, true].map(|shadowed| {
+                    RigVariant::ALL.map(|rig| {
                         let frame = FrameKind {
-                            shadowed,
+                            rig,
                             forward: true,
                             normal_target,
                         };
@@ -274,18 +281,18 @@ impl ForwardPipelines {
         }
     }
 
-    /// The forward opaque pipeline of `draw` (an opaque draw) for a frame with or without a
-    /// shadow map, writing the normal target too when `normal_target`, made now if it was
-    /// not yet.
+    /// The forward opaque pipeline of `draw` (an opaque draw) for a frame of `rig` with or
+    /// without a shadow map, writing the normal target too when `normal_target`, made now if
+    /// it was not yet.
     pub fn opaque(
         &self,
         device: &Device,
         draw: &Draw,
-        shadowed: bool,
+        rig: RigVariant,
         normal_target: bool,
     ) -> sumi_core::Result<Option<&Pipeline>> {
         match self.opaque.get(&ForwardKey::opaque(draw)) {
-            Some(lazies) => lazies[usize::from(normal_target)][usize::from(shadowed)]
+            Some(lazies) => lazies[usize::from(normal_target)][rig.index()]
                 .get(device)
                 .map(Some),
             None => Ok(None),
