@@ -328,17 +328,23 @@ fn decode_planes(
     if channels.is_empty() {
         return planes.into_iter();
     }
-    for i in 0..pixels {
-        if g.depth[i] >= 1.0 {
+    let depth = &g.depth[..pixels.min(g.depth.len())];
+    let mut i = 0;
+    while i < depth.len() {
+        // A run of background pixels is filled at once.
+        let run = depth[i..].iter().take_while(|&&d| d >= 1.0).count();
+        if run > 0 {
             for (plane, c) in planes.iter_mut().zip(&channels) {
-                plane.push(c.background);
+                plane.resize(plane.len() + run, c.background);
             }
+            i += run;
             continue;
         }
         let decoded = g.decode(i);
         for (plane, c) in planes.iter_mut().zip(&channels) {
             plane.push((c.value)(&decoded, g));
         }
+        i += 1;
     }
     planes.into_iter()
 }
