@@ -265,6 +265,7 @@ pub fn write_exr_streamed(
             // Each one-line block compressed straight from the GPU's pixels.
             let mut scratch = Vec::new();
             for (index, block) in meta.enumerate_ordered_header_block_indices() {
+                super::courtesy::block_made();
                 let (x, y) = (
                     rect.x + block.pixel_position.x(),
                     rect.y + block.pixel_position.y(),
@@ -291,6 +292,7 @@ pub fn write_exr_streamed(
             return Ok(());
         }
         let blocks = meta.collect_ordered_block_data(|index| {
+            super::courtesy::block_made();
             let (x, y) = (
                 rect.x + index.pixel_position.x(),
                 rect.y + index.pixel_position.y(),

@@ -7,6 +7,7 @@
 
 mod aov;
 mod atomic;
+mod courtesy;
 pub mod cryptomatte;
 mod data_window;
 mod exr_header_order;
@@ -21,6 +22,7 @@ pub use aov::{
 pub use atomic::{
     check_writable_folder, deferring_commits, write_atomically, write_pending, PendingFile,
 };
+pub use courtesy::yield_between_blocks;
 pub use data_window::{DataWindow, Rect};
 pub use exr_layers::{
     write_exr_layers, write_exr_with_halves, ExrCompression, ExrFormat, ExrHeader,

@@ -1,7 +1,7 @@
 //! `sumi bench --model M --capture N`: capture throughput. N frames of a turntable rendered
 //! and read back (render only), then the same N frames also written to EXR through the
-//! background writer of `sumi render`; plus the time from nothing (device creation) to the
-//! first frame on disk.
+//! background writer of `sumi render`, in alternated rounds; plus the time from nothing
+//! (device creation) to the first frame on disk.
 
 use super::super::render::writer::{Encoding, WriteJob, Writer};
 use super::{BenchArgs, Row};
@@ -57,7 +57,13 @@ pub(super) fn turntable_view(
     )
 }
 
-/// Measures capture throughput; returns rows for the report.
+/// Rounds of the capture measurement: each renders the turntable without writing, then
+/// renders and writes it; the ratio is taken within each round (the machine's speed drifts
+/// between rounds more than between the two halves of one) and its median reported.
+const CAPTURE_ROUNDS: usize = 3;
+
+/// Measures capture throughput (medians over [`CAPTURE_ROUNDS`] alternated rounds); returns
+/// rows for the report.
 pub fn run(
     args: &BenchArgs,
     model: &Path,
@@ -102,46 +108,55 @@ pub fn run(
         }
         Ok(())
     };
-    let render_only = Instant::now();
-    for f in 0..frames {
-        renderer.set_view(&turntable_view(&renderer, f, frames, w, h))?;
-        pose(&mut renderer, f)?;
-        let frame = std::hint::black_box(renderer.render(&request)?);
-        renderer.recycle(frame);
-    }
-    let render_fps = frames as f64 / render_only.elapsed().as_secs_f64();
+    let (mut render_fps, mut capture_fps, mut ratios) = (Vec::new(), Vec::new(), Vec::new());
+    for round in 0..CAPTURE_ROUNDS {
+        let render_only = Instant::now();
+        for f in 0..frames {
+            renderer.set_view(&turntable_view(&renderer, f, frames, w, h))?;
+            pose(&mut renderer, f)?;
+            let frame = std::hint::black_box(renderer.render(&request)?);
+            renderer.recycle(frame);
+        }
+        let rendered = frames as f64 / render_only.elapsed().as_secs_f64();
 
-    let capture = Instant::now();
-    let mut writer = Writer::start(encoding)?;
-    for f in 0..frames {
-        renderer.set_view(&turntable_view(&renderer, f, frames, w, h))?;
-        pose(&mut renderer, f)?;
+        let folder = dir.join(format!("round{round}"));
+        std::fs::create_dir_all(&folder)
+            .with_context(|| format!("{}: cannot create", folder.display()))?;
+        let capture = Instant::now();
+        let mut writer = Writer::start(encoding)?;
+        for f in 0..frames {
+            renderer.set_view(&turntable_view(&renderer, f, frames, w, h))?;
+            pose(&mut renderer, f)?;
+            for written in writer.written_frames() {
+                renderer.recycle(written);
+            }
+            let frame = renderer.render(&request)?;
+            writer.push(job(folder.join(format!("turn_{f:04}.exr")), frame))?;
+        }
+        writer.finish()?;
+        let captured = frames as f64 / capture.elapsed().as_secs_f64();
         for written in writer.written_frames() {
             renderer.recycle(written);
         }
-        let frame = renderer.render(&request)?;
-        writer.push(job(dir.join(format!("turn_{f:04}.exr")), frame))?;
+        let _ = std::fs::remove_dir_all(&folder);
+        render_fps.push(rendered);
+        capture_fps.push(captured);
+        ratios.push(captured / rendered);
     }
-    writer.finish()?;
-    let capture_fps = frames as f64 / capture.elapsed().as_secs_f64();
     let _ = std::fs::remove_dir_all(&dir);
-    let one = |name: String, v: f64| Row::new(name, vec![v]);
     Ok(vec![
-        one("startup to first EXR on disk (ms)".into(), startup),
-        one(
+        Row::new("startup to first EXR on disk (ms)", vec![startup]),
+        Row::new(
             format!("render-only turntable ({frames} frames, fps)"),
             render_fps,
         ),
-        one(
+        Row::new(
             format!(
                 "capture to EXR {compression:?} {:?} ({frames} frames, fps)",
                 args.data_window
             ),
             capture_fps,
         ),
-        one(
-            "capture / render-only (ratio)".into(),
-            capture_fps / render_fps,
-        ),
+        Row::new("capture / render-only (ratio)", ratios),
     ])
 }

@@ -64,7 +64,7 @@ pub struct BenchArgs {
     #[arg(long, value_enum, default_value = "forward")]
     lighting: LightingArg,
     /// Also measure capture throughput: a turntable of N frames rendered, then rendered and
-    /// written to EXR (needs --model), 1..=100000.
+    /// written to EXR, three rounds alternated (needs --model), 1..=100000.
     #[arg(long, requires = "model", value_parser = parse_frames)]
     capture: Option<usize>,
     /// EXR compression of the capture measurement.

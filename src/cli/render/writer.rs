@@ -3,8 +3,11 @@
 //! place (in frame order, on a second thread) overlaps encoding frame N+1.
 
 use anyhow::{anyhow, Context, Result};
+use std::cell::Cell;
 use std::path::PathBuf;
-use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
+use std::rc::Rc;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::mpsc::{sync_channel, Receiver, SyncSender, TryRecvError};
 use std::sync::Arc;
 use std::thread::JoinHandle;
 use sumi::capture::cryptomatte::{cryptomatte_layers, CryptoNames};
@@ -53,6 +56,8 @@ pub const RETURNED_FRAMES: usize = 4;
 pub struct Writer {
     returned: Receiver<Frame>,
     sender: Option<SyncSender<WriteJob>>,
+    /// Frames pushed that the writer thread has not taken yet.
+    backlog: Arc<AtomicUsize>,
     thread: Option<JoinHandle<Result<()>>>,
     committer: Option<JoinHandle<Result<()>>>,
 }
@@ -150,11 +155,34 @@ impl Writer {
                 Ok(())
             })
             .context("cannot start the writer's commit thread")?;
+        let backlog = Arc::new(AtomicUsize::new(0));
+        let waiting = backlog.clone();
         let thread = std::thread::Builder::new()
             .name("sumi-writer".into())
             .spawn(move || -> Result<()> {
-                super::priority::yield_to_renderer();
-                for job in receiver {
+                // Keeping up: the writer waited for the frame it writes, and no other
+                // frame has come since.
+                let waited = Rc::new(Cell::new(true));
+                let (was_waited, behind) = (waited.clone(), waiting.clone());
+                super::priority::yield_to_renderer(move || {
+                    was_waited.get() && behind.load(Ordering::Relaxed) == 0
+                });
+                loop {
+                    let job = match receiver.try_recv() {
+                        Ok(job) => {
+                            waited.set(false);
+                            job
+                        }
+                        Err(TryRecvError::Empty) => match receiver.recv() {
+                            Ok(job) => {
+                                waited.set(true);
+                                job
+                            }
+                            Err(_) => break,
+                        },
+                        Err(TryRecvError::Disconnected) => break,
+                    };
+                    waiting.fetch_sub(1, Ordering::Relaxed);
                     let ((), files) = deferring_commits(|| write_job(&job, encoding))?;
                     if commits.send(files).is_err() {
                         // The committer failed: its error is the one to report.
@@ -169,6 +197,7 @@ impl Writer {
         Ok(Writer {
             returned,
             sender: Some(sender),
+            backlog,
             thread: Some(thread),
             committer: Some(committer),
         })
@@ -186,6 +215,7 @@ impl Writer {
             .sender
             .as_ref()
             .ok_or_else(|| anyhow!("writer closed"))?;
+        self.backlog.fetch_add(1, Ordering::Relaxed);
         if sender.send(job).is_err() {
             return self.finish().and(Err(anyhow!("the writer thread stopped")));
         }
