@@ -2,12 +2,10 @@
 //! overlaps rendering frame N+1, and syncing frame N's files to the disk and moving them into
 //! place (in frame order, on a second thread) overlaps encoding frame N+1.
 
+use super::frame_queue::{frame_queue, FrameSender};
 use anyhow::{anyhow, Context, Result};
-use std::cell::Cell;
 use std::path::PathBuf;
-use std::rc::Rc;
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::mpsc::{sync_channel, Receiver, SyncSender, TryRecvError};
+use std::sync::mpsc::{sync_channel, Receiver};
 use std::sync::Arc;
 use std::thread::JoinHandle;
 use sumi::capture::cryptomatte::{cryptomatte_layers, CryptoNames};
@@ -55,9 +53,7 @@ pub const RETURNED_FRAMES: usize = 4;
 /// the written files in order (two frames deep).
 pub struct Writer {
     returned: Receiver<Frame>,
-    sender: Option<SyncSender<WriteJob>>,
-    /// Frames pushed that the writer thread has not taken yet.
-    backlog: Arc<AtomicUsize>,
+    sender: Option<FrameSender<WriteJob>>,
     thread: Option<JoinHandle<Result<()>>>,
     committer: Option<JoinHandle<Result<()>>>,
 }
@@ -141,7 +137,7 @@ impl Writer {
     /// order. A frame is in place only when every earlier one is: after the first failure
     /// (written or committed) no later frame's file appears.
     pub fn start(encoding: Encoding) -> Result<Writer> {
-        let (sender, receiver) = sync_channel::<WriteJob>(2);
+        let (sender, receiver) = frame_queue::<WriteJob>(2);
         let (give_back, returned) = sync_channel::<Frame>(RETURNED_FRAMES);
         let (commits, written) = sync_channel::<Vec<PendingFile>>(2);
         let committer = std::thread::Builder::new()
@@ -155,34 +151,10 @@ impl Writer {
                 Ok(())
             })
             .context("cannot start the writer's commit thread")?;
-        let backlog = Arc::new(AtomicUsize::new(0));
-        let waiting = backlog.clone();
         let thread = std::thread::Builder::new()
             .name("sumi-writer".into())
             .spawn(move || -> Result<()> {
-                // Keeping up: the writer waited for the frame it writes, and no other
-                // frame has come since.
-                let waited = Rc::new(Cell::new(true));
-                let (was_waited, behind) = (waited.clone(), waiting.clone());
-                super::priority::yield_to_renderer(move || {
-                    was_waited.get() && behind.load(Ordering::Relaxed) == 0
-                });
-                loop {
-                    let job = match receiver.try_recv() {
-                        Ok(job) => {
-                            waited.set(false);
-                            job
-                        }
-                        Err(TryRecvError::Empty) => match receiver.recv() {
-                            Ok(job) => {
-                                waited.set(true);
-                                job
-                            }
-                            Err(_) => break,
-                        },
-                        Err(TryRecvError::Disconnected) => break,
-                    };
-                    waiting.fetch_sub(1, Ordering::Relaxed);
+                for job in receiver.into_writer_iter() {
                     let ((), files) = deferring_commits(|| write_job(&job, encoding))?;
                     if commits.send(files).is_err() {
                         // The committer failed: its error is the one to report.
@@ -197,7 +169,6 @@ impl Writer {
         Ok(Writer {
             returned,
             sender: Some(sender),
-            backlog,
             thread: Some(thread),
             committer: Some(committer),
         })
@@ -215,7 +186,6 @@ impl Writer {
             .sender
             .as_ref()
             .ok_or_else(|| anyhow!("writer closed"))?;
-        self.backlog.fetch_add(1, Ordering::Relaxed);
         if sender.send(job).is_err() {
             return self.finish().and(Err(anyhow!("the writer thread stopped")));
         }
