@@ -3,6 +3,7 @@
 
 pub mod auto_look;
 pub mod capture;
+pub mod heap;
 pub mod renderer;
 
 pub use renderer::{Frame, FrameRequest, GBufferData, HostImage, Renderer};

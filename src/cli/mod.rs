@@ -101,6 +101,8 @@ pub(crate) fn parse_fps(text: &str) -> Result<f32, String> {
 
 /// Runs the CLI and maps errors to a one-line message and exit code 1.
 pub fn main() -> ExitCode {
+    // Before any thread or allocation of the renderer (see `sumi::heap`).
+    sumi::heap::keep_freed_memory();
     let cli = Cli::parse();
     let level = match cli.verbose {
         0 => "warn",
