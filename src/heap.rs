@@ -1,6 +1,6 @@
-//! The process's heap while rendering on a CPU device. lavapipe allocates its vertex data
-//! for every draw and frees it when the draw is done: several megabytes a frame for a dense
-//! mesh. glibc's allocator hands the free memory at the top of a heap back to the system as
+//! The process's heap while rendering on a CPU device. lavapipe's threads (its vertex stage
+//! and its rasterisers) allocate and free several megabytes a frame for a dense mesh.
+//! glibc's allocator hands the free memory at the top of a heap back to the system as
 //! soon as it exceeds a threshold (which it raises and lowers as blocks come and go), so the
 //! next frame faults every page in again: about 3,500 page faults a frame for the demo bust
 //! at 1080p, paid inside the base pass. [`keep_freed_memory`] fixes the threshold high

@@ -3,7 +3,7 @@
 //! The output folder is probed before rendering; Ctrl-C stops a sequence after the frame in
 //! flight is written (exit code 130); `docs/faults.md` says what each fault does.
 
-pub mod frame_queue;
+mod frame_queue;
 mod frames;
 mod interrupt;
 mod output;

@@ -4,7 +4,8 @@
 //! between passes) and take turns only when it falls behind: once two frames wait for it,
 //! the render loop blocks and the writer has the cores. A lower priority alone does not hand
 //! a core back when a rasteriser thread wakes (the writer keeps it for the rest of its
-//! scheduler slice), so the writer also yields its core every few EXR blocks.
+//! scheduler slice), so the writer also yields its core every few EXR blocks while it keeps
+//! up with the renderer (`frame_queue`).
 
 /// How much lower than the renderer the writer runs (`nice` steps, Linux).
 #[cfg(target_os = "linux")]
